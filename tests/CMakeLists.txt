@@ -1,0 +1,5 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(radiance_tests sim_test.cpp)
+target_link_libraries(radiance_tests PRIVATE radiance_replay radiance_flags GTest::gtest_main)
+gtest_discover_tests(radiance_tests)

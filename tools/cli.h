@@ -1,0 +1,29 @@
+// tools/cli.h — shared plumbing of the `radiance` subcommands.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <functional>
+#include <string>
+
+#include "replay/replay.h"
+#include "sim/result.h"
+
+namespace rad::cli {
+
+// A subcommand registers its options on the app and, when chosen, sets `run`.
+using Runner = std::function<Exit()>;
+
+void addRecordCommand(CLI::App& app, Runner& run);
+void addTraceCommands(CLI::App& app, Runner& run);
+
+// Prints "radiance: <message>" on stderr and returns the error's exit status.
+Exit report(const Error& error);
+
+// The build that is running, recorded into every trace.
+replay::BuildInfo currentBuild();
+
+// "0x" + 16 hex digits: how hashes are printed everywhere.
+inline std::string hex(std::uint64_t v) { return fmt::format("{:#018x}", v); }
+
+}  // namespace rad::cli

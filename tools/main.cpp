@@ -1,0 +1,71 @@
+// tools/main.cpp — `radiance <command> [options]`. Exit status: 0 ok, 1 check failed, 2 bad usage or input,
+// 3 environment (SPEC §7).
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <sys/utsname.h>
+
+#include "cli.h"
+
+namespace rad::cli {
+
+Exit report(const Error& error) {
+  std::fprintf(stderr, "radiance: %s\n", error.message.c_str());
+  return error.exit;
+}
+
+namespace {
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0 || line.rfind("Model", 0) == 0) {
+      const std::size_t colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+    }
+  }
+  return "unknown CPU";
+}
+
+}  // namespace
+
+replay::BuildInfo currentBuild() {
+  replay::BuildInfo b;
+  b.version = RADIANCE_VERSION;
+#if defined(__clang__)
+  b.compiler = fmt::format("clang {}.{}.{}", __clang_major__, __clang_minor__, __clang_patchlevel__);
+#elif defined(__GNUC__)
+  b.compiler = fmt::format("gcc {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__);
+#else
+  b.compiler = "unknown";
+#endif
+  b.flags = RADIANCE_BUILD_FLAGS;
+  b.buildType = RADIANCE_BUILD_TYPE;
+  struct utsname u {};
+  const std::string os = ::uname(&u) == 0 ? fmt::format("{} {} {}", u.sysname, u.release, u.machine) : "unknown OS";
+  b.machine = fmt::format("{}; {}", cpuModel(), os);
+  return b;
+}
+
+}  // namespace rad::cli
+
+int main(int argc, char** argv) {
+  using namespace rad;
+  CLI::App app{"Radiance: a deterministic SDF-raymarching GPU benchmark with a bit-exact CPU reference.\n"
+               "Exit status: 0 ok, 1 a check failed, 2 bad usage or input, 3 environment (no device, missing dependency).",
+               "radiance"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("radiance ") + RADIANCE_VERSION);
+  cli::Runner run;
+  cli::addRecordCommand(app, run);
+  cli::addTraceCommands(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : static_cast<int>(Exit::BadInput);
+  }
+  return run ? static_cast<int>(run()) : static_cast<int>(Exit::BadInput);
+}
