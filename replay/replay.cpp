@@ -20,7 +20,9 @@ namespace {
 constexpr int kKeyframeCompressionLevel = 19;
 constexpr std::uintmax_t kMaxTraceFileBytes = 256u << 20u;
 
-Keyframe makeKeyframe(const sim::State& state) {
+}  // namespace
+
+Keyframe encodeKeyframe(const sim::State& state) {
   const std::vector<std::uint8_t> raw = sim::serializeState(state);
   Keyframe k;
   k.tick = state.game.tick;
@@ -31,6 +33,8 @@ Keyframe makeKeyframe(const sim::State& state) {
   k.compressed.resize(ZSTD_isError(n) ? 0 : n);
   return k;
 }
+
+namespace {
 
 std::vector<sim::Part> differingParts(const TickHashes& a, const TickHashes& b) {
   std::vector<sim::Part> parts;
@@ -150,7 +154,7 @@ Trace record(const Metadata& meta, const Script& script) {
     sim::step(state, t.inputs[i]);
     t.hashes.push_back(tickHashes(sim::hashState(state)));
     if (meta.keyframeInterval != 0 && state.game.tick % meta.keyframeInterval == 0) {
-      t.keyframes.push_back(makeKeyframe(state));
+      t.keyframes.push_back(encodeKeyframe(state));
     }
   }
   return t;

@@ -95,6 +95,7 @@ std::vector<std::uint8_t> encodeTrace(const Trace& trace);
 // Checks every length against the data before allocating and every checksum; `name` prefixes error messages.
 Result<Trace> decodeTrace(std::span<const std::uint8_t> bytes, std::string_view name);
 Result<sim::State> decodeKeyframe(const Keyframe& keyframe, std::string_view name);
+Keyframe encodeKeyframe(const sim::State& state);
 
 Result<Trace> readTraceFile(const std::string& path);
 // Writes through a temporary file and a rename, so a failed write never leaves a half-written trace behind.

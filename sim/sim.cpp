@@ -245,7 +245,8 @@ bool bounceOffBox(Ball& b, float cx, float cy, float hx, float hy) {
   return true;
 }
 
-void bounceOffPaddle(Ball& b, const Paddle& paddle) {
+void bounceOffPaddle(State& s, Ball& b) {
+  const Paddle& paddle = s.paddle;
   if (b.vy >= 0.0f) return;
   const float nearX = clampf(b.x, paddle.x - paddle.halfWidth, paddle.x + paddle.halfWidth);
   const float nearY = clampf(b.y, paddle.y - paddle.halfHeight, paddle.y + paddle.halfHeight);
@@ -253,9 +254,10 @@ void bounceOffPaddle(Ball& b, const Paddle& paddle) {
   const float dy = b.y - nearY;
   const float r = shade::BALL_RADIUS;
   if (dx * dx + dy * dy >= r * r || b.y < paddle.y) return;
-  // Where the ball lands on the paddle steers it, as in the original game.
+  // Where the ball lands on the paddle steers it, as in the original game. Autoplay centres the paddle under the
+  // ball, so a seeded nudge keeps rallies from settling into a vertical loop through an emptied column.
   const float offset = clampf((b.x - paddle.x) / (paddle.halfWidth + r), -1.0f, 1.0f);
-  b.vx = offset * 0.26f;
+  b.vx = clampf(offset * 0.26f + nextSigned(s.rng) * 0.06f, -0.3f, 0.3f);
   b.vy = std::sqrt(kBallSpeed * kBallSpeed - b.vx * b.vx);
   b.y = paddle.y + paddle.halfHeight + r;
 }
@@ -296,7 +298,7 @@ void moveBalls(State& s) {
     b.x = b.x + b.vx;
     b.y = b.y + b.vy;
     bounceOffWalls(b);
-    bounceOffPaddle(b, s.paddle);
+    bounceOffPaddle(s, b);
     hitBricks(s, b);
     if (b.y < kBallLostY) b = Ball{};
   }

@@ -1,0 +1,163 @@
+// tests/cli_test.cpp — the `radiance` command as users and scripts see it: exit statuses (SPEC §7), one-line messages,
+// nothing half-written.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <bit>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "replay/replay.h"
+#include "test_paths.h"
+
+namespace rad {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int status;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / fs::path("radiance-cli-" + std::to_string(::getpid()) + "-" +
+                                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Outcome radiance(const std::string& args) {
+    const std::string cmd = test::radianceBinary() + " " + args + " >" + (dir_ / "out").string() + " 2>" + (dir_ / "err").string();
+    const int raw = std::system(cmd.c_str());
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir_ / "out"), slurp(dir_ / "err")};
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& bytes) const {
+    std::ofstream(dir_ / name, std::ios::binary) << bytes;
+  }
+  fs::path dir_;
+};
+
+void expectRefused(const Outcome& r, int status, const std::string& text) {
+  EXPECT_EQ(r.status, status) << r.err;
+  EXPECT_NE(r.err.find(text), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+}
+
+TEST_F(Cli, HelpOnEveryCommand) {
+  for (const char* cmd : {"", "record", "trace", "trace info", "trace verify", "trace dump", "trace diff"}) {
+    const Outcome r = radiance(std::string(cmd) + " --help");
+    EXPECT_EQ(r.status, 0) << cmd;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
+  }
+}
+
+TEST_F(Cli, BadUsageIsStatusTwo) {
+  EXPECT_EQ(radiance("").status, 2);
+  EXPECT_EQ(radiance("frobnicate").status, 2);
+  EXPECT_EQ(radiance("record --seed 1 --ticks 0 -o x.rtrace").status, 2);
+  EXPECT_EQ(radiance("record --seed 1 --ticks 10 --level 6 -o x.rtrace").status, 2);
+  EXPECT_EQ(radiance("record --seed 1 --ticks 10 --debris-cap 9000 -o x.rtrace").status, 2);
+  EXPECT_EQ(radiance("trace").status, 2);
+}
+
+TEST_F(Cli, UnreadableFilesAreStatusTwoWithAMessage) {
+  expectRefused(radiance("trace verify " + path("missing.rtrace")), 2, "no such file");
+  expectRefused(radiance("trace info " + dir_.string()), 2, "is a directory");
+  write("empty.rtrace", "");
+  expectRefused(radiance("trace verify " + path("empty.rtrace")), 2, "empty file");
+  write("garbage.rtrace", std::string(5000, 'g'));
+  expectRefused(radiance("trace verify " + path("garbage.rtrace")), 2, "wrong magic");
+  const std::string good = slurp(test::tracePath("test_short.rtrace"));
+  write("cut.rtrace", good.substr(0, good.size() / 2));
+  expectRefused(radiance("trace verify " + path("cut.rtrace")), 2, "truncated");
+  std::string flipped = good;
+  flipped[200] = static_cast<char>(flipped[200] ^ 0x04);
+  write("flipped.rtrace", flipped);
+  expectRefused(radiance("trace info " + path("flipped.rtrace")), 2, "at byte");
+  std::string newer = good;
+  newer[12] = 2;
+  write("newer.rtrace", newer);
+  expectRefused(radiance("trace dump " + path("newer.rtrace") + " --tick 3"), 2, "newer than this build");
+}
+
+TEST_F(Cli, ScriptErrorsNameTheLine) {
+  write("bad.script", "10 launch\n# fine\n20 teleport\n");
+  expectRefused(radiance("record --seed 1 --ticks 100 --script " + path("bad.script") + " -o " + path("x.rtrace")), 2,
+                "bad.script:3: unknown action 'teleport'");
+  write("late.script", "100 launch\n");
+  expectRefused(radiance("record --seed 1 --ticks 100 --script " + path("late.script") + " -o " + path("x.rtrace")), 2,
+                "late.script:1: tick 100 is past the end");
+  EXPECT_FALSE(fs::exists(path("x.rtrace"))) << "nothing half-written";
+}
+
+TEST_F(Cli, RecordVerifyAndDesync) {
+  const Outcome rec = radiance("record --seed 5 --ticks 900 --autoplay -o " + path("a.rtrace"));
+  ASSERT_EQ(rec.status, 0) << rec.err;
+  const Outcome ok = radiance("trace verify " + path("a.rtrace"));
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_NE(ok.out.find("OK"), std::string::npos);
+
+  // Mutate one input and re-encode with the original hashes: verify must name the tick and the part.
+  auto t = replay::readTraceFile(path("a.rtrace"));
+  ASSERT_TRUE(t.ok());
+  t->inputs[450].buttons |= sim::kSpawnRgb;
+  ASSERT_TRUE(replay::writeTraceFile(path("b.rtrace"), *t).ok());
+  const Outcome bad = radiance("trace verify " + path("b.rtrace"));
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("tick 451"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("balls"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cli, DiffExitStatusAndReport) {
+  ASSERT_EQ(radiance("record --seed 5 --ticks 600 --autoplay -o " + path("a.rtrace")).status, 0);
+  ASSERT_EQ(radiance("record --seed 5 --ticks 600 --autoplay -o " + path("same.rtrace")).status, 0);
+  write("nudge.script", "300 left 5\n301 split\n");
+  ASSERT_EQ(radiance("record --seed 5 --ticks 600 --autoplay --script " + path("nudge.script") + " -o " + path("b.rtrace")).status, 0);
+  EXPECT_EQ(radiance("trace diff " + path("a.rtrace") + " " + path("same.rtrace")).status, 0);
+  const Outcome d = radiance("trace diff " + path("a.rtrace") + " " + path("b.rtrace"));
+  EXPECT_EQ(d.status, 1);
+  EXPECT_NE(d.out.find("inputs first differ at tick 300"), std::string::npos) << d.out;
+  EXPECT_NE(d.out.find("first divergence at tick 302"), std::string::npos) << d.out;
+}
+
+TEST_F(Cli, DumpPrintsFloatsThatReadBackBitExact) {
+  const Outcome r = radiance("trace dump " + test::tracePath("bench_2.rtrace") + " --tick 1500 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  auto t = replay::readTraceFile(test::tracePath("bench_2.rtrace"));
+  ASSERT_TRUE(t.ok());
+  const sim::State s = replay::stateFromStart(*t, 1500);
+  EXPECT_EQ(j["tick"], 1500);
+  ASSERT_EQ(j["debris"].size(), s.debris.size());
+  for (std::size_t i = 0; i < s.debris.size(); ++i) {
+    const float x = static_cast<float>(j["debris"][i]["pos"][0].template get<double>());
+    const float w = static_cast<float>(j["debris"][i]["spin"].template get<double>());
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(x), std::bit_cast<std::uint32_t>(s.debris[i].pos.x));
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(w), std::bit_cast<std::uint32_t>(s.debris[i].vel.w));
+  }
+  const float px = static_cast<float>(j["paddle"]["pos"][0].template get<double>());
+  EXPECT_EQ(std::bit_cast<std::uint32_t>(px), std::bit_cast<std::uint32_t>(s.paddle.x));
+  for (const char* key : {"hash", "paddle", "balls", "bricks", "debris", "rng"}) EXPECT_TRUE(j.contains(key)) << key;
+  expectRefused(radiance("trace dump " + test::tracePath("bench_2.rtrace") + " --tick 99999"), 2, "past the end");
+}
+
+TEST_F(Cli, FailedWriteLeavesNothingBehind) {
+  expectRefused(radiance("record --seed 1 --ticks 10 -o " + path("no/such/dir/x.rtrace")), 2, "cannot create");
+  EXPECT_TRUE(fs::is_empty(dir_ / "") || !fs::exists(dir_ / "no"));
+}
+
+}  // namespace
+}  // namespace rad
