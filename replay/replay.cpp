@@ -116,6 +116,12 @@ Result<Trace> readTraceFile(const std::string& path) {
 }
 
 Status writeFileAtomically(const std::string& path, std::span<const std::uint8_t> bytes) {
+  std::error_code ec;
+  const auto existing = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(existing) && !std::filesystem::is_regular_file(existing)) {
+    // Renaming over a directory or a device (say /dev/null) would be wrong; refuse instead.
+    return badInput(fmt::format("{}: exists and is not a regular file", path));
+  }
   const std::string tmp = fmt::format("{}.tmp-{}", path, ::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -127,7 +133,6 @@ Status writeFileAtomically(const std::string& path, std::span<const std::uint8_t
       return environmentError(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
     }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());

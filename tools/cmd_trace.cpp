@@ -183,11 +183,10 @@ void addTraceCommands(CLI::App& app, Runner& run) {
   {
     auto path = std::make_shared<std::string>();
     auto tick = std::make_shared<std::uint32_t>(0);
-    auto asJson = std::make_shared<bool>(false);
     CLI::App* cmd = trace->add_subcommand("dump", "Print the whole state after a given tick (seeks via keyframes)");
     cmd->add_option("file", *path, "Trace file")->required();
     cmd->add_option("--tick", *tick, "Tick (0 = the initial state)")->required();
-    cmd->add_flag("--json", *asJson, "Print JSON (the only format; accepted for clarity)");
+    cmd->add_flag("--json")->description("Print JSON (the only format; accepted for clarity)");
     cmd->callback([&run, path, tick] { run = [path, tick] { return runDump(*path, *tick); }; });
   }
   {
