@@ -1,1 +1,5 @@
-
+# Micro-benchmarks (Google Benchmark). They print figures; nothing here asserts a time.
+find_package(benchmark REQUIRED)
+add_executable(sim_bench sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE radiance_replay radiance_flags benchmark::benchmark)
+target_compile_definitions(sim_bench PRIVATE RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces")
