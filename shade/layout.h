@@ -24,6 +24,36 @@ struct Brick {
   uint colour;
 };
 
+// The per-frame parameters every shader invocation reads (64 bytes).
+struct FrameParams {
+  uint width;
+  uint height;
+  uint maxSteps;     // primary-ray march budget, 1..1024
+  uint frameIndex;   // the tick being rendered: seeds the per-pixel jitter
+  uint debrisCount;  // DebrisShape entries in use
+  uint ballCount;    // SceneBall entries in use (active balls, slot order)
+  uint lightCount;   // the first lightCount balls cast light and shadows (at most MAX_BALL_LIGHTS)
+  uint shadowSteps;  // soft-shadow march budget, 1..160
+  float brightness;  // key-light intensity
+  float glow;        // ball emission and light intensity
+  float hitEpsilon;  // a primary ray hits when the scene distance drops below this
+  float bloomStrength;
+  vec4 paddle;       // centre x, centre y, half width, half height
+};
+
+// An active ball as the renderer sees it: pos.w is the radius, colour.w the light intensity.
+struct SceneBall {
+  vec4 pos;
+  vec4 colour;
+};
+
+// A debris particle prepared for rendering: centre and half size, the cos/sin of its two tumble angles, colour.
+struct DebrisShape {
+  vec4 center;    // xyz, w = half size
+  vec4 rotation;  // cos a, sin a (about z), cos b, sin b (about x)
+  vec4 colour;    // rgb, w unused
+};
+
 // Arena geometry in world units. The camera sits at (0, 0, 48) looking down -z.
 SHADE_CONST float ARENA_HALF_WIDTH = 20.0f;   // inner faces of the side walls
 SHADE_CONST float ARENA_CEILING_Y = 16.0f;    // inner face of the ceiling
@@ -42,12 +72,18 @@ SHADE_CONST float DEBRIS_HALF_SIZE = 0.3f;
 SHADE_CONST uint MAX_BALLS = 12u;
 SHADE_CONST uint BRICK_SLOTS = 80u;
 SHADE_CONST uint MAX_DEBRIS = 8192u;
+SHADE_CONST uint MAX_BALL_LIGHTS = 4u;
+SHADE_CONST uint MAX_SHADOW_STEPS = 160u;
+SHADE_CONST uint MAX_RAY_STEPS = 1024u;
 
 SHADE_END
 
 #ifdef __cplusplus
 static_assert(sizeof(rad::shade::Particle) == 48, "Particle must match its std430 layout (48 bytes)");
 static_assert(sizeof(rad::shade::Brick) == 16, "Brick must match its std430 layout (16 bytes)");
+static_assert(sizeof(rad::shade::FrameParams) == 64, "FrameParams must match its std430 layout (64 bytes)");
+static_assert(sizeof(rad::shade::SceneBall) == 32, "SceneBall must match its std430 layout (32 bytes)");
+static_assert(sizeof(rad::shade::DebrisShape) == 48, "DebrisShape must match its std430 layout (48 bytes)");
 static_assert(alignof(rad::shade::Particle) <= 16 && alignof(rad::shade::Brick) <= 16);
 #endif
 

@@ -13,6 +13,7 @@
 #define RADIANCE_SHADE_PRELUDE_H
 
 #ifdef __cplusplus
+#include <cmath>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_precision.hpp>

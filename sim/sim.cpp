@@ -71,7 +71,7 @@ void loadLevel(State& s, std::uint32_t level) {
 void launchHeldBalls(State& s) {
   for (Ball& b : s.balls) {
     if (b.state != kBallHeld) continue;
-    b.vx = nextSigned(s.rng) * 0.15f;
+    b.vx = nextSigned(s.rng.game) * 0.15f;
     b.vy = std::sqrt(kBallSpeed * kBallSpeed - b.vx * b.vx);  // sqrt is correctly rounded (IEEE 754)
     b.state = kBallFlying;
   }
@@ -80,7 +80,7 @@ void launchHeldBalls(State& s) {
 
 // A copy of `source` whose velocity is turned by the split angle, to a side the RNG picks.
 Ball splitOff(State& s, const Ball& source, std::uint32_t colour) {
-  const float sine = (nextU32(s.rng) & 1u) ? kSplitSin : -kSplitSin;
+  const float sine = (nextU32(s.rng.game) & 1u) ? kSplitSin : -kSplitSin;
   Ball b = source;
   b.vx = source.vx * kSplitCos - source.vy * sine;
   b.vy = source.vx * sine + source.vy * kSplitCos;
@@ -215,11 +215,11 @@ void spawnDebris(State& s, const Brick& brick, const Ball& ball) {
   const float b = static_cast<float>((brick.colour >> 16u) & 0xffu) / 255.0f;
   for (int k = 0; k < kDebrisPerBrick && s.debris.size() < s.game.debrisCap; ++k) {
     Particle p;
-    p.pos = {brick.x + nextSigned(s.rng) * (shade::BRICK_HALF_X * 0.8f),
-             brick.y + nextSigned(s.rng) * (shade::BRICK_HALF_Y * 0.8f), nextSigned(s.rng) * 0.6f, 1.0f};
-    p.vel = {nextSigned(s.rng) * 0.15f + ball.vx * 0.3f, nextUnit(s.rng) * 0.2f + 0.05f, nextSigned(s.rng) * 0.08f,
-             nextSigned(s.rng) * 0.25f};
-    p.color = {r, g, b, nextUnit(s.rng) * 6.2831855f};
+    p.pos = {brick.x + nextSigned(s.rng.debris) * (shade::BRICK_HALF_X * 0.8f),
+             brick.y + nextSigned(s.rng.debris) * (shade::BRICK_HALF_Y * 0.8f), nextSigned(s.rng.debris) * 0.6f, 1.0f};
+    p.vel = {nextSigned(s.rng.debris) * 0.15f + ball.vx * 0.3f, nextUnit(s.rng.debris) * 0.2f + 0.05f, nextSigned(s.rng.debris) * 0.08f,
+             nextSigned(s.rng.debris) * 0.25f};
+    p.color = {r, g, b, nextUnit(s.rng.debris) * 6.2831855f};
     s.debris.push_back(p);
   }
 }
@@ -257,7 +257,7 @@ void bounceOffPaddle(State& s, Ball& b) {
   // Where the ball lands on the paddle steers it, as in the original game. Autoplay centres the paddle under the
   // ball, so a seeded nudge keeps rallies from settling into a vertical loop through an emptied column.
   const float offset = clampf((b.x - paddle.x) / (paddle.halfWidth + r), -1.0f, 1.0f);
-  b.vx = clampf(offset * 0.26f + nextSigned(s.rng) * 0.06f, -0.3f, 0.3f);
+  b.vx = clampf(offset * 0.26f + nextSigned(s.rng.game) * 0.06f, -0.3f, 0.3f);
   b.vy = std::sqrt(kBallSpeed * kBallSpeed - b.vx * b.vx);
   b.y = paddle.y + paddle.halfHeight + r;
 }
@@ -328,7 +328,9 @@ void advanceGameFlow(State& s) {
 
 State makeInitialState(const StartOptions& options) {
   State s{};
-  s.rng = seedRng(options.seed, 0x52414449414e4345ull);  // "RADIANCE"
+  // Two streams: debris draws its own numbers, so the debris cap never changes how balls and bricks play out.
+  s.rng.game = seedRng(options.seed, 0x52414449414e4345ull);    // "RADIANCE"
+  s.rng.debris = seedRng(options.seed, 0x4445425249530000ull);  // "DEBRIS"
   s.paddle = Paddle{0.0f, shade::PADDLE_Y, shade::PADDLE_HALF_WIDTH, shade::PADDLE_HALF_HEIGHT};
   s.game.autoplay = options.autoplay ? 1u : 0u;
   s.game.debrisEnabled = 1u;

@@ -97,6 +97,11 @@ struct Rng {
   std::uint64_t state, inc;
 };
 
+struct RngState {
+  Rng game;    // launches, splits, paddle nudges
+  Rng debris;  // debris spawning only
+};
+
 struct Game {
   std::uint32_t tick;
   std::uint32_t level;  // 0..kLevelCount-1
@@ -116,7 +121,7 @@ struct State {
   std::array<Ball, kMaxBalls> balls;
   std::array<Brick, kBrickSlots> bricks;
   std::vector<Particle> debris;  // dense: every entry is active; size() <= debrisCap
-  Rng rng;
+  RngState rng;
 };
 
 // ---- Stepping ----------------------------------------------------------------------------------------------------

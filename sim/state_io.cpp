@@ -15,12 +15,12 @@ namespace rad::sim {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "canonical state bytes assume a little-endian host");
-static_assert(sizeof(Game) == 10 * 4 && sizeof(Paddle) == 4 * 4 && sizeof(Ball) == 6 * 4 && sizeof(Rng) == 16,
+static_assert(sizeof(Game) == 10 * 4 && sizeof(Paddle) == 4 * 4 && sizeof(Ball) == 6 * 4 && sizeof(Rng) == 16 && sizeof(RngState) == 32,
               "state parts must be padding-free: their raw bytes are the canonical serialization");
 static_assert(std::is_trivially_copyable_v<Ball> && std::is_trivially_copyable_v<Particle>);
 
 constexpr std::size_t kFixedBytes =
-    sizeof(Game) + sizeof(Paddle) + sizeof(Ball) * kMaxBalls + sizeof(Brick) * kBrickSlots + 4 + sizeof(Rng);
+    sizeof(Game) + sizeof(Paddle) + sizeof(Ball) * kMaxBalls + sizeof(Brick) * kBrickSlots + 4 + sizeof(RngState);
 
 std::uint64_t hashBytes(const void* data, std::size_t size) { return XXH3_64bits(data, size); }
 
@@ -69,7 +69,7 @@ bool valid(const State& s) {
   for (const Particle& p : s.debris) {
     if (!sane(p.pos) || !sane(p.vel) || !sane(p.color)) return false;
   }
-  return (s.rng.inc & 1u) == 1u;
+  return (s.rng.game.inc & 1u) == 1u && (s.rng.debris.inc & 1u) == 1u;
 }
 
 }  // namespace

@@ -213,6 +213,21 @@ TEST(Determinism, SameSeedSameHashesDifferentSeedDifferent) {
   EXPECT_NE(run(42), run(43));
 }
 
+TEST(Determinism, DebrisCapNeverChangesHowTheGamePlaysOut) {
+  State a = makeInitialState({.seed = 17, .level = 0, .debrisCap = 8, .autoplay = true});
+  State b = makeInitialState({.seed = 17, .level = 0, .debrisCap = 640, .autoplay = true});
+  for (int i = 0; i < 2400; ++i) {
+    const Input in{static_cast<std::uint16_t>(i == 700 ? kSpawnRgb : 0)};
+    step(a, in);
+    step(b, in);
+    const StateHash ha = hashState(a), hb = hashState(b);
+    ASSERT_EQ(ha.parts[int(Part::Balls)], hb.parts[int(Part::Balls)]) << "tick " << i;
+    ASSERT_EQ(ha.parts[int(Part::Bricks)], hb.parts[int(Part::Bricks)]) << "tick " << i;
+    ASSERT_EQ(ha.parts[int(Part::Paddle)], hb.parts[int(Part::Paddle)]) << "tick " << i;
+  }
+  EXPECT_GT(debrisCount(b), debrisCount(a));
+}
+
 TEST(StateIo, SerializeRoundTripsAndRejectsDamage) {
   State s = makeInitialState({.seed = 9, .level = 2, .debrisCap = 640, .autoplay = true});
   for (int i = 0; i < 900; ++i) step(s, Input{});
@@ -245,7 +260,7 @@ TEST(StateHash, EveryPartChangesItsOwnHash) {
   EXPECT_EQ(changed([](State& s) { s.balls[3].x = 1.0f; }), std::vector<Part>{Part::Balls});
   EXPECT_EQ(changed([](State& s) { s.bricks[7].hits = 9; }), std::vector<Part>{Part::Bricks});
   EXPECT_EQ(changed([](State& s) { s.debris.push_back(Particle{}); }), std::vector<Part>{Part::Debris});
-  EXPECT_EQ(changed([](State& s) { s.rng.state ^= 1u; }), std::vector<Part>{Part::Rng});
+  EXPECT_EQ(changed([](State& s) { s.rng.game.state ^= 1u; }), std::vector<Part>{Part::Rng});
 }
 
 }  // namespace

@@ -127,7 +127,9 @@ json stateJson(const sim::State& s) {
       {"balls", balls},
       {"bricks", bricks},
       {"debris", debris},
-      {"rng", {{"state", hex(s.rng.state)}, {"inc", hex(s.rng.inc)}}},
+      {"rng",
+       {{"game", {{"state", hex(s.rng.game.state)}, {"inc", hex(s.rng.game.inc)}}},
+        {"debris", {{"state", hex(s.rng.debris.state)}, {"inc", hex(s.rng.debris.inc)}}}}},
   };
 }
 

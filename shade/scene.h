@@ -1,0 +1,136 @@
+// shade/scene.h — signed distance functions and the scene: the single definition of what the renderers see.
+// Common C++/GLSL subset (see prelude.h).
+//
+// The scene is read through accessor functions that each side defines before including this header:
+//   FrameParams sceneFrame();  SceneBall sceneBall(uint i);  Brick sceneBrick(uint i);  DebrisShape sceneDebris(uint i);
+// (GLSL: storage-buffer reads; C++: render_cpu binds them to the frame being rendered.)
+//
+//   Primitives ....... sdBox, sdRoundBox, sdTumbledBox, sphere distance
+//   Scene ............ mapOpaque (everything that casts shadows), mapScene (plus the balls, which are lights)
+//   Materials ........ ids carried with the distance of the nearest object
+#ifndef RADIANCE_SHADE_SCENE_H
+#define RADIANCE_SHADE_SCENE_H
+#include "layout.h"
+#include "math.h"
+
+SHADE_BEGIN
+
+SHADE_CONST uint MAT_NONE = 0u;
+SHADE_CONST uint MAT_FLOOR = 1u;
+SHADE_CONST uint MAT_WALL = 2u;
+SHADE_CONST uint MAT_BALL = 3u;
+SHADE_CONST uint MAT_PADDLE = 4u;
+SHADE_CONST uint MAT_BRICK = 5u;
+SHADE_CONST uint MAT_DEBRIS = 6u;
+SHADE_CONST uint MATERIAL_COUNT = 7u;
+
+SHADE_CONST float BRICK_ROUNDING = 0.12f;
+
+struct SceneHit {
+  float d;
+  uint material;
+  uint index;  // brick slot, debris entry or ball entry; 0 otherwise
+};
+
+SHADE_FN SceneHit makeHit(float d, uint material, uint index) {
+  SceneHit h;
+  h.d = d;
+  h.material = material;
+  h.index = index;
+  return h;
+}
+
+// ---- Primitives --------------------------------------------------------------------------------------------------
+
+// Exact distance to an axis-aligned box of half extents b centred at the origin.
+SHADE_FN float sdBox(vec3 p, vec3 b) {
+  PRECISE vec3 q = abs(p) - b;
+  vec3 outside = ftz3(max(q, vec3(0.0f)));
+  PRECISE float inside = min(max(q.x, max(q.y, q.z)), 0.0f);
+  PRECISE float d = length3(outside) + inside;
+  return d;
+}
+
+SHADE_FN float sdRoundBox(vec3 p, vec3 b, float r) {
+  PRECISE float d = sdBox(p, b - vec3(r)) - r;
+  return d;
+}
+
+// A cube tumbled about z by angle a and then about x by angle b (cosines and sines precomputed per particle).
+SHADE_FN float sdTumbledBox(vec3 p, DebrisShape s) {
+  PRECISE vec3 q = p - vec3(s.center.x, s.center.y, s.center.z);
+  PRECISE float x1 = q.x * s.rotation.x - q.y * s.rotation.y;
+  PRECISE float y1 = q.x * s.rotation.y + q.y * s.rotation.x;
+  PRECISE float y2 = y1 * s.rotation.z - q.z * s.rotation.w;
+  PRECISE float z2 = y1 * s.rotation.w + q.z * s.rotation.z;
+  return sdBox(vec3(x1, y2, z2), vec3(s.center.w));
+}
+
+SHADE_FN float sdSphere(vec3 p, vec3 c, float r) {
+  PRECISE float d = length3(ftz3(p - c)) - r;
+  return d;
+}
+
+// ---- Scene -------------------------------------------------------------------------------------------------------
+
+// The fixed arena: floor plane, side walls, ceiling and the dark back panel behind the bricks.
+SHADE_FN SceneHit mapArena(vec3 p) {
+  SceneHit h = makeHit(p.y - ARENA_FLOOR_Y, MAT_FLOOR, 0u);
+  PRECISE float wallX = ARENA_HALF_WIDTH + 0.6f;
+  PRECISE float wallY = 1.35f;
+  float left = sdBox(p - vec3(-wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
+  float right = sdBox(p - vec3(wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
+  float ceiling = sdBox(p - vec3(0.0f, ARENA_CEILING_Y + 0.6f, 0.0f), vec3(ARENA_HALF_WIDTH + 1.2f, 0.6f, 3.0f));
+  float back = sdBox(p - vec3(0.0f, wallY, -ARENA_HALF_DEPTH - 0.4f), vec3(ARENA_HALF_WIDTH, 15.85f, 0.4f));
+  float walls = min(min(left, right), min(ceiling, back));
+  if (walls < h.d) {
+    h = makeHit(walls, MAT_WALL, 0u);
+  }
+  return h;
+}
+
+// Everything that blocks light: the arena, the paddle, the bricks and the debris. Ties keep the earlier object.
+SHADE_FN SceneHit mapOpaque(vec3 p) {
+  FrameParams f = sceneFrame();
+  SceneHit h = mapArena(p);
+  PRECISE vec3 paddleP = p - vec3(f.paddle.x, f.paddle.y, 0.0f);
+  float paddle = sdRoundBox(paddleP, vec3(f.paddle.z, f.paddle.w, PADDLE_HALF_DEPTH), 0.2f);
+  if (paddle < h.d) {
+    h = makeHit(paddle, MAT_PADDLE, 0u);
+  }
+  for (uint i = 0u; i < BRICK_SLOTS; i++) {
+    Brick b = sceneBrick(i);
+    if (b.hits == 0u) {
+      continue;
+    }
+    float d = sdRoundBox(p - vec3(b.x, b.y, 0.0f), vec3(BRICK_HALF_X, BRICK_HALF_Y, BRICK_HALF_Z), BRICK_ROUNDING);
+    if (d < h.d) {
+      h = makeHit(d, MAT_BRICK, i);
+    }
+  }
+  for (uint i = 0u; i < f.debrisCount; i++) {
+    float d = sdTumbledBox(p, sceneDebris(i));
+    if (d < h.d) {
+      h = makeHit(d, MAT_DEBRIS, i);
+    }
+  }
+  return h;
+}
+
+// The whole scene: opaque objects plus the emissive balls.
+SHADE_FN SceneHit mapScene(vec3 p) {
+  FrameParams f = sceneFrame();
+  SceneHit h = mapOpaque(p);
+  for (uint i = 0u; i < f.ballCount; i++) {
+    SceneBall b = sceneBall(i);
+    float d = sdSphere(p, vec3(b.pos.x, b.pos.y, b.pos.z), b.pos.w);
+    if (d < h.d) {
+      h = makeHit(d, MAT_BALL, i);
+    }
+  }
+  return h;
+}
+
+SHADE_END
+
+#endif
