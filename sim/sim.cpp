@@ -7,6 +7,8 @@
 //   Game flow ........ the game goes on by itself: respawn after all balls are lost, next level after a clear
 //
 // Order inside a tick (part of the sim semantics): buttons, paddle, held balls, debris, balls, game flow, tick += 1.
+// Game flow: a cleared level loads the next after 90 ticks; 30 s without a brick hit loads the next level; a field
+// without balls gets a new held ball after 60 ticks (autoplay launches it after 45).
 // Debris is stepped before balls move, so particles spawned this tick start moving on the next one.
 #include <cmath>
 
@@ -60,6 +62,7 @@ void loadLevel(State& s, std::uint32_t level) {
   s.game.heldTicks = 0;
   s.game.respawnTicks = 0;
   s.game.clearedTicks = 0;
+  s.game.idleTicks = 0;
   fillBricks(s.bricks, s.game.level);
   for (Ball& b : s.balls) b = Ball{};
   s.paddle.x = 0.0f;
@@ -284,6 +287,7 @@ void hitBricks(State& s, Ball& b) {
     if (brick.hits == 0u) continue;
     if (!bounceOffBox(b, brick.x, brick.y, shade::BRICK_HALF_X, shade::BRICK_HALF_Y)) continue;
     brick.hits -= 1u;
+    s.game.idleTicks = 0;
     if (brick.hits == 0u) {
       s.game.bricksDestroyed += 1u;
       spawnDebris(s, brick, b);
@@ -307,6 +311,12 @@ void moveBalls(State& s) {
 // ---- Game flow ---------------------------------------------------------------------------------------------------
 
 void advanceGameFlow(State& s) {
+  // The last bricks of a level can take a wandering ball minutes to find; after 30 s without a hit the game moves on.
+  s.game.idleTicks += 1u;
+  if (s.game.idleTicks >= static_cast<std::uint32_t>(kIdleLevelTicks)) {
+    loadLevel(s, s.game.level + 1u);
+    return;
+  }
   if (bricksLeft(s) == 0) {
     s.game.clearedTicks += 1u;
     if (s.game.clearedTicks >= static_cast<std::uint32_t>(kLevelClearTicks)) {

@@ -46,6 +46,7 @@ inline constexpr float kBallSpeed = 0.36f;         // units per tick
 inline constexpr int kAutoLaunchTicks = 45;        // autoplay launches a held ball after this many ticks
 inline constexpr int kRespawnTicks = 60;           // all balls lost: a new ball is held after this many ticks
 inline constexpr int kLevelClearTicks = 90;        // level cleared: the next level loads after this many ticks
+inline constexpr int kIdleLevelTicks = 1800;       // no brick hit for 30 s (an endgame hunt): the next level loads
 
 static_assert(kBrickSlots == static_cast<int>(shade::BRICK_SLOTS));
 
@@ -111,6 +112,7 @@ struct Game {
   std::uint32_t heldTicks;     // how long a held ball has waited (autoplay launch)
   std::uint32_t respawnTicks;  // how long the field has been without a ball
   std::uint32_t clearedTicks;  // how long the level has been cleared
+  std::uint32_t idleTicks;     // how long since a ball last hit a brick
   std::uint32_t bricksDestroyed;
   std::uint32_t levelsCleared;
 };

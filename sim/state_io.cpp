@@ -15,7 +15,7 @@ namespace rad::sim {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "canonical state bytes assume a little-endian host");
-static_assert(sizeof(Game) == 10 * 4 && sizeof(Paddle) == 4 * 4 && sizeof(Ball) == 6 * 4 && sizeof(Rng) == 16 && sizeof(RngState) == 32,
+static_assert(sizeof(Game) == 11 * 4 && sizeof(Paddle) == 4 * 4 && sizeof(Ball) == 6 * 4 && sizeof(Rng) == 16 && sizeof(RngState) == 32,
               "state parts must be padding-free: their raw bytes are the canonical serialization");
 static_assert(std::is_trivially_copyable_v<Ball> && std::is_trivially_copyable_v<Particle>);
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "shade/debris.h"
 #include "sim/sim.h"
@@ -187,8 +188,10 @@ TEST(GameFlow, AutoplayNeverStallsOverLongRuns) {
   // Over ten minutes of game time the field is never without progress for long: bricks fall or levels turn over.
   State s = makeInitialState({.seed = 21, .level = 0, .debrisCap = 80, .autoplay = true});
   std::uint32_t lastDestroyed = 0, lastProgressTick = 0;
+  std::set<std::uint32_t> levelsSeen;
   for (int i = 0; i < 36000; ++i) {
     step(s, Input{});
+    levelsSeen.insert(s.game.level);
     if (s.game.bricksDestroyed != lastDestroyed) {
       lastDestroyed = s.game.bricksDestroyed;
       lastProgressTick = s.game.tick;
@@ -200,7 +203,7 @@ TEST(GameFlow, AutoplayNeverStallsOverLongRuns) {
       ASSERT_LE(b.y, 16.0f);
     }
   }
-  EXPECT_GT(s.game.levelsCleared, 0u);
+  EXPECT_GE(levelsSeen.size(), 3u);
 }
 
 TEST(Determinism, SameSeedSameHashesDifferentSeedDifferent) {

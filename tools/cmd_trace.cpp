@@ -122,7 +122,7 @@ json stateJson(const sim::State& s) {
       {"game",
        {{"level", g.level}, {"autoplay", g.autoplay != 0}, {"debris_enabled", g.debrisEnabled != 0},
         {"debris_cap", g.debrisCap}, {"bricks_destroyed", g.bricksDestroyed}, {"levels_cleared", g.levelsCleared},
-        {"held_ticks", g.heldTicks}, {"respawn_ticks", g.respawnTicks}, {"cleared_ticks", g.clearedTicks}}},
+        {"held_ticks", g.heldTicks}, {"respawn_ticks", g.respawnTicks}, {"cleared_ticks", g.clearedTicks}, {"idle_ticks", g.idleTicks}}},
       {"paddle", {{"pos", {s.paddle.x, s.paddle.y}}, {"half_size", {s.paddle.halfWidth, s.paddle.halfHeight}}}},
       {"balls", balls},
       {"bricks", bricks},
