@@ -54,6 +54,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 add_subdirectory(shade)
 add_subdirectory(sim)
 add_subdirectory(replay)
+add_subdirectory(render_cpu)
 add_subdirectory(tools)
 
 if(RADIANCE_TESTS)

@@ -11,6 +11,7 @@
 #ifndef RADIANCE_SHADE_DEBRIS_H
 #define RADIANCE_SHADE_DEBRIS_H
 #include "layout.h"
+#include "math.h"
 
 SHADE_BEGIN
 
@@ -88,6 +89,17 @@ SHADE_FN Particle stepDebris(Particle p, float paddleX) {
   q.vel = vec4(flushTiny(vel.x), flushTiny(vel.y), flushTiny(vel.z), flushTiny(vel.w));
   q.color = vec4(p.color.x, p.color.y, p.color.z, flushTiny(rotation));
   return q;
+}
+
+// A particle as the renderer draws it: tumbling about z by its rotation angle and about x by 0.7 of it.
+SHADE_FN DebrisShape shapeOfParticle(Particle p) {
+  SinCos a = sinCos(p.color.w);
+  SinCos b = sinCos(p.color.w * 0.7f);
+  DebrisShape s;
+  s.center = vec4(p.pos.x, p.pos.y, p.pos.z, DEBRIS_HALF_SIZE);
+  s.rotation = vec4(a.c, a.s, b.c, b.s);
+  s.colour = vec4(p.color.x, p.color.y, p.color.z, 1.0f);
+  return s;
 }
 
 SHADE_END

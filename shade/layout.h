@@ -5,6 +5,9 @@
 #ifndef RADIANCE_SHADE_LAYOUT_H
 #define RADIANCE_SHADE_LAYOUT_H
 #include "prelude.h"
+#ifdef __cplusplus
+#include <cstddef>
+#endif
 
 SHADE_BEGIN
 
@@ -72,6 +75,16 @@ SHADE_CONST float DEBRIS_HALF_SIZE = 0.3f;
 SHADE_CONST uint MAX_BALLS = 12u;
 SHADE_CONST uint BRICK_SLOTS = 80u;
 SHADE_CONST uint MAX_DEBRIS = 8192u;
+// Material ids, carried with the distance of the nearest object and written to the material diagnostic image.
+SHADE_CONST uint MAT_NONE = 0u;
+SHADE_CONST uint MAT_FLOOR = 1u;
+SHADE_CONST uint MAT_WALL = 2u;
+SHADE_CONST uint MAT_BALL = 3u;
+SHADE_CONST uint MAT_PADDLE = 4u;
+SHADE_CONST uint MAT_BRICK = 5u;
+SHADE_CONST uint MAT_DEBRIS = 6u;
+SHADE_CONST uint MATERIAL_COUNT = 7u;
+
 SHADE_CONST uint MAX_BALL_LIGHTS = 4u;
 SHADE_CONST uint MAX_SHADOW_STEPS = 160u;
 SHADE_CONST uint MAX_RAY_STEPS = 1024u;
@@ -79,6 +92,17 @@ SHADE_CONST uint MAX_RAY_STEPS = 1024u;
 SHADE_END
 
 #ifdef __cplusplus
+namespace rad::shade {
+// The scene storage buffer as the GPU declares it (binding 0): { FrameParams frame; SceneBall balls[12];
+// Brick bricks[80]; }. Debris shapes live in a buffer of their own, sized by the frame's debris count.
+struct SceneData {
+  FrameParams frame;
+  SceneBall balls[MAX_BALLS];
+  Brick bricks[BRICK_SLOTS];
+};
+}  // namespace rad::shade
+static_assert(offsetof(rad::shade::SceneData, balls) == 64 && offsetof(rad::shade::SceneData, bricks) == 64 + 12 * 32 &&
+              sizeof(rad::shade::SceneData) == 64 + 12 * 32 + 80 * 16, "SceneData must match its std430 layout");
 static_assert(sizeof(rad::shade::Particle) == 48, "Particle must match its std430 layout (48 bytes)");
 static_assert(sizeof(rad::shade::Brick) == 16, "Brick must match its std430 layout (16 bytes)");
 static_assert(sizeof(rad::shade::FrameParams) == 64, "FrameParams must match its std430 layout (64 bytes)");

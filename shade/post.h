@@ -81,6 +81,11 @@ SHADE_FN vec3 bloomUpsample(int x, int y, int hw, int hh) {
   return r;
 }
 
+SHADE_FN vec3 bloomComposite(vec3 hdr, vec3 bloom, float strength) {
+  PRECISE vec3 r = hdr + bloom * strength;
+  return r;
+}
+
 // ACES filmic curve (Narkowicz's fit): a rational function, so no transcendental is needed.
 SHADE_FN float acesFilm(float x) {
   PRECISE float a = x * (2.51f * x + 0.03f);

@@ -11,18 +11,10 @@
 #ifndef RADIANCE_SHADE_SCENE_H
 #define RADIANCE_SHADE_SCENE_H
 #include "layout.h"
+#include "debris.h"
 #include "math.h"
 
 SHADE_BEGIN
-
-SHADE_CONST uint MAT_NONE = 0u;
-SHADE_CONST uint MAT_FLOOR = 1u;
-SHADE_CONST uint MAT_WALL = 2u;
-SHADE_CONST uint MAT_BALL = 3u;
-SHADE_CONST uint MAT_PADDLE = 4u;
-SHADE_CONST uint MAT_BRICK = 5u;
-SHADE_CONST uint MAT_DEBRIS = 6u;
-SHADE_CONST uint MATERIAL_COUNT = 7u;
 
 SHADE_CONST float BRICK_ROUNDING = 0.12f;
 

@@ -66,8 +66,8 @@ SHADE_FN Surface surfaceAt(SceneHit h, vec3 p, vec3 n, vec3 v, float t, FramePar
     s.emission = floorEmission(p, t);
     s.shininess = 0.6f;
   } else if (h.material == MAT_WALL) {
-    s.albedo = vec3(0.06f, 0.06f, 0.09f);
-    s.shininess = 0.1f;
+    s.albedo = vec3(0.022f, 0.022f, 0.034f);
+    s.shininess = 0.15f;
   } else if (h.material == MAT_BALL) {
     SceneBall b = sceneBall(h.index);
     PRECISE vec3 c = vec3(b.colour.x, b.colour.y, b.colour.z);
@@ -82,8 +82,8 @@ SHADE_FN Surface surfaceAt(SceneHit h, vec3 p, vec3 n, vec3 v, float t, FramePar
     // Neon: a dim body with edges that glow brighter where the surface turns away from the viewer.
     PRECISE float facing = clamp01(dot3(n, v));
     PRECISE float rim = (1.0f - facing) * (1.0f - facing);
-    s.albedo = c * 0.6f;
-    s.emission = c * (0.35f + 1.4f * rim);
+    s.albedo = c * 0.45f;
+    s.emission = c * (0.16f + 1.1f * rim);
     s.shininess = 0.5f;
   } else if (h.material == MAT_DEBRIS) {
     DebrisShape d = sceneDebris(h.index);
@@ -118,7 +118,7 @@ SHADE_FN Lighting lightSurface(vec3 p, vec3 n, vec3 v, Surface s, float noise, F
     L.evals = L.evals + sh.steps;
     L.rays = L.rays + 1u;
     PRECISE float k = sh.light * f.brightness;
-    PRECISE vec3 key = vec3(1.0f, 0.95f, 0.88f) * (k * 0.8f);
+    PRECISE vec3 key = vec3(1.0f, 0.95f, 0.88f) * (k * 0.6f);
     L.radiance = L.radiance + s.albedo * key * lambert + key * (s.shininess * specular32(n, l, v));
   }
 

@@ -1,3 +1,6 @@
 # The `radiance` command.
-add_executable(radiance main.cpp cmd_record.cpp cmd_trace.cpp)
-target_link_libraries(radiance PRIVATE radiance_replay radiance_flags CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+find_package(OpenEXR REQUIRED)
+find_package(PNG REQUIRED)
+add_executable(radiance main.cpp cmd_record.cpp cmd_trace.cpp cmd_render.cpp render_args.cpp images.cpp)
+target_link_libraries(radiance PRIVATE radiance_replay radiance_render_cpu radiance_flags CLI11::CLI11 fmt::fmt
+  nlohmann_json::nlohmann_json OpenEXR::OpenEXR PNG::PNG)

@@ -16,6 +16,7 @@ using Runner = std::function<Exit()>;
 
 void addRecordCommand(CLI::App& app, Runner& run);
 void addTraceCommands(CLI::App& app, Runner& run);
+void addRenderCommand(CLI::App& app, Runner& run);
 
 // Prints "radiance: <message>" on stderr and returns the error's exit status.
 Exit report(const Error& error);

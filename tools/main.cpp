@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   cli::Runner run;
   cli::addRecordCommand(app, run);
   cli::addTraceCommands(app, run);
+  cli::addRenderCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

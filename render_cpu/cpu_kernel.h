@@ -1,0 +1,29 @@
+// render_cpu/cpu_kernel.h — the shared shading code compiled for the CPU. Internal to render_cpu/.
+//
+// The shared headers read the scene through accessor functions (shade/scene.h, shade/post.h). Here they read a
+// thread-local binding that each rendering task sets before it evaluates pixels, so several frames could render at
+// once without sharing mutable state.
+#pragma once
+#include "replay/renderer.h"
+#include "shade/layout.h"
+
+namespace rad::shade {
+
+struct CpuBinding {
+  const SceneData* scene = nullptr;
+  const DebrisShape* debris = nullptr;
+  const vec3* post = nullptr;  // input image of the current post-processing pass
+  int postWidth = 0;
+};
+inline thread_local CpuBinding tlBinding;
+
+inline FrameParams sceneFrame() { return tlBinding.scene->frame; }
+inline SceneBall sceneBall(uint i) { return tlBinding.scene->balls[i]; }
+inline Brick sceneBrick(uint i) { return tlBinding.scene->bricks[i]; }
+inline DebrisShape sceneDebris(uint i) { return tlBinding.debris[i]; }
+inline vec3 postInput(int x, int y) { return tlBinding.post[y * tlBinding.postWidth + x]; }
+
+}  // namespace rad::shade
+
+#include "shade/post.h"
+#include "shade/shading.h"

@@ -1,0 +1,168 @@
+// render_cpu/render_cpu.cpp — tiles, passes and the Renderer implementation of the CPU reference.
+//
+// A frame is four pure passes over images, each a parallel loop over 8x8 tiles: shade every pixel; bloom downsample
+// (half resolution); horizontal and vertical blur; composite + tone map. No pass reads what another task of the same
+// pass writes, so the result cannot depend on scheduling.
+#include "render_cpu.h"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <cfenv>
+#include <chrono>
+#if defined(__x86_64__) || defined(__i386__)
+#include <xmmintrin.h>
+#endif
+
+#include "cpu_kernel.h"
+
+namespace rad::render_cpu {
+namespace {
+
+using shade::vec3;
+constexpr int kTile = 8;
+
+void clearFloatFlags() {
+  std::feclearexcept(FE_ALL_EXCEPT);
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_setcsr(_mm_getcsr() & ~0x3Fu);
+#endif
+}
+
+unsigned readFloatFlags() {
+  unsigned f = 0;
+  if (std::fetestexcept(FE_INVALID)) f |= kInvalid;
+  if (std::fetestexcept(FE_DIVBYZERO)) f |= kDivideByZero;
+  if (std::fetestexcept(FE_OVERFLOW)) f |= kOverflow;
+  if (std::fetestexcept(FE_UNDERFLOW)) f |= kUnderflow;
+#if defined(__x86_64__) || defined(__i386__)
+  if (_mm_getcsr() & 0x2u) f |= kDenormalOperand;
+#endif
+  return f;
+}
+
+// Runs fn(x, y) for every pixel of a w x h image, tile by tile, with `binding` set on whichever thread runs a tile.
+template <typename Fn>
+void forEachPixel(int w, int h, const shade::CpuBinding& binding, std::atomic<unsigned>& flags, Fn&& fn) {
+  const int tilesX = (w + kTile - 1) / kTile;
+  const int tilesY = (h + kTile - 1) / kTile;
+  tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& range) {
+    shade::tlBinding = binding;
+    clearFloatFlags();
+    for (int tile = range.begin(); tile != range.end(); ++tile) {
+      const int x0 = (tile % tilesX) * kTile;
+      const int y0 = (tile / tilesX) * kTile;
+      for (int y = y0; y < std::min(y0 + kTile, h); ++y) {
+        for (int x = x0; x < std::min(x0 + kTile, w); ++x) fn(x, y);
+      }
+    }
+    flags.fetch_or(readFloatFlags(), std::memory_order_relaxed);
+  });
+}
+
+CpuFrame renderInArena(const replay::PackedScene& scene, const replay::RenderOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const int w = static_cast<int>(scene.data.frame.width);
+  const int h = static_cast<int>(scene.data.frame.height);
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  CpuFrame out;
+  replay::Frame& f = out.frame;
+  f.tick = scene.data.frame.frameIndex;
+  f.width = scene.data.frame.width;
+  f.height = scene.data.frame.height;
+  f.counts = scene.counts;
+  f.maxSteps = scene.data.frame.maxSteps;
+  if (options.diagnostics) {
+    f.depth.resize(n);
+    f.material.resize(n);
+    f.steps.resize(n);
+  }
+  std::vector<vec3> hdr(n);
+  std::atomic<unsigned> flags{0};
+  std::atomic<std::uint64_t> rays{0}, evals{0};
+  shade::CpuBinding binding{&scene.data, scene.debris.data(), nullptr, 0};
+
+  // Pass 1: shade. Counts are summed per pixel into atomics: integer sums, so the order cannot matter.
+  forEachPixel(w, h, binding, flags, [&](int x, int y) {
+    const shade::PixelResult r = shade::shadePixel(static_cast<shade::uint>(x), static_cast<shade::uint>(y));
+    const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+    hdr[i] = r.hdr;
+    rays.fetch_add(r.rays, std::memory_order_relaxed);
+    evals.fetch_add(r.evals, std::memory_order_relaxed);
+    if (options.diagnostics) {
+      f.depth[i] = r.depth;
+      f.material[i] = static_cast<std::uint8_t>(r.material);
+      f.steps[i] = static_cast<std::uint16_t>(r.steps);
+    }
+  });
+
+  // Passes 2-4: bloom at half resolution, then composite into the HDR image.
+  const float strength = scene.data.frame.bloomStrength;
+  if (strength > 0.0f) {
+    const int hw = static_cast<int>(shade::halfSize(static_cast<shade::uint>(w)));
+    const int hh = static_cast<int>(shade::halfSize(static_cast<shade::uint>(h)));
+    std::vector<vec3> down(static_cast<std::size_t>(hw * hh)), blurX(down.size()), blurY(down.size());
+    auto at = [](int x, int y, int width) { return static_cast<std::size_t>(y * width + x); };
+    forEachPixel(hw, hh, {nullptr, nullptr, hdr.data(), w}, flags,
+                 [&](int x, int y) { down[at(x, y, hw)] = shade::bloomDownsample(x, y, w, h); });
+    forEachPixel(hw, hh, {nullptr, nullptr, down.data(), hw}, flags,
+                 [&](int x, int y) { blurX[at(x, y, hw)] = shade::bloomBlur(x, y, hw, hh, 1, 0); });
+    forEachPixel(hw, hh, {nullptr, nullptr, blurX.data(), hw}, flags,
+                 [&](int x, int y) { blurY[at(x, y, hw)] = shade::bloomBlur(x, y, hw, hh, 0, 1); });
+    forEachPixel(w, h, {nullptr, nullptr, blurY.data(), hw}, flags, [&](int x, int y) {
+      vec3& c = hdr[at(x, y, w)];
+      c = shade::bloomComposite(c, shade::bloomUpsample(x, y, hw, hh), strength);
+    });
+  }
+
+  f.hdr.resize(n * 3);
+  f.display.resize(n * 3);
+  forEachPixel(w, h, binding, flags, [&](int x, int y) {
+    const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+    const vec3 c = hdr[i];
+    const glm::uvec3 d = shade::displayLevels(c);
+    f.hdr[3 * i] = c.x;
+    f.hdr[3 * i + 1] = c.y;
+    f.hdr[3 * i + 2] = c.z;
+    f.display[3 * i] = static_cast<std::uint8_t>(d.x);
+    f.display[3 * i + 1] = static_cast<std::uint8_t>(d.y);
+    f.display[3 * i + 2] = static_cast<std::uint8_t>(d.z);
+  });
+  f.rays = rays.load();
+  f.evals = evals.load();
+  out.floatFlags = flags.load();
+  f.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+class CpuRenderer final : public replay::Renderer {
+ public:
+  std::string name() const override {
+    return fmt::format("cpu reference (oneTBB, {} threads)", tbb::info::default_concurrency());
+  }
+
+  Status render(const replay::Trace& trace, const replay::FrameSet& frames, const replay::RenderOptions& options,
+                const replay::FrameSink& sink) override {
+    if (auto s = replay::checkOptions(options); !s) return s;
+    return replay::forEachFrameState(trace, frames, [&](const sim::State& state, const replay::RenderSettings& settings) {
+      const replay::PackedScene scene = replay::packScene(state, settings, options);
+      return sink(renderScene(scene, options).frame);
+    });
+  }
+};
+
+}  // namespace
+
+CpuFrame renderScene(const replay::PackedScene& scene, const replay::RenderOptions& options) {
+  const int threads = options.threads == 0 ? tbb::info::default_concurrency() : static_cast<int>(options.threads);
+  tbb::task_arena arena(threads);
+  return arena.execute([&] { return renderInArena(scene, options); });
+}
+
+std::unique_ptr<replay::Renderer> makeCpuRenderer() { return std::make_unique<CpuRenderer>(); }
+
+}  // namespace rad::render_cpu

@@ -1,0 +1,30 @@
+// render_cpu/render_cpu.h — the CPU reference raymarcher: the shared shading code evaluated per pixel with oneTBB
+// over 8x8 tiles. Output is identical, bit for bit, whatever the thread count and the order tiles run in.
+#pragma once
+#include <memory>
+
+#include "replay/renderer.h"
+
+namespace rad::render_cpu {
+
+// Floating-point exceptions a frame raised while shading (bit set = raised somewhere). Strict mode promises none:
+// no NaN (invalid), no infinity (overflow, division by zero), no subnormal (underflow, denormal operand).
+enum FloatFlags : unsigned {
+  kInvalid = 1u << 0,
+  kDivideByZero = 1u << 1,
+  kOverflow = 1u << 2,
+  kUnderflow = 1u << 3,
+  kDenormalOperand = 1u << 4,  // x86 only
+};
+
+struct CpuFrame {
+  replay::Frame frame;
+  unsigned floatFlags = 0;
+};
+
+// Renders one packed scene. `options.threads` = 0 uses every core.
+CpuFrame renderScene(const replay::PackedScene& scene, const replay::RenderOptions& options);
+
+std::unique_ptr<replay::Renderer> makeCpuRenderer();
+
+}  // namespace rad::render_cpu

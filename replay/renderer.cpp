@@ -1,0 +1,143 @@
+// replay/renderer.cpp — what both renderers share: option checks, frame sets, sizes, scene packing, frame hashes.
+#include "renderer.h"
+
+#include <fmt/format.h>
+#include <xxhash.h>
+
+#include <charconv>
+
+#include "shade/debris.h"
+
+namespace rad::replay {
+namespace {
+
+bool parseU32(std::string_view s, std::uint32_t& out) {
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc() && end == s.data() + s.size() && !s.empty();
+}
+
+}  // namespace
+
+std::string_view accuracyName(Accuracy a) { return a == Accuracy::Strict ? "strict" : "fast"; }
+
+Status checkOptions(const RenderOptions& o) {
+  if (o.width < 1 || o.height < 1 || o.width > kMaxWidth || o.height > kMaxHeight) {
+    return badInput(fmt::format("size {}x{} is outside 1x1..{}x{}", o.width, o.height, kMaxWidth, kMaxHeight));
+  }
+  if (o.steps && (*o.steps < 1 || *o.steps > shade::MAX_RAY_STEPS)) {
+    return badInput(fmt::format("steps {} is outside 1..{}", *o.steps, shade::MAX_RAY_STEPS));
+  }
+  if (o.shadowSteps < 1 || o.shadowSteps > shade::MAX_SHADOW_STEPS) {
+    return badInput(fmt::format("shadow steps {} is outside 1..{}", o.shadowSteps, shade::MAX_SHADOW_STEPS));
+  }
+  if (!(o.hitEpsilon >= 1.0e-6f && o.hitEpsilon <= 0.1f)) {
+    return badInput(fmt::format("hit epsilon {} is outside 1e-6..0.1", o.hitEpsilon));
+  }
+  return success();
+}
+
+Result<FrameSet> parseFrames(std::string_view spec, std::uint32_t lastTick) {
+  std::uint32_t parts[3] = {0, 0, 1};
+  int n = 0;
+  std::size_t start = 0;
+  while (n < 3) {
+    const std::size_t colon = spec.find(':', start);
+    const std::string_view field = spec.substr(start, colon == std::string_view::npos ? std::string_view::npos : colon - start);
+    if (!parseU32(field, parts[n])) {
+      return badInput(fmt::format("bad frame range '{}': expected A, A:B or A:B:STEP with whole numbers", spec));
+    }
+    ++n;
+    if (colon == std::string_view::npos) break;
+    start = colon + 1;
+    if (n == 3) return badInput(fmt::format("bad frame range '{}': too many fields", spec));
+  }
+  if (n == 1) parts[1] = parts[0];
+  const auto [first, last, step] = parts;
+  if (step == 0) return badInput(fmt::format("bad frame range '{}': step must be at least 1", spec));
+  if (first > last) return badInput(fmt::format("bad frame range '{}': {} comes after {}", spec, first, last));
+  if (last > lastTick) return badInput(fmt::format("frame {} is past the end of the trace ({} ticks)", last, lastTick));
+  FrameSet set;
+  for (std::uint64_t t = first; t <= last; t += step) set.ticks.push_back(static_cast<std::uint32_t>(t));
+  return set;
+}
+
+Result<Size> parseSize(std::string_view spec) {
+  struct Preset {
+    const char* name;
+    Size size;
+  };
+  static constexpr Preset kPresets[] = {{"480p", {854, 480}}, {"720p", {1280, 720}}, {"1080p", {1920, 1080}},
+                                        {"2.5k", {2560, 1440}}, {"1440p", {2560, 1440}}, {"4k", {3840, 2160}}};
+  for (const Preset& p : kPresets) {
+    if (spec == p.name) return p.size;
+  }
+  const std::size_t x = spec.find('x');
+  Size s{};
+  if (x == std::string_view::npos || !parseU32(spec.substr(0, x), s.width) || !parseU32(spec.substr(x + 1), s.height)) {
+    return badInput(fmt::format("bad size '{}': expected WxH or one of 480p, 720p, 1080p, 2.5k, 4k", spec));
+  }
+  if (s.width < 1 || s.height < 1 || s.width > kMaxWidth || s.height > kMaxHeight) {
+    return badInput(fmt::format("size {}x{} is outside 1x1..{}x{}", s.width, s.height, kMaxWidth, kMaxHeight));
+  }
+  return s;
+}
+
+std::uint64_t hashHdr(const Frame& f) { return XXH3_64bits(f.hdr.data(), f.hdr.size() * sizeof(float)); }
+std::uint64_t hashDisplay(const Frame& f) { return XXH3_64bits(f.display.data(), f.display.size()); }
+
+shade::DebrisShape debrisShape(const sim::Particle& p) { return shade::shapeOfParticle(p); }
+
+PackedScene packScene(const sim::State& state, const RenderSettings& settings, const RenderOptions& options) {
+  PackedScene scene{};
+  shade::FrameParams& f = scene.data.frame;
+  f.width = options.width;
+  f.height = options.height;
+  f.maxSteps = options.steps.value_or(settings.steps);
+  f.frameIndex = state.game.tick;
+  f.shadowSteps = options.shadowSteps;
+  f.brightness = settings.brightness;
+  f.glow = settings.glow;
+  f.hitEpsilon = options.hitEpsilon;
+  f.bloomStrength = 0.5f * settings.glow;
+  f.paddle = glm::vec4(state.paddle.x, state.paddle.y, state.paddle.halfWidth, state.paddle.halfHeight);
+
+  // Active balls, in slot order; the first MAX_BALL_LIGHTS of them light the scene.
+  std::uint32_t balls = 0;
+  for (const sim::Ball& b : state.balls) {
+    if (b.state == sim::kBallInactive) continue;
+    shade::SceneBall& sb = scene.data.balls[balls++];
+    sb.pos = glm::vec4(b.x, b.y, 0.0f, shade::BALL_RADIUS);
+    sb.colour = glm::vec4(shade::vec3(static_cast<float>(b.colour & 0xffu), static_cast<float>((b.colour >> 8u) & 0xffu),
+                                      static_cast<float>((b.colour >> 16u) & 0xffu)) * 0.003921569f,
+                          1.0f);
+  }
+  f.ballCount = balls;
+  f.lightCount = std::min(balls, shade::MAX_BALL_LIGHTS);
+
+  std::uint32_t bricks = 0;
+  for (std::size_t i = 0; i < state.bricks.size(); ++i) {
+    scene.data.bricks[i] = state.bricks[i];
+    bricks += state.bricks[i].hits > 0 ? 1u : 0u;
+  }
+  scene.debris.reserve(state.debris.size());
+  for (const sim::Particle& p : state.debris) {
+    if (p.pos.w >= 0.5f) scene.debris.push_back(debrisShape(p));
+  }
+  f.debrisCount = static_cast<std::uint32_t>(scene.debris.size());
+  scene.counts = SceneCounts{bricks, balls, f.debrisCount, f.lightCount};
+  return scene;
+}
+
+Status forEachFrameState(const Trace& trace, const FrameSet& frames,
+                         const std::function<Status(const sim::State&, const RenderSettings&)>& visit) {
+  if (frames.ticks.empty()) return success();
+  auto state = stateAt(trace, frames.ticks.front());
+  if (!state) return state.error();
+  for (std::uint32_t tick : frames.ticks) {
+    while (state->game.tick < tick) sim::step(*state, trace.inputs[state->game.tick]);
+    if (auto s = visit(*state, renderSettingsAt(trace, tick)); !s) return s;
+  }
+  return success();
+}
+
+}  // namespace rad::replay

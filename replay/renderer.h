@@ -1,0 +1,107 @@
+// replay/renderer.h — the one narrow interface both renderers implement: render these frames of this trace with
+// these settings. The benchmark, validation and accuracy tools sit on it and never ask which back end runs.
+//
+//   Options .......... size, march budgets, accuracy mode, threads, diagnostics
+//   Frames ........... which ticks to render (`A:B[:STEP]`), sizes and presets
+//   Frame ............ what a renderer hands back: HDR and display images, diagnostics, counts, timing
+//   Renderer ......... the interface
+//   Scene packing .... sim state -> the std430 scene both back ends read (shared, so both see the same bytes)
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "replay.h"
+#include "shade/layout.h"
+
+namespace rad::replay {
+
+// ---- Options -----------------------------------------------------------------------------------------------------
+
+enum class Accuracy { Strict, Fast };
+std::string_view accuracyName(Accuracy a);
+
+inline constexpr std::uint32_t kMaxWidth = 3840;
+inline constexpr std::uint32_t kMaxHeight = 2160;
+
+struct RenderOptions {
+  std::uint32_t width = 854;
+  std::uint32_t height = 480;
+  std::optional<std::uint32_t> steps;  // primary-ray budget; default: the trace's setting at each frame
+  std::uint32_t shadowSteps = shade::MAX_SHADOW_STEPS;
+  float hitEpsilon = 0.001f;
+  Accuracy accuracy = Accuracy::Strict;
+  unsigned threads = 0;  // CPU back end: 0 = every core
+  bool diagnostics = false;
+};
+Status checkOptions(const RenderOptions& options);
+
+// ---- Frames ------------------------------------------------------------------------------------------------------
+
+struct FrameSet {
+  std::vector<std::uint32_t> ticks;  // ascending; tick t renders the state after t ticks
+};
+// "A:B[:STEP]" (inclusive) or a single tick "A"; every tick must lie within 0..lastTick.
+Result<FrameSet> parseFrames(std::string_view spec, std::uint32_t lastTick);
+
+struct Size {
+  std::uint32_t width, height;
+};
+// "WxH" or a preset: 480p, 720p, 1080p, 2.5k, 4k.
+Result<Size> parseSize(std::string_view spec);
+
+// ---- Frame -------------------------------------------------------------------------------------------------------
+
+struct SceneCounts {
+  std::uint32_t bricks = 0, balls = 0, debris = 0, lights = 0;
+};
+
+struct Frame {
+  std::uint32_t tick = 0;
+  std::uint32_t width = 0, height = 0;
+  std::vector<float> hdr;             // linear RGB, bloom included, row-major from the top-left
+  std::vector<std::uint8_t> display;  // sRGB 8-bit RGB
+  // Diagnostics (filled when RenderOptions::diagnostics is set):
+  std::vector<float> depth;           // ray distance, 100 on a miss
+  std::vector<std::uint8_t> material; // shade::MAT_*
+  std::vector<std::uint16_t> steps;   // primary-ray march steps
+  SceneCounts counts;
+  std::uint32_t maxSteps = 0;         // the budget this frame was rendered with
+  double milliseconds = 0.0;          // wall time (CPU) or GPU time (GPU) of this frame
+  std::uint64_t rays = 0;             // primary and shadow rays
+  std::uint64_t evals = 0;            // scene SDF evaluations
+};
+std::uint64_t hashHdr(const Frame& f);
+std::uint64_t hashDisplay(const Frame& f);
+
+// ---- Renderer ----------------------------------------------------------------------------------------------------
+
+// Called once per rendered frame, in tick order; an error stops the render and is returned by render().
+using FrameSink = std::function<Status(const Frame&)>;
+
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  virtual std::string name() const = 0;  // "cpu (oneTBB, 2 threads)", "gpu: NVIDIA H100 ...", ...
+  virtual Status render(const Trace& trace, const FrameSet& frames, const RenderOptions& options,
+                        const FrameSink& sink) = 0;
+};
+
+// ---- Scene packing -----------------------------------------------------------------------------------------------
+
+struct PackedScene {
+  shade::SceneData data;
+  std::vector<shade::DebrisShape> debris;
+  SceneCounts counts;
+};
+PackedScene packScene(const sim::State& state, const RenderSettings& settings, const RenderOptions& options);
+shade::DebrisShape debrisShape(const sim::Particle& p);
+
+// Walks the trace to each frame's tick (seeking through keyframes to the first) and calls `visit` with the state.
+Status forEachFrameState(const Trace& trace, const FrameSet& frames,
+                         const std::function<Status(const sim::State&, const RenderSettings&)>& visit);
+
+}  // namespace rad::replay

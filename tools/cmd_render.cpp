@@ -1,0 +1,156 @@
+// tools/cmd_render.cpp — `radiance render`: frames of a trace to OpenEXR (linear HDR) and PNG (display), diagnostic
+// images on request, and render.json with per-frame hashes, timings and scene counts.
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli.h"
+#include "images.h"
+#include "render_args.h"
+#include "shade/layout.h"
+
+namespace rad::cli {
+namespace {
+
+using nlohmann::json;
+
+struct RenderCommandArgs {
+  RenderArgs render;
+  bool diagnostics = false;
+  bool noExr = false;
+  std::string output;
+};
+
+// Diagnostic images. Fixed mappings (not per-frame normalisation) so that images of different frames compare.
+std::vector<std::uint8_t> depthImage(const replay::Frame& f) {
+  std::vector<std::uint8_t> g(f.depth.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const float v = 1.0f - (f.depth[i] - 30.0f) / 60.0f;  // near (30 units) white, far (90) black
+    g[i] = static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+  }
+  return g;
+}
+
+std::vector<std::uint8_t> materialImage(const replay::Frame& f) {
+  static constexpr std::uint8_t kPalette[shade::MATERIAL_COUNT][3] = {
+      {0, 0, 0}, {40, 80, 160}, {90, 90, 110}, {255, 255, 255}, {80, 220, 255}, {255, 120, 40}, {200, 60, 220}};
+  std::vector<std::uint8_t> rgb(f.material.size() * 3);
+  for (std::size_t i = 0; i < f.material.size(); ++i) {
+    const std::uint8_t m = std::min<std::uint8_t>(f.material[i], shade::MATERIAL_COUNT - 1);
+    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = kPalette[m][c];
+  }
+  return rgb;
+}
+
+// Steps as a fraction of the budget: black, blue, magenta, orange, white.
+std::vector<std::uint8_t> stepsImage(const replay::Frame& f) {
+  static constexpr float kRamp[5][3] = {{0, 0, 0}, {20, 40, 200}, {200, 30, 160}, {255, 150, 20}, {255, 255, 255}};
+  std::vector<std::uint8_t> rgb(f.steps.size() * 3);
+  for (std::size_t i = 0; i < f.steps.size(); ++i) {
+    const float t = std::clamp(static_cast<float>(f.steps[i]) / static_cast<float>(std::max(f.maxSteps, 1u)), 0.0f, 1.0f) * 4.0f;
+    const int k = std::min(static_cast<int>(t), 3);
+    const float w = t - static_cast<float>(k);
+    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = static_cast<std::uint8_t>(kRamp[k][c] + (kRamp[k + 1][c] - kRamp[k][c]) * w + 0.5f);
+  }
+  return rgb;
+}
+
+Status writeFrameFiles(const std::string& dir, const replay::Frame& f, const RenderCommandArgs& a, json& files) {
+  const std::string stem = fmt::format("{}/frame_{:06}", dir, f.tick);
+  auto record = [&](const std::string& path) { files.push_back(std::filesystem::path(path).filename().string()); };
+  if (!a.noExr) {
+    if (auto s = images::writeExr(stem + ".exr", f.width, f.height, 3, f.hdr); !s) return s;
+    record(stem + ".exr");
+  }
+  if (auto s = images::writePng(stem + ".png", f.width, f.height, 3, f.display); !s) return s;
+  record(stem + ".png");
+  if (a.diagnostics) {
+    if (auto s = images::writeExr(stem + "_depth.exr", f.width, f.height, 1, f.depth); !s) return s;
+    if (auto s = images::writePng(stem + "_depth.png", f.width, f.height, 1, depthImage(f)); !s) return s;
+    if (auto s = images::writePng(stem + "_material.png", f.width, f.height, 3, materialImage(f)); !s) return s;
+    if (auto s = images::writePng(stem + "_steps.png", f.width, f.height, 3, stepsImage(f)); !s) return s;
+    for (const char* suffix : {"_depth.exr", "_depth.png", "_material.png", "_steps.png"}) record(stem + suffix);
+  }
+  return success();
+}
+
+Exit runRender(const RenderCommandArgs& a) {
+  auto job = prepareRenderJob(a.render);
+  if (!job) return report(job.error());
+  job->options.diagnostics = a.diagnostics;
+  auto renderer = makeRenderer(a.render.backend, a.render.device);
+  if (!renderer) return report(renderer.error());
+  std::error_code ec;
+  std::filesystem::create_directories(a.output, ec);
+  if (ec || !std::filesystem::is_directory(a.output)) {
+    return report(badInput(fmt::format("{}: cannot create output directory", a.output)));
+  }
+
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const std::size_t total = job->frames.ticks.size();
+  json frames = json::array();
+  double totalMs = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  const Status rendered = (*renderer)->render(job->trace, job->frames, job->options, [&](const replay::Frame& f) -> Status {
+    json files = json::array();
+    if (auto s = writeFrameFiles(a.output, f, a, files); !s) return s;
+    totalMs += f.milliseconds;
+    frames.push_back({{"tick", f.tick}, {"hdr_hash", hex(replay::hashHdr(f))}, {"display_hash", hex(replay::hashDisplay(f))},
+                      {"ms", f.milliseconds}, {"rays", f.rays}, {"scene_evals", f.evals}, {"max_steps", f.maxSteps},
+                      {"bricks", f.counts.bricks}, {"balls", f.counts.balls}, {"debris", f.counts.debris},
+                      {"ball_lights", f.counts.lights}, {"files", files}});
+    if (tty) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double perFrame = elapsed / static_cast<double>(frames.size());
+      std::fprintf(stderr, "\rframe %zu/%zu (tick %u): %.0f ms, ETA %.0f s   ", frames.size(), total, f.tick,
+                   f.milliseconds, perFrame * static_cast<double>(total - frames.size()));
+      std::fflush(stderr);
+    }
+    return success();
+  });
+  if (tty) std::fprintf(stderr, "\n");
+  if (!rendered) return report(rendered.error());
+
+  const auto& o = job->options;
+  const json summary = {
+      {"trace", a.render.trace},
+      {"trace_name", job->trace.meta.name},
+      {"final_hash", job->trace.hashes.empty() ? std::string() : hex(job->trace.hashes.back().whole)},
+      {"backend", (*renderer)->name()},
+      {"mode", replay::accuracyName(o.accuracy)},
+      {"width", o.width},
+      {"height", o.height},
+      {"steps", o.steps ? json(*o.steps) : json("trace")},
+      {"shadow_steps", o.shadowSteps},
+      {"hit_epsilon", o.hitEpsilon},
+      {"frames", frames},
+      {"total_ms", totalMs},
+      {"build", {{"version", RADIANCE_VERSION}, {"type", RADIANCE_BUILD_TYPE}}},
+  };
+  const std::string text = summary.dump(2) + "\n";
+  if (auto s = replay::writeFileAtomically(a.output + "/render.json", {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}); !s) {
+    return report(s.error());
+  }
+  fmt::print("rendered {} frames of {} at {}x{} on {} in {:.1f} s ({:.0f} ms/frame); wrote {}/render.json\n", total,
+             job->trace.meta.name, o.width, o.height, (*renderer)->name(), totalMs / 1000.0,
+             total ? totalMs / static_cast<double>(total) : 0.0, a.output);
+  return Exit::Ok;
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<RenderCommandArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Render frames of a trace to OpenEXR (HDR) and PNG, with render.json");
+  addRenderOptions(cmd, args->render);
+  addBackendOptions(cmd, args->render);
+  cmd->add_flag("--diagnostics", args->diagnostics, "Also write depth, material and march-step heat-map images");
+  cmd->add_flag("--no-exr", args->noExr, "Skip the OpenEXR files (PNG and JSON only)");
+  cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")->required();
+  cmd->callback([&run, args] { run = [args] { return runRender(*args); }; });
+}
+
+}  // namespace rad::cli

@@ -1,0 +1,59 @@
+// tools/render_args.cpp — shared rendering options and the back-end factory.
+#include "render_args.h"
+
+#include <fmt/format.h>
+
+#include "render_cpu/render_cpu.h"
+
+namespace rad::cli {
+
+void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
+  cmd->add_option("--trace", a.trace, "Trace file (.rtrace)")->required();
+  cmd->add_option("--frames", a.frames, "Ticks to render: A, or A:B[:STEP] inclusive (tick t = state after t ticks)")
+      ->capture_default_str();
+  cmd->add_option("--size", a.size, "WxH (1x1..3840x2160) or 480p, 720p, 1080p, 2.5k, 4k")->capture_default_str();
+  cmd->add_option("--steps", a.steps, "Primary-ray march steps, 1..1024 (default: the trace's setting, 72)");
+  cmd->add_option("--shadow-steps", a.shadowSteps, "Soft-shadow march steps, 1..160")->capture_default_str();
+  cmd->add_option("--hit-epsilon", a.hitEpsilon, "Scene distance below which a ray hits")->capture_default_str();
+  cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic)")
+      ->check(CLI::IsMember({"strict", "fast"}))
+      ->capture_default_str();
+  cmd->add_option("--threads", a.threads, "CPU threads (0: every core)")->capture_default_str();
+}
+
+void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
+  cmd->add_option("--backend", a.backend, "cpu (reference) or gpu (Vulkan compute)")
+      ->check(CLI::IsMember({"cpu", "gpu"}))
+      ->capture_default_str();
+  cmd->add_option("--device", a.device, "GPU back end: device index, name or UUID (see `radiance devices`)");
+}
+
+Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
+  auto trace = replay::readTraceFile(a.trace);
+  if (!trace) return trace.error();
+  auto frames = replay::parseFrames(a.frames, trace->meta.ticks);
+  if (!frames) return frames.error();
+  auto size = replay::parseSize(a.size);
+  if (!size) return size.error();
+  RenderJob job{std::move(*trace), std::move(*frames), {}};
+  replay::RenderOptions& o = job.options;
+  o.width = size->width;
+  o.height = size->height;
+  if (a.steps != 0) o.steps = a.steps;
+  o.shadowSteps = a.shadowSteps;
+  o.hitEpsilon = a.hitEpsilon;
+  o.accuracy = a.mode == "fast" ? replay::Accuracy::Fast : replay::Accuracy::Strict;
+  o.threads = a.threads;
+  if (auto s = replay::checkOptions(o); !s) return s.error();
+  return job;
+}
+
+Result<std::unique_ptr<replay::Renderer>> makeRenderer(const std::string& backend, const std::string& device) {
+  if (backend == "cpu") {
+    if (!device.empty()) return badInput("--device applies to the gpu back end only");
+    return render_cpu::makeCpuRenderer();
+  }
+  return environmentError("the gpu back end is not part of this build yet");
+}
+
+}  // namespace rad::cli

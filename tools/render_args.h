@@ -1,0 +1,40 @@
+// tools/render_args.h — options shared by every command that renders (render, validate, bench, accuracy), and the
+// back-end factory: commands ask for "cpu" or "gpu" and get a replay::Renderer.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+
+#include "replay/renderer.h"
+
+namespace rad::cli {
+
+struct RenderArgs {
+  std::string trace;
+  std::string frames = "0";
+  std::string size = "480p";
+  std::uint32_t steps = 0;  // 0: the trace's setting
+  std::uint32_t shadowSteps = shade::MAX_SHADOW_STEPS;
+  float hitEpsilon = 0.001f;
+  std::string mode = "strict";
+  unsigned threads = 0;
+  std::string backend = "cpu";
+  std::string device;
+};
+
+// Registers --trace, --frames, --size, --steps, --shadow-steps, --hit-epsilon, --mode and --threads.
+void addRenderOptions(CLI::App* cmd, RenderArgs& args);
+void addBackendOptions(CLI::App* cmd, RenderArgs& args);
+
+struct RenderJob {
+  replay::Trace trace;
+  replay::FrameSet frames;
+  replay::RenderOptions options;
+};
+Result<RenderJob> prepareRenderJob(const RenderArgs& args);
+
+// "cpu" or "gpu" (with an optional device index, name or UUID).
+Result<std::unique_ptr<replay::Renderer>> makeRenderer(const std::string& backend, const std::string& device);
+
+}  // namespace rad::cli
