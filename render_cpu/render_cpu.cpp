@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -159,10 +160,41 @@ class CpuRenderer final : public replay::Renderer {
 
 CpuFrame renderScene(const replay::PackedScene& scene, const replay::RenderOptions& options) {
   const int threads = options.threads == 0 ? tbb::info::default_concurrency() : static_cast<int>(options.threads);
+  // More threads than cores is allowed (the determinism tests ask for 8 on 2-core machines): lift TBB's worker limit
+  // for the duration, or the arena would silently run with fewer.
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism,
+                            static_cast<std::size_t>(std::max(threads, tbb::info::default_concurrency())));
   tbb::task_arena arena(threads);
   return arena.execute([&] { return renderInArena(scene, options); });
 }
 
 std::unique_ptr<replay::Renderer> makeCpuRenderer() { return std::make_unique<CpuRenderer>(); }
+
+PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps) {
+  shade::tlBinding = {&scene.data, scene.debris.data(), nullptr, 0};
+  const vec3 ro(origin[0], origin[1], origin[2]);
+  const vec3 rd(direction[0], direction[1], direction[2]);
+  const shade::MarchResult m = shade::march(ro, rd, maxSteps, scene.data.frame.hitEpsilon);
+  PixelProbe p;
+  p.hit = m.hit;
+  p.t = m.t;
+  p.steps = m.steps;
+  p.material = m.hit ? m.nearest.material : shade::MAT_NONE;
+  if (m.hit) {
+    const vec3 n = shade::sceneNormal(ro + rd * m.t, -rd);
+    p.normal[0] = n.x;
+    p.normal[1] = n.y;
+    p.normal[2] = n.z;
+  }
+  return p;
+}
+
+PixelProbe probePixel(const replay::PackedScene& scene, unsigned x, unsigned y) {
+  shade::tlBinding = {&scene.data, scene.debris.data(), nullptr, 0};
+  const vec3 rd = shade::cameraRay(shade::pixelUv(x, y, scene.data.frame));
+  const float origin[3] = {0.0f, 0.0f, shade::CAMERA_Z};
+  const float direction[3] = {rd.x, rd.y, rd.z};
+  return probeRay(scene, origin, direction, scene.data.frame.maxSteps);
+}
 
 }  // namespace rad::render_cpu

@@ -27,4 +27,17 @@ CpuFrame renderScene(const replay::PackedScene& scene, const replay::RenderOptio
 
 std::unique_ptr<replay::Renderer> makeCpuRenderer();
 
+// What the primary ray of one pixel finds: for tests of the march and of surface normals.
+struct PixelProbe {
+  bool hit = false;
+  float t = 0.0f;
+  unsigned steps = 0;
+  unsigned material = 0;
+  float normal[3] = {0.0f, 0.0f, 0.0f};  // unit surface normal at the hit (zero on a miss)
+};
+PixelProbe probePixel(const replay::PackedScene& scene, unsigned x, unsigned y);
+
+// March one arbitrary ray through the scene (budget `maxSteps`), for rays no camera pixel takes.
+PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps);
+
 }  // namespace rad::render_cpu

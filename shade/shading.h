@@ -162,15 +162,26 @@ SHADE_FN vec3 background(float uvY) {
   return c;
 }
 
-// One pixel: the primary ray, its shading and halos. Pure function of (x, y) and the scene.
-SHADE_FN PixelResult shadePixel(uint x, uint y) {
-  FrameParams f = sceneFrame();
+// The camera: at (0, 0, 48) looking down -z; uv = (pixel - dims / 2) / height, rd = normalize(uv.x, -uv.y, -1.2).
+SHADE_FN vec2 pixelUv(uint x, uint y, FrameParams f) {
   PRECISE float fw = float(f.width);
   PRECISE float fh = float(f.height);
   PRECISE float u = sdiv(float(x) - 0.5f * fw, fh);
-  PRECISE float w = sdiv(float(y) - 0.5f * fh, fh);
+  PRECISE float v = sdiv(float(y) - 0.5f * fh, fh);
+  return vec2(u, v);
+}
+
+SHADE_FN vec3 cameraRay(vec2 uv) {
+  return normalize3(vec3(uv.x, -uv.y, -CAMERA_FOCAL), vec3(0.0f, 0.0f, -1.0f));
+}
+
+// One pixel: the primary ray, its shading and halos. Pure function of (x, y) and the scene.
+SHADE_FN PixelResult shadePixel(uint x, uint y) {
+  FrameParams f = sceneFrame();
+  vec2 uv = pixelUv(x, y, f);
+  float w = uv.y;
   vec3 ro = vec3(0.0f, 0.0f, CAMERA_Z);
-  vec3 rd = normalize3(vec3(u, -w, -CAMERA_FOCAL), vec3(0.0f, 0.0f, -1.0f));
+  vec3 rd = cameraRay(uv);
 
   MarchResult m = march(ro, rd, f.maxSteps, f.hitEpsilon);
   PixelResult r;

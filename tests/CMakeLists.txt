@@ -1,13 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp)
-target_link_libraries(radiance_tests PRIVATE radiance_replay radiance_flags GTest::gtest_main)
+add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp)
+target_link_libraries(radiance_tests PRIVATE radiance_replay radiance_render_cpu radiance_flags GTest::gtest_main)
 target_compile_definitions(radiance_tests PRIVATE
   RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
 add_dependencies(radiance_tests radiance)
-gtest_discover_tests(radiance_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(radiance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The shared shading headers must stay valid GLSL (compiled through a tiny compute shader that includes them all)
+# and keep to the common subset's rules (no swizzles).
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+add_test(NAME glsl.SharedHeadersCompile
+  COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -I${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/glsl/shade_check.comp -o ${CMAKE_CURRENT_BINARY_DIR}/shade_check.spv)
+add_test(NAME glsl.SharedHeadersHaveNoSwizzles
+  COMMAND sh -c "! grep -nE '[.](xyz|xy|yz|xz|zw|xyzw|rgb|rgba|rg)[^a-zA-Z0-9_]' ${PROJECT_SOURCE_DIR}/shade/*.h")
 
 if(RADIANCE_BENCHMARKS)
   add_subdirectory(bench)

@@ -13,6 +13,9 @@ rec --seed 3003 --ticks 2400 --autoplay --level 3 --script bench_3.script --name
 rec --seed 4004 --ticks 2400 --autoplay --level 5 --script bench_4.script --name bench_4 -o bench_4.rtrace
 rec --seed 7 --ticks 300 --autoplay --keyframe-interval 100 --name test_short -o test_short.rtrace
 rec --seed 8 --ticks 600 --debris-cap 40 --keyframe-interval 120 --script test_manual.script --name test_manual -o test_manual.rtrace
-for f in *.rtrace; do
+rec --seed 12 --ticks 300 --autoplay --debris-cap 320 --keyframe-interval 100 --script hard/twelve_balls.script --name hard_twelve_balls -o hard/twelve_balls.rtrace
+rec --seed 13 --ticks 300 --keyframe-interval 100 --script hard/wall_hug.script --name hard_wall_hug -o hard/wall_hug.rtrace
+rec --seed 14 --ticks 480 --autoplay --keyframe-interval 120 --script hard/cap_churn.script --name hard_cap_churn -o hard/cap_churn.rtrace
+for f in *.rtrace hard/*.rtrace; do
   printf '%s %s\n' "$f" "$("$bin" trace info "$f" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["final_hash"])')"
 done

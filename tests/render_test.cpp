@@ -1,0 +1,243 @@
+// tests/render_test.cpp — the CPU reference under stress: shipped traces and purpose-built hard cases must give finite
+// HDR pixels, no floating-point exceptions at all (so no NaN, infinity or subnormal ever arises), the same bits for
+// 1, 2 and 8 threads, unit normals at every hit and marches that stay inside their budget.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render_cpu/render_cpu.h"
+#include "replay/renderer.h"
+#include "test_paths.h"
+
+namespace rad {
+namespace {
+
+using render_cpu::CpuFrame;
+using replay::PackedScene;
+using replay::RenderOptions;
+using replay::RenderSettings;
+
+replay::Trace load(const std::string& name) {
+  auto t = replay::readTraceFile(test::tracePath(name));
+  EXPECT_TRUE(t.ok()) << (t.ok() ? "" : t.error().message);
+  return t.ok() ? std::move(t).value() : replay::Trace{};
+}
+
+RenderOptions sized(std::uint32_t w, std::uint32_t h) {
+  RenderOptions o;
+  o.width = w;
+  o.height = h;
+  o.diagnostics = true;
+  return o;
+}
+
+std::string flagNames(unsigned f) {
+  std::string s;
+  if (f & render_cpu::kInvalid) s += "invalid(NaN) ";
+  if (f & render_cpu::kDivideByZero) s += "divide-by-zero ";
+  if (f & render_cpu::kOverflow) s += "overflow ";
+  if (f & render_cpu::kUnderflow) s += "underflow(subnormal) ";
+  if (f & render_cpu::kDenormalOperand) s += "denormal-operand ";
+  return s;
+}
+
+// Renders with 1, 2 and 8 threads and checks every stability property of the frame.
+void expectStable(const PackedScene& scene, RenderOptions options, const std::string& what) {
+  SCOPED_TRACE(what);
+  options.threads = 1;
+  const CpuFrame one = render_cpu::renderScene(scene, options);
+  const replay::Frame& f = one.frame;
+  EXPECT_EQ(one.floatFlags, 0u) << flagNames(one.floatFlags);
+  ASSERT_EQ(f.hdr.size(), std::size_t{f.width} * f.height * 3);
+  for (float v : f.hdr) {
+    ASSERT_TRUE(std::isfinite(v)) << "non-finite HDR value";
+    ASSERT_GE(v, 0.0f);
+    ASSERT_LT(std::fpclassify(v) == FP_SUBNORMAL, 1) << "subnormal HDR value";
+  }
+  for (std::uint16_t s : f.steps) ASSERT_LE(s, f.maxSteps) << "march exceeded its step budget";
+  for (float d : f.depth) ASSERT_TRUE(std::isfinite(d));
+  for (unsigned threads : {2u, 8u}) {
+    options.threads = threads;
+    const CpuFrame other = render_cpu::renderScene(scene, options);
+    EXPECT_EQ(other.frame.hdr, f.hdr) << threads << " threads changed the HDR image";
+    EXPECT_EQ(other.frame.display, f.display) << threads << " threads changed the display image";
+    EXPECT_EQ(other.frame.evals, f.evals);
+  }
+  // Normals: unit length wherever a camera ray hits (a sample of pixels on big frames).
+  const unsigned stride = f.width * f.height > 4000 ? 7u : 1u;
+  for (unsigned y = 0; y < f.height; y += stride) {
+    for (unsigned x = 0; x < f.width; x += stride) {
+      const render_cpu::PixelProbe p = render_cpu::probePixel(scene, x, y);
+      EXPECT_LE(p.steps, f.maxSteps);
+      if (!p.hit) continue;
+      const double len = std::sqrt(double(p.normal[0]) * p.normal[0] + double(p.normal[1]) * p.normal[1] +
+                                   double(p.normal[2]) * p.normal[2]);
+      ASSERT_NEAR(len, 1.0, 1e-5) << "pixel " << x << "," << y;
+    }
+  }
+}
+
+PackedScene sceneAt(const replay::Trace& t, std::uint32_t tick, const RenderOptions& o) {
+  auto s = replay::stateAt(t, tick);
+  EXPECT_TRUE(s.ok());
+  return replay::packScene(*s, replay::renderSettingsAt(t, tick), o);
+}
+
+sim::State fieldState() { return sim::makeInitialState({.seed = 3, .level = 0, .debrisCap = 8192, .autoplay = false}); }
+
+// ---- Shipped traces ----------------------------------------------------------------------------------------------
+
+TEST(Stability, ShippedTracesAtOddSizes) {
+  struct Case {
+    const char* trace;
+    std::uint32_t tick, w, h;
+  };
+  for (const Case& c : {Case{"bench_1.rtrace", 1200, 64, 36}, Case{"bench_2.rtrace", 2100, 97, 41},
+                        Case{"bench_3.rtrace", 1700, 40, 40}, Case{"bench_4.rtrace", 2400, 53, 30},
+                        Case{"bench_warmup.rtrace", 400, 30, 17}, Case{"test_manual.rtrace", 450, 31, 19},
+                        Case{"hard/twelve_balls.rtrace", 200, 48, 27}, Case{"hard/wall_hug.rtrace", 101, 48, 27},
+                        Case{"hard/cap_churn.rtrace", 305, 48, 27}}) {
+    const replay::Trace t = load(c.trace);
+    const RenderOptions o = sized(c.w, c.h);
+    expectStable(sceneAt(t, c.tick, o), o, std::string(c.trace) + " tick " + std::to_string(c.tick));
+  }
+}
+
+// ---- Sizes and budgets -------------------------------------------------------------------------------------------
+
+TEST(Stability, TinyAndOddSizes) {
+  const replay::Trace t = load("bench_2.rtrace");
+  for (auto [w, h] : {std::pair{1u, 1u}, {2u, 2u}, {3u, 7u}, {200u, 9u}, {9u, 200u}, {17u, 1u}}) {
+    const RenderOptions o = sized(w, h);
+    expectStable(sceneAt(t, 2000, o), o, std::to_string(w) + "x" + std::to_string(h));
+  }
+}
+
+TEST(Stability, StepBudgetsOneAnd1024) {
+  const replay::Trace t = load("bench_1.rtrace");
+  for (std::uint32_t steps : {1u, 1024u}) {
+    RenderOptions o = sized(40, 24);
+    o.steps = steps;
+    const PackedScene scene = sceneAt(t, 900, o);
+    expectStable(scene, o, "steps " + std::to_string(steps));
+  }
+  RenderOptions o = sized(40, 24);
+  o.shadowSteps = 1;
+  expectStable(sceneAt(t, 900, o), o, "shadow steps 1");
+}
+
+TEST(Stability, BrightnessAndGlowExtremes) {
+  const replay::Trace t = load("hard/twelve_balls.rtrace");
+  auto s = replay::stateAt(t, 250);
+  ASSERT_TRUE(s.ok());
+  for (auto [brightness, glow] : {std::pair{0.0f, 0.0f}, {10.0f, 10.0f}, {0.0f, 10.0f}, {10.0f, 0.0f}}) {
+    RenderSettings settings;
+    settings.brightness = brightness;
+    settings.glow = glow;
+    const RenderOptions o = sized(48, 27);
+    expectStable(replay::packScene(*s, settings, o), o,
+                 "brightness " + std::to_string(brightness) + " glow " + std::to_string(glow));
+  }
+}
+
+// ---- Contact and crowd cases (states placed exactly where the game can only get close) ----------------------------
+
+TEST(Stability, BallsTouchingWallBrickAndPaddle) {
+  sim::State s = fieldState();
+  const sim::Brick& brick = s.bricks[75];
+  s.balls[0] = sim::Ball{20.0f - 0.7f, 0.0f, 0.1f, 0.3f, sim::kBallFlying, 0xff4080ffu};                  // right wall
+  s.balls[1] = sim::Ball{brick.x, brick.y - 0.6f - 0.7f, 0.0f, 0.3f, sim::kBallFlying, 0xff40ff80u};      // brick bottom
+  s.balls[2] = sim::Ball{s.paddle.x, s.paddle.y + 0.4f + 0.7f, 0.0f, 0.0f, sim::kBallHeld, 0xffffffffu};  // paddle top
+  s.balls[3] = sim::Ball{-20.0f + 0.7f, 16.0f - 0.7f, -0.1f, 0.3f, sim::kBallFlying, 0xff8040ffu};        // corner
+  const RenderOptions o = sized(64, 36);
+  expectStable(replay::packScene(s, RenderSettings{}, o), o, "contacts");
+}
+
+TEST(Stability, DebrisPiledInACorner) {
+  sim::State s = fieldState();
+  // Ten layers of cubes stacked in the bottom-left corner, touching each other, the wall and the floor.
+  for (int layer = 0; layer < 10; ++layer) {
+    for (int i = 0; i < 60; ++i) {
+      sim::Particle p;
+      p.pos = {-19.5f + 0.6f * static_cast<float>(i % 6), -14.5f + 0.6f * static_cast<float>(layer),
+               -2.7f + 0.6f * static_cast<float>(i / 6), 1.0f};
+      p.vel = {0.0f, 0.0f, 0.0f, 0.0f};
+      p.color = {1.0f, 0.3f, 0.1f, 0.1f * static_cast<float>(i)};
+      s.debris.push_back(p);
+    }
+  }
+  const RenderOptions o = sized(40, 24);
+  expectStable(replay::packScene(s, RenderSettings{}, o), o, "pile");
+}
+
+TEST(Stability, MaximumDebris8192) {
+  sim::State s = fieldState();
+  for (int i = 0; i < 8192; ++i) {
+    sim::Particle p;
+    p.pos = {-19.5f + 39.0f * static_cast<float>(i % 97) / 96.0f, -14.5f + 0.25f * static_cast<float>(i % 13),
+             -2.7f + 5.4f * static_cast<float>(i % 11) / 10.0f, 1.0f};
+    p.vel = {0.0f, 0.0f, 0.0f, 0.0f};
+    p.color = {0.2f, 0.9f, 1.0f, 0.37f * static_cast<float>(i)};
+    s.debris.push_back(p);
+  }
+  const RenderOptions o = sized(12, 7);
+  const PackedScene scene = replay::packScene(s, RenderSettings{}, o);
+  EXPECT_EQ(scene.counts.debris, 8192u);
+  expectStable(scene, o, "8192 debris");
+}
+
+TEST(Stability, EmptyFieldAndEscapingRays) {
+  sim::State s = fieldState();
+  for (sim::Brick& b : s.bricks) b.hits = 0;
+  for (sim::Ball& b : s.balls) b = sim::Ball{};
+  const RenderOptions o = sized(48, 27);
+  const PackedScene scene = replay::packScene(s, RenderSettings{}, o);
+  EXPECT_EQ(scene.counts.bricks + scene.counts.balls + scene.counts.debris, 0u);
+  expectStable(scene, o, "empty field");
+  // Rays leaving the arena must escape within their budget, whatever their direction.
+  const float origin[3] = {0.0f, 0.0f, 48.0f};
+  for (const auto& d : {std::array<float, 3>{0.0f, 0.0f, 1.0f}, {0.0f, 1.0f, 0.0f}, {0.6f, 0.8f, 0.0f}, {-1.0f, 0.0f, 0.0f}}) {
+    const render_cpu::PixelProbe p = render_cpu::probeRay(scene, origin, d.data(), 1024);
+    EXPECT_FALSE(p.hit);
+    EXPECT_GT(p.t, 100.0f);
+    EXPECT_LE(p.steps, 1024u);
+  }
+}
+
+TEST(Stability, GrazingRaysAlongFloorAndWalls) {
+  const replay::Trace t = load("bench_1.rtrace");
+  const RenderOptions o = sized(40, 24);
+  const PackedScene scene = sceneAt(t, 600, o);
+  // Rays skimming just above the floor and just inside a wall: they crawl, and must stay finite and in budget.
+  const float floorOrigin[3] = {-30.0f, -14.49f, 2.9f};
+  const float floorDir[3] = {1.0f, 0.0f, 0.0f};
+  const float wallOrigin[3] = {19.999f, -14.0f, 2.5f};
+  const float wallDir[3] = {0.0f, 1.0f, 0.0f};
+  for (const float* o3 : {floorOrigin, wallOrigin}) {
+    const float* d3 = o3 == floorOrigin ? floorDir : wallDir;
+    for (unsigned budget : {1u, 72u, 1024u}) {
+      const render_cpu::PixelProbe p = render_cpu::probeRay(scene, o3, d3, budget);
+      EXPECT_LE(p.steps, budget);
+      EXPECT_TRUE(std::isfinite(p.t));
+    }
+  }
+}
+
+// ---- The frame set and sizes parsers -----------------------------------------------------------------------------
+
+TEST(Frames, ParsesRangesAndRefusesNonsense) {
+  auto f = replay::parseFrames("10:20:5", 100);
+  ASSERT_TRUE(f.ok());
+  EXPECT_EQ(f->ticks, (std::vector<std::uint32_t>{10, 15, 20}));
+  EXPECT_EQ(replay::parseFrames("7", 100)->ticks, std::vector<std::uint32_t>{7});
+  for (const char* bad : {"", "a", "5:3", "1:2:0", "1:200", "1:2:3:4", "-1"}) {
+    EXPECT_FALSE(replay::parseFrames(bad, 100).ok()) << bad;
+  }
+  EXPECT_EQ(replay::parseSize("480p")->width, 854u);
+  EXPECT_EQ(replay::parseSize("4k")->height, 2160u);
+  EXPECT_EQ(replay::parseSize("3x7")->height, 7u);
+  for (const char* bad : {"0x5", "5x0", "4000x100", "x", "12", "axb"}) EXPECT_FALSE(replay::parseSize(bad).ok()) << bad;
+}
+
+}  // namespace
+}  // namespace rad
