@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp)
+add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp exact_test.cpp)
 target_link_libraries(radiance_tests PRIVATE radiance_replay radiance_render_cpu radiance_flags GTest::gtest_main)
 target_compile_definitions(radiance_tests PRIVATE
   RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"

@@ -24,6 +24,7 @@ float sdiv(float a, float b) { return a / b; }
 float ssqrt(float x) { return sqrt(x); }
 
 #include "shade/debris.h"
+#include "shade/exact.h"
 #include "shade/post.h"
 #include "shade/shading.h"
 
@@ -40,5 +41,6 @@ void main() {
   uvec3 levels = displayLevels(c);
   particles[id.x] = stepDebris(particles[id.x], scene.frame.paddle.x);
   DebrisShape s = shapeOfParticle(particles[id.x]);
+  c.x = c.x + exactDiv(c.y, 3.0f) + exactSqrt(c.z);
   pixels[id.y * scene.frame.width + id.x] = vec4(c + s.center.xyz, float(levels.x + r.steps));
 }
