@@ -55,6 +55,7 @@ add_subdirectory(shade)
 add_subdirectory(sim)
 add_subdirectory(replay)
 add_subdirectory(render_cpu)
+add_subdirectory(render_gpu)
 add_subdirectory(tools)
 
 if(RADIANCE_TESTS)

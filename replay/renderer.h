@@ -77,6 +77,25 @@ struct Frame {
 std::uint64_t hashHdr(const Frame& f);
 std::uint64_t hashDisplay(const Frame& f);
 
+// Frame against frame (reference first): what validation reports. HDR compared as float32 bit patterns.
+struct FrameDiff {
+  std::uint32_t tick = 0;
+  std::uint64_t pixels = 0;
+  std::uint64_t hdrDifferingPixels = 0;      // any channel's bits differ
+  double hdrMaxAbs = 0.0;
+  std::uint64_t hdrMaxUlp = 0;
+  std::uint64_t nonFinite = 0;               // NaN or infinity in the tested frame
+  std::uint64_t displayDifferingPixels = 0;
+  int displayMaxLevels = 0;                  // largest 8-bit difference of any channel
+  double displayMeanLevels = 0.0;            // mean absolute 8-bit difference over all channels
+  std::uint64_t displayOverOneLevel = 0;     // pixels with a channel off by more than one level
+  std::vector<std::uint32_t> ulpMap;         // per pixel: largest ULP distance of its channels (heat maps)
+  bool identical() const { return hdrDifferingPixels == 0 && displayDifferingPixels == 0 && nonFinite == 0; }
+};
+FrameDiff compareFrames(const Frame& reference, const Frame& test);
+// ULP distance between two finite floats (ordered-integer metric; +0 and -0 are 1 apart).
+std::uint64_t ulpDistance(float a, float b);
+
 // ---- Renderer ----------------------------------------------------------------------------------------------------
 
 // Called once per rendered frame, in tick order; an error stops the render and is returned by render().

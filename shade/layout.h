@@ -57,6 +57,11 @@ struct DebrisShape {
   vec4 colour;    // rgb, w unused
 };
 
+// Bloom works at half resolution, rounding up: a w x h frame has a halfSize(w) x halfSize(h) bloom image.
+SHADE_FN uint halfSize(uint n) {
+  return (n + 1u) / 2u;
+}
+
 // Arena geometry in world units. The camera sits at (0, 0, 48) looking down -z.
 SHADE_CONST float ARENA_HALF_WIDTH = 20.0f;   // inner faces of the side walls
 SHADE_CONST float ARENA_CEILING_Y = 16.0f;    // inner face of the ceiling

@@ -17,10 +17,6 @@ SHADE_FN int clampCoord(int v, int size) {
   return min(max(v, 0), size - 1);
 }
 
-SHADE_FN uint halfSize(uint n) {
-  return (n + 1u) / 2u;
-}
-
 SHADE_FN vec3 brightPass(vec3 c) {
   PRECISE vec3 r = max(c - vec3(BLOOM_THRESHOLD), vec3(0.0f));
   return r;

@@ -350,14 +350,16 @@ State makeInitialState(const StartOptions& options) {
   return s;
 }
 
-void step(State& s, Input input) {
+TickReport step(State& s, Input input) {
   applyButtons(s, input.buttons);
   movePaddle(s, input.buttons);
   updateHeldBalls(s);
+  const TickReport report{static_cast<std::uint32_t>(s.debris.size()), s.paddle.x};
   stepAllDebris(s);
   moveBalls(s);
   advanceGameFlow(s);
   s.game.tick += 1u;
+  return report;
 }
 
 int ballsInPlay(const State& s) {

@@ -136,7 +136,15 @@ struct StartOptions {
 };
 
 State makeInitialState(const StartOptions& options);
-void step(State& state, Input input);
+
+// What a tick did to the debris, for a GPU physics kernel that must mirror it: the particles that survived this
+// tick's buttons (the first debrisKept entries, stepped in place) and the paddle position the debris update used.
+// Entries from debrisKept to the end were spawned after the update and start moving next tick.
+struct TickReport {
+  std::uint32_t debrisKept;
+  float debrisPaddleX;
+};
+TickReport step(State& state, Input input);
 
 // ---- Hashing / IO ------------------------------------------------------------------------------------------------
 
@@ -151,6 +159,9 @@ struct StateHash {
 
 // XXH3-64 of each part's canonical bytes; `whole` hashes the six part hashes.
 StateHash hashState(const State& state);
+// The debris part's hash from particles held anywhere (a GPU buffer, say): equal to hashState(s).parts[Debris] for
+// the same particles.
+std::uint64_t hashDebris(std::span<const Particle> debris);
 
 // Canonical bytes of the whole state (the parts in Part order). Keyframes store exactly this.
 std::vector<std::uint8_t> serializeState(const State& state);

@@ -24,11 +24,6 @@ constexpr std::size_t kFixedBytes =
 
 std::uint64_t hashBytes(const void* data, std::size_t size) { return XXH3_64bits(data, size); }
 
-// The particle count goes in as the seed, so an empty list and a list of zero-filled particles differ.
-std::uint64_t hashDebris(const std::vector<Particle>& debris) {
-  return XXH3_64bits_withSeed(debris.data(), debris.size() * sizeof(Particle), debris.size());
-}
-
 template <typename T>
 void append(std::vector<std::uint8_t>& out, const T* data, std::size_t count) {
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(data);
@@ -73,6 +68,11 @@ bool valid(const State& s) {
 }
 
 }  // namespace
+
+// The particle count goes in as the seed, so an empty list and a list of zero-filled particles differ.
+std::uint64_t hashDebris(std::span<const Particle> debris) {
+  return XXH3_64bits_withSeed(debris.data(), debris.size() * sizeof(Particle), debris.size());
+}
 
 std::string_view partName(Part part) {
   switch (part) {

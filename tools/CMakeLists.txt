@@ -1,6 +1,7 @@
 # The `radiance` command.
 find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
-add_executable(radiance main.cpp cmd_record.cpp cmd_trace.cpp cmd_render.cpp render_args.cpp images.cpp)
-target_link_libraries(radiance PRIVATE radiance_replay radiance_render_cpu radiance_flags CLI11::CLI11 fmt::fmt
+add_executable(radiance main.cpp cmd_record.cpp cmd_trace.cpp cmd_render.cpp cmd_validate.cpp cmd_devices.cpp
+  render_args.cpp images.cpp)
+target_link_libraries(radiance PRIVATE radiance_replay radiance_render_cpu radiance_render_gpu radiance_flags CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json OpenEXR::OpenEXR PNG::PNG)

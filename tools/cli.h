@@ -17,6 +17,8 @@ using Runner = std::function<Exit()>;
 void addRecordCommand(CLI::App& app, Runner& run);
 void addTraceCommands(CLI::App& app, Runner& run);
 void addRenderCommand(CLI::App& app, Runner& run);
+void addDevicesCommand(CLI::App& app, Runner& run);
+void addValidateCommand(CLI::App& app, Runner& run);
 
 // Prints "radiance: <message>" on stderr and returns the error's exit status.
 Exit report(const Error& error);

@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
   cli::addRecordCommand(app, run);
   cli::addTraceCommands(app, run);
   cli::addRenderCommand(app, run);
+  cli::addValidateCommand(app, run);
+  cli::addDevicesCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "render_cpu/render_cpu.h"
+#include "render_gpu/render_gpu.h"
 
 namespace rad::cli {
 
@@ -53,7 +54,11 @@ Result<std::unique_ptr<replay::Renderer>> makeRenderer(const std::string& backen
     if (!device.empty()) return badInput("--device applies to the gpu back end only");
     return render_cpu::makeCpuRenderer();
   }
-  return environmentError("the gpu back end is not part of this build yet");
+  render_gpu::GpuOptions options;
+  options.device = device;
+  auto gpu = render_gpu::makeGpuRenderer(options);
+  if (!gpu) return gpu.error();
+  return std::unique_ptr<replay::Renderer>(std::move(*gpu));
 }
 
 }  // namespace rad::cli

@@ -1,0 +1,47 @@
+// render_gpu/gpu_context.h — a Vulkan instance, the chosen physical device, a logical device with one compute queue,
+// and buffer helpers. Internal to render_gpu/.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "render_gpu.h"
+#include "vk_check.h"
+
+namespace rad::render_gpu {
+
+struct Buffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize size = 0;
+  void* mapped = nullptr;  // host-visible, coherent, persistently mapped
+};
+
+class GpuContext {
+ public:
+  static Result<std::unique_ptr<GpuContext>> create(const std::string& deviceSpec);
+  ~GpuContext();
+  GpuContext(const GpuContext&) = delete;
+  GpuContext& operator=(const GpuContext&) = delete;
+
+  Result<Buffer> createBuffer(VkDeviceSize size);
+  void destroyBuffer(Buffer& b);
+
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  std::uint32_t queueFamily = 0;
+  DeviceInfo info;
+  VkPhysicalDeviceLimits limits{};
+  std::atomic<std::uint32_t> validationMessages{0};
+
+ private:
+  GpuContext() = default;
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkPhysicalDeviceMemoryProperties memory_{};
+};
+
+}  // namespace rad::render_gpu

@@ -1,0 +1,50 @@
+// render_gpu/render_gpu.h — the Vulkan compute back end: device discovery and the GPU implementation of
+// replay::Renderer. Strict mode is bit-identical to the CPU reference; fast mode uses native arithmetic.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "replay/renderer.h"
+
+namespace rad::render_gpu {
+
+struct DeviceInfo {
+  std::uint32_t index = 0;
+  std::string name;
+  std::string type;  // discrete, integrated, virtual, cpu, other
+  std::string driverName, driverInfo;
+  std::string apiVersion, driverVersion;
+  std::string uuid;  // 32 hex digits
+  std::uint32_t vendorId = 0, deviceId = 0;
+  std::uint32_t subgroupSize = 0;
+  // Float controls that matter for strict mode (VkPhysicalDeviceFloatControlsProperties, Vulkan 1.2).
+  bool floatControlsKnown = false;
+  bool denormPreserveFloat32 = false, denormFlushToZeroFloat32 = false;
+  bool roundingModeRteFloat32 = false, signedZeroInfNanPreserveFloat32 = false;
+  bool timestamps = false;
+  double timestampPeriodNs = 0.0;
+  std::uint64_t maxStorageBufferRange = 0;
+};
+
+// Every Vulkan device the loader reports, in enumeration order. Exit status 3 when there is no Vulkan at all.
+Result<std::vector<DeviceInfo>> listDevices();
+
+struct GpuOptions {
+  std::string device;              // index, UUID or part of the name; empty: a real GPU if present, else lavapipe
+  bool verifyPhysics = true;       // compare the GPU physics with the CPU sim every tick (exit 1 on a difference)
+};
+
+class GpuRenderer : public replay::Renderer {
+ public:
+  virtual const DeviceInfo& device() const = 0;
+  // Validation-layer errors and warnings seen so far (RADIANCE_VK_VALIDATION=1 enables the layers).
+  virtual std::uint32_t validationMessages() const = 0;
+  // Ticks whose debris the GPU physics kernel stepped and the CPU sim confirmed.
+  virtual std::uint64_t physicsTicksVerified() const = 0;
+};
+
+Result<std::unique_ptr<GpuRenderer>> makeGpuRenderer(const GpuOptions& options);
+
+}  // namespace rad::render_gpu

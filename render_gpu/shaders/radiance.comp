@@ -1,0 +1,121 @@
+// render_gpu/shaders/radiance.comp — every GPU kernel of Radiance, one per KERNEL_* define. The build compiles each
+// twice: STRICT=1 (correctly rounded division and sqrt, and a SPIR-V pass that marks every float instruction
+// NoContraction) and STRICT=0 (native arithmetic). All the maths lives in the shared headers under shade/.
+#version 450
+#extension GL_GOOGLE_include_directive : require
+
+#include "shade/layout.h"
+
+#if defined(KERNEL_PHYSICS) || defined(KERNEL_SHAPES)
+layout(local_size_x = 64) in;
+#else
+layout(local_size_x = 8, local_size_y = 8) in;
+#endif
+
+// Effect variant: the composite pass adds bloom only where the frame asks for it.
+layout(constant_id = 0) const bool BLOOM_ENABLED = true;
+
+layout(std430, binding = 0) readonly buffer SceneBuffer {
+  FrameParams frame;
+  SceneBall balls[MAX_BALLS];
+  Brick bricks[BRICK_SLOTS];
+} scene;
+layout(std430, binding = 1) buffer DebrisBuffer { DebrisShape debris[]; };
+layout(std430, binding = 2) buffer ParticleBuffer { Particle particles[]; };
+layout(std430, binding = 3) buffer HdrBuffer { vec4 hdr[]; };
+layout(std430, binding = 4) buffer DiagBuffer { uvec4 diag[]; };
+layout(std430, binding = 5) buffer BloomABuffer { vec4 bloomA[]; };
+layout(std430, binding = 6) buffer BloomBBuffer { vec4 bloomB[]; };
+layout(std430, binding = 7) buffer DisplayBuffer { uint display[]; };
+
+layout(push_constant) uniform Push {
+  uint width;
+  uint height;
+  uint halfWidth;
+  uint halfHeight;
+  uint rowOffset;  // first row of this dispatch (heavy frames are split into bands)
+  uint count;      // particles to process (physics, shapes)
+  float paddleX;
+  float strength;
+} pc;
+
+FrameParams sceneFrame() { return scene.frame; }
+SceneBall sceneBall(uint i) { return scene.balls[i]; }
+Brick sceneBrick(uint i) { return scene.bricks[i]; }
+DebrisShape sceneDebris(uint i) { return debris[i]; }
+
+#include "shade/exact.h"
+#if STRICT
+float sdiv(float a, float b) { return exactDiv(a, b); }
+float ssqrt(float x) { return exactSqrt(x); }
+#else
+float sdiv(float a, float b) { return a / b; }
+float ssqrt(float x) { return sqrt(x); }
+#endif
+
+// Each post-processing pass reads one image: the kernel picks which.
+#if defined(KERNEL_BLOOM_DOWN)
+vec3 postInput(int x, int y) { vec4 v = hdr[y * int(pc.width) + x]; return vec3(v.x, v.y, v.z); }
+#elif defined(KERNEL_BLOOM_BLUR_X) || defined(KERNEL_COMPOSITE)
+vec3 postInput(int x, int y) { vec4 v = bloomA[y * int(pc.halfWidth) + x]; return vec3(v.x, v.y, v.z); }
+#else
+vec3 postInput(int x, int y) { vec4 v = bloomB[y * int(pc.halfWidth) + x]; return vec3(v.x, v.y, v.z); }
+#endif
+
+#include "shade/debris.h"
+#include "shade/post.h"
+#include "shade/shading.h"
+
+void main() {
+#if defined(KERNEL_PHYSICS)
+  uint i = gl_GlobalInvocationID.x;
+  if (i < pc.count) {
+    particles[i] = stepDebris(particles[i], pc.paddleX);
+  }
+#elif defined(KERNEL_SHAPES)
+  uint i = gl_GlobalInvocationID.x;
+  if (i < pc.count) {
+    debris[i] = shapeOfParticle(particles[i]);
+  }
+#elif defined(KERNEL_RENDER)
+  uint x = gl_GlobalInvocationID.x;
+  uint y = gl_GlobalInvocationID.y + pc.rowOffset;
+  if (x >= pc.width || y >= pc.height) {
+    return;
+  }
+  PixelResult r = shadePixel(x, y);
+  uint i = y * pc.width + x;
+  hdr[i] = vec4(r.hdr, 0.0f);
+  diag[i] = uvec4(floatBitsToUint(r.depth), r.material | (r.rays << 8u), r.steps, r.evals);
+#elif defined(KERNEL_BLOOM_DOWN) || defined(KERNEL_BLOOM_BLUR_X) || defined(KERNEL_BLOOM_BLUR_Y)
+  int x = int(gl_GlobalInvocationID.x);
+  int y = int(gl_GlobalInvocationID.y);
+  int hw = int(pc.halfWidth);
+  int hh = int(pc.halfHeight);
+  if (x >= hw || y >= hh) {
+    return;
+  }
+#if defined(KERNEL_BLOOM_DOWN)
+  bloomA[y * hw + x] = vec4(bloomDownsample(x, y, int(pc.width), int(pc.height)), 0.0f);
+#elif defined(KERNEL_BLOOM_BLUR_X)
+  bloomB[y * hw + x] = vec4(bloomBlur(x, y, hw, hh, 1, 0), 0.0f);
+#else
+  bloomA[y * hw + x] = vec4(bloomBlur(x, y, hw, hh, 0, 1), 0.0f);
+#endif
+#elif defined(KERNEL_COMPOSITE)
+  uint x = gl_GlobalInvocationID.x;
+  uint y = gl_GlobalInvocationID.y;
+  if (x >= pc.width || y >= pc.height) {
+    return;
+  }
+  uint i = y * pc.width + x;
+  vec4 h = hdr[i];
+  vec3 c = vec3(h.x, h.y, h.z);
+  if (BLOOM_ENABLED) {
+    c = bloomComposite(c, bloomUpsample(int(x), int(y), int(pc.halfWidth), int(pc.halfHeight)), pc.strength);
+    hdr[i] = vec4(c, 0.0f);
+  }
+  uvec3 d = displayLevels(c);
+  display[i] = d.x | (d.y << 8u) | (d.z << 16u) | 0xFF000000u;
+#endif
+}

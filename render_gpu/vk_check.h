@@ -1,0 +1,22 @@
+// render_gpu/vk_check.h — the one helper every Vulkan call goes through. A failing call becomes an Error with exit
+// status 3 (environment) that names the call and the VkResult; device loss says so plainly. Internal to render_gpu/.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <string>
+
+#include "sim/result.h"
+
+namespace rad::render_gpu {
+
+const char* vkResultName(VkResult r);
+Error vkError(VkResult r, const char* call);
+
+}  // namespace rad::render_gpu
+
+// For functions returning Status or Result<T>.
+#define VK_CHECK(call)                                                  \
+  do {                                                                  \
+    const VkResult vkCheckResult_ = (call);                             \
+    if (vkCheckResult_ != VK_SUCCESS) return ::rad::render_gpu::vkError(vkCheckResult_, #call); \
+  } while (0)

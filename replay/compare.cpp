@@ -1,0 +1,66 @@
+// replay/compare.cpp — frame comparison for validation and the benchmark's self-verification.
+#include <bit>
+#include <cmath>
+#include <cstdlib>
+
+#include "renderer.h"
+
+namespace rad::replay {
+namespace {
+
+// Maps float bits onto integers that are ordered like the floats, so that subtraction counts representable values.
+std::int64_t ordered(float f) {
+  const auto bits = static_cast<std::int32_t>(std::bit_cast<std::uint32_t>(f));
+  return bits < 0 ? static_cast<std::int64_t>(INT32_MIN) - bits : bits;
+}
+
+}  // namespace
+
+std::uint64_t ulpDistance(float a, float b) {
+  const std::int64_t d = ordered(a) - ordered(b);
+  return static_cast<std::uint64_t>(d < 0 ? -d : d);
+}
+
+FrameDiff compareFrames(const Frame& ref, const Frame& test) {
+  FrameDiff d;
+  d.tick = test.tick;
+  d.pixels = std::uint64_t{ref.width} * ref.height;
+  if (ref.width != test.width || ref.height != test.height || test.hdr.size() != ref.hdr.size() ||
+      test.display.size() != ref.display.size()) {
+    d.hdrDifferingPixels = d.displayDifferingPixels = d.pixels;
+    return d;
+  }
+  d.ulpMap.assign(d.pixels, 0);
+  std::uint64_t levelSum = 0;
+  for (std::size_t i = 0; i < d.pixels; ++i) {
+    bool hdrDiffers = false, displayDiffers = false, overOne = false;
+    for (int c = 0; c < 3; ++c) {
+      const float a = ref.hdr[3 * i + c], b = test.hdr[3 * i + c];
+      if (!std::isfinite(b)) {
+        ++d.nonFinite;
+        hdrDiffers = true;
+        d.ulpMap[i] = UINT32_MAX;
+        continue;
+      }
+      if (std::bit_cast<std::uint32_t>(a) != std::bit_cast<std::uint32_t>(b)) {
+        hdrDiffers = true;
+        d.hdrMaxAbs = std::max(d.hdrMaxAbs, std::fabs(static_cast<double>(a) - b));
+        const std::uint64_t ulp = ulpDistance(a, b);
+        d.hdrMaxUlp = std::max(d.hdrMaxUlp, ulp);
+        d.ulpMap[i] = std::max(d.ulpMap[i], static_cast<std::uint32_t>(std::min<std::uint64_t>(ulp, UINT32_MAX)));
+      }
+      const int levels = std::abs(int(ref.display[3 * i + c]) - int(test.display[3 * i + c]));
+      levelSum += static_cast<std::uint64_t>(levels);
+      d.displayMaxLevels = std::max(d.displayMaxLevels, levels);
+      displayDiffers = displayDiffers || levels != 0;
+      overOne = overOne || levels > 1;
+    }
+    d.hdrDifferingPixels += hdrDiffers ? 1 : 0;
+    d.displayDifferingPixels += displayDiffers ? 1 : 0;
+    d.displayOverOneLevel += overOne ? 1 : 0;
+  }
+  d.displayMeanLevels = d.pixels ? static_cast<double>(levelSum) / static_cast<double>(3 * d.pixels) : 0.0;
+  return d;
+}
+
+}  // namespace rad::replay

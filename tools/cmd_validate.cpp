@@ -1,0 +1,129 @@
+// tools/cmd_validate.cpp — `radiance validate`: render frames on the CPU reference and on the GPU and compare them.
+//
+// Strict mode's tolerance is zero: every HDR bit and every display byte must match. Fast mode (native GPU arithmetic)
+// passes within documented bounds: no NaN or infinity, at most 1 % of pixels off by more than one 8-bit level, and a
+// mean error of at most 0.5 levels. Exit status 1 when a frame is out of tolerance.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "cli.h"
+#include "images.h"
+#include "render_args.h"
+
+namespace rad::cli {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kFastMaxShareOverOneLevel = 0.01;
+constexpr double kFastMaxMeanLevels = 0.5;
+
+struct ValidateArgs {
+  RenderArgs render;
+  std::string jsonPath;
+  std::string heatmaps;
+};
+
+bool withinTolerance(const replay::FrameDiff& d, replay::Accuracy mode) {
+  if (mode == replay::Accuracy::Strict) return d.identical();
+  const double share = d.pixels ? static_cast<double>(d.displayOverOneLevel) / static_cast<double>(d.pixels) : 0.0;
+  return d.nonFinite == 0 && share <= kFastMaxShareOverOneLevel && d.displayMeanLevels <= kFastMaxMeanLevels;
+}
+
+// Black where equal; brighter with log2 of the ULP distance; magenta for NaN or infinity.
+std::vector<std::uint8_t> heatmap(const replay::FrameDiff& d) {
+  std::vector<std::uint8_t> rgb(d.ulpMap.size() * 3);
+  for (std::size_t i = 0; i < d.ulpMap.size(); ++i) {
+    const std::uint32_t u = d.ulpMap[i];
+    if (u == UINT32_MAX) {
+      rgb[3 * i] = 255, rgb[3 * i + 1] = 0, rgb[3 * i + 2] = 255;
+      continue;
+    }
+    const double t = u == 0 ? 0.0 : std::min(1.0, (std::log2(static_cast<double>(u)) + 1.0) / 24.0);
+    rgb[3 * i] = static_cast<std::uint8_t>(255.0 * std::min(1.0, t * 2.0));
+    rgb[3 * i + 1] = static_cast<std::uint8_t>(255.0 * std::max(0.0, t * 2.0 - 1.0));
+    rgb[3 * i + 2] = static_cast<std::uint8_t>(u == 0 ? 0 : 60);
+  }
+  return rgb;
+}
+
+Exit runValidate(const ValidateArgs& a) {
+  auto job = prepareRenderJob(a.render);
+  if (!job) return report(job.error());
+  auto cpu = makeRenderer("cpu", "");
+  if (!cpu) return report(cpu.error());
+  auto gpu = makeRenderer("gpu", a.render.device);
+  if (!gpu) return report(gpu.error());
+  if (!a.heatmaps.empty()) std::filesystem::create_directories(a.heatmaps);
+
+  std::map<std::uint32_t, replay::Frame> reference;
+  replay::RenderOptions cpuOptions = job->options;
+  cpuOptions.accuracy = replay::Accuracy::Strict;  // the reference is always strict
+  if (auto s = (*cpu)->render(job->trace, job->frames, cpuOptions, [&](const replay::Frame& f) {
+        reference.emplace(f.tick, f);
+        return success();
+      }); !s) {
+    return report(s.error());
+  }
+
+  const replay::Accuracy mode = job->options.accuracy;
+  json frames = json::array();
+  int failures = 0;
+  const Status rendered = (*gpu)->render(job->trace, job->frames, job->options, [&](const replay::Frame& f) -> Status {
+    const replay::FrameDiff d = replay::compareFrames(reference.at(f.tick), f);
+    const bool ok = withinTolerance(d, mode);
+    failures += ok ? 0 : 1;
+    fmt::print("tick {:>5}: {} of {} pixels differ (HDR max |d| {:.3g}, max {} ulp, {} non-finite; display max {} "
+               "levels, mean {:.3f}, {} over one level) {}\n",
+               f.tick, d.hdrDifferingPixels, d.pixels, d.hdrMaxAbs, d.hdrMaxUlp, d.nonFinite, d.displayMaxLevels,
+               d.displayMeanLevels, d.displayOverOneLevel, ok ? (d.identical() ? "bit-exact" : "within bounds") : "FAIL");
+    json files = json::array();
+    if (!a.heatmaps.empty()) {
+      const std::string path = fmt::format("{}/diff_{:06}.png", a.heatmaps, f.tick);
+      if (auto s = images::writePng(path, f.width, f.height, 3, heatmap(d)); !s) return s;
+      files.push_back(path);
+    }
+    frames.push_back({{"tick", f.tick}, {"pixels", d.pixels}, {"hdr_differing_pixels", d.hdrDifferingPixels},
+                      {"hdr_max_abs", d.hdrMaxAbs}, {"hdr_max_ulp", d.hdrMaxUlp}, {"non_finite", d.nonFinite},
+                      {"display_differing_pixels", d.displayDifferingPixels}, {"display_max_levels", d.displayMaxLevels},
+                      {"display_mean_levels", d.displayMeanLevels}, {"display_over_one_level", d.displayOverOneLevel},
+                      {"cpu_hdr_hash", hex(replay::hashHdr(reference.at(f.tick)))}, {"gpu_hdr_hash", hex(replay::hashHdr(f))},
+                      {"cpu_ms", reference.at(f.tick).milliseconds}, {"gpu_ms", f.milliseconds},
+                      {"within_tolerance", ok}, {"heatmaps", files}});
+    return success();
+  });
+  if (!rendered) return report(rendered.error());
+
+  const json summary = {{"trace", a.render.trace}, {"mode", replay::accuracyName(mode)}, {"reference", (*cpu)->name()},
+                        {"device", (*gpu)->name()}, {"width", job->options.width}, {"height", job->options.height},
+                        {"frames", frames}, {"failures", failures}, {"passed", failures == 0},
+                        {"fast_bounds", {{"max_share_over_one_level", kFastMaxShareOverOneLevel},
+                                         {"max_mean_levels", kFastMaxMeanLevels}}}};
+  if (!a.jsonPath.empty()) {
+    const std::string text = summary.dump(2) + "\n";
+    if (auto s = replay::writeFileAtomically(a.jsonPath, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}); !s) {
+      return report(s.error());
+    }
+  }
+  fmt::print("{}: {} frames, {} mode on {}: {}\n", a.render.trace, frames.size(), replay::accuracyName(mode),
+             (*gpu)->name(), failures == 0 ? "PASS" : fmt::format("FAIL ({} frames out of tolerance)", failures));
+  return failures == 0 ? Exit::Ok : Exit::CheckFailed;
+}
+
+}  // namespace
+
+void addValidateCommand(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<ValidateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate", "Render frames on the CPU reference and the GPU and compare them (strict: zero differing bits)");
+  addRenderOptions(cmd, args->render);
+  cmd->add_option("--device", args->render.device, "GPU device: index, name or UUID (see `radiance devices`)");
+  cmd->add_option("--json", args->jsonPath, "Write a JSON summary here");
+  cmd->add_option("--heatmaps", args->heatmaps, "Write per-frame difference heat maps (PNG) into this directory");
+  cmd->callback([&run, args] { run = [args] { return runValidate(*args); }; });
+}
+
+}  // namespace rad::cli
