@@ -55,9 +55,17 @@ FrameDiff compareFrames(const Frame& ref, const Frame& test) {
       displayDiffers = displayDiffers || levels != 0;
       overOne = overOne || levels > 1;
     }
+    if (hdrDiffers && d.firstDifferingPixel < 0) d.firstDifferingPixel = static_cast<std::int64_t>(i);
     d.hdrDifferingPixels += hdrDiffers ? 1 : 0;
     d.displayDifferingPixels += displayDiffers ? 1 : 0;
     d.displayOverOneLevel += overOne ? 1 : 0;
+  }
+  if (ref.steps.size() == d.pixels && test.steps.size() == d.pixels) {
+    for (std::size_t i = 0; i < d.pixels; ++i) {
+      d.stepsDiffering += ref.steps[i] != test.steps[i] ? 1 : 0;
+      d.materialDiffering += ref.material[i] != test.material[i] ? 1 : 0;
+      d.depthDiffering += std::bit_cast<std::uint32_t>(ref.depth[i]) != std::bit_cast<std::uint32_t>(test.depth[i]) ? 1 : 0;
+    }
   }
   d.displayMeanLevels = d.pixels ? static_cast<double>(levelSum) / static_cast<double>(3 * d.pixels) : 0.0;
   return d;

@@ -89,6 +89,10 @@ struct FrameDiff {
   int displayMaxLevels = 0;                  // largest 8-bit difference of any channel
   double displayMeanLevels = 0.0;            // mean absolute 8-bit difference over all channels
   std::uint64_t displayOverOneLevel = 0;     // pixels with a channel off by more than one level
+  // Where diagnostics were rendered: pixels whose primary ray already differs (geometry), which tells a march
+  // divergence from a shading one.
+  std::uint64_t stepsDiffering = 0, materialDiffering = 0, depthDiffering = 0;
+  std::int64_t firstDifferingPixel = -1;     // row-major index, -1 when none
   std::vector<std::uint32_t> ulpMap;         // per pixel: largest ULP distance of its channels (heat maps)
   bool identical() const { return hdrDifferingPixels == 0 && displayDifferingPixels == 0 && nonFinite == 0; }
 };

@@ -81,7 +81,40 @@ SHADE_FN SceneHit mapArena(vec3 p) {
   return h;
 }
 
-// Everything that blocks light: the arena, the paddle, the bricks and the debris. Ties keep the earlier object.
+// One candidate each; the nearest so far comes in and goes out, so ties keep the earlier object.
+SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
+  Brick b = sceneBrick(i);
+  if (b.hits != 0u) {
+    float d = sdRoundBox(p - vec3(b.x, b.y, 0.0f), vec3(BRICK_HALF_X, BRICK_HALF_Y, BRICK_HALF_Z), BRICK_ROUNDING);
+    if (d < h.d) {
+      h = makeHit(d, MAT_BRICK, i);
+    }
+  }
+  return h;
+}
+
+SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
+  float d = sdTumbledBox(p, sceneDebris(i));
+  if (d < h.d) {
+    h = makeHit(d, MAT_DEBRIS, i);
+  }
+  return h;
+}
+
+SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
+  SceneBall b = sceneBall(i);
+  float d = sdSphere(p, vec3(b.pos.x, b.pos.y, b.pos.z), b.pos.w);
+  if (d < h.d) {
+    h = makeHit(d, MAT_BALL, i);
+  }
+  return h;
+}
+
+// Everything that blocks light: the arena, the paddle, the bricks and the debris, in that order.
+//
+// The object loops take eight objects per iteration. Same objects, same order, same result; but Mesa's lavapipe
+// stops every loop of a shader invocation once their iterations add up to 65535, so fewer, fatter iterations let
+// far longer marches run to completion there.
 SHADE_FN SceneHit mapOpaque(vec3 p) {
   FrameParams f = sceneFrame();
   SceneHit h = mapArena(p);
@@ -90,34 +123,49 @@ SHADE_FN SceneHit mapOpaque(vec3 p) {
   if (paddle < h.d) {
     h = makeHit(paddle, MAT_PADDLE, 0u);
   }
-  for (uint i = 0u; i < BRICK_SLOTS; i++) {
-    Brick b = sceneBrick(i);
-    if (b.hits == 0u) {
-      continue;
-    }
-    float d = sdRoundBox(p - vec3(b.x, b.y, 0.0f), vec3(BRICK_HALF_X, BRICK_HALF_Y, BRICK_HALF_Z), BRICK_ROUNDING);
-    if (d < h.d) {
-      h = makeHit(d, MAT_BRICK, i);
-    }
+  for (uint i = 0u; i < BRICK_SLOTS; i += 8u) {
+    h = nearerBrick(h, p, i);
+    h = nearerBrick(h, p, i + 1u);
+    h = nearerBrick(h, p, i + 2u);
+    h = nearerBrick(h, p, i + 3u);
+    h = nearerBrick(h, p, i + 4u);
+    h = nearerBrick(h, p, i + 5u);
+    h = nearerBrick(h, p, i + 6u);
+    h = nearerBrick(h, p, i + 7u);
   }
-  for (uint i = 0u; i < f.debrisCount; i++) {
-    float d = sdTumbledBox(p, sceneDebris(i));
-    if (d < h.d) {
-      h = makeHit(d, MAT_DEBRIS, i);
-    }
+  uint i = 0u;
+  for (; i + 8u <= f.debrisCount; i += 8u) {
+    h = nearerDebris(h, p, i);
+    h = nearerDebris(h, p, i + 1u);
+    h = nearerDebris(h, p, i + 2u);
+    h = nearerDebris(h, p, i + 3u);
+    h = nearerDebris(h, p, i + 4u);
+    h = nearerDebris(h, p, i + 5u);
+    h = nearerDebris(h, p, i + 6u);
+    h = nearerDebris(h, p, i + 7u);
+  }
+  for (; i < f.debrisCount; i++) {
+    h = nearerDebris(h, p, i);
   }
   return h;
 }
 
-// The whole scene: opaque objects plus the emissive balls.
+// The whole scene: opaque objects plus the emissive balls, four per loop iteration.
 SHADE_FN SceneHit mapScene(vec3 p) {
   FrameParams f = sceneFrame();
   SceneHit h = mapOpaque(p);
-  for (uint i = 0u; i < f.ballCount; i++) {
-    SceneBall b = sceneBall(i);
-    float d = sdSphere(p, vec3(b.pos.x, b.pos.y, b.pos.z), b.pos.w);
-    if (d < h.d) {
-      h = makeHit(d, MAT_BALL, i);
+  for (uint i = 0u; i < MAX_BALLS; i += 4u) {
+    if (i < f.ballCount) {
+      h = nearerBall(h, p, i);
+    }
+    if (i + 1u < f.ballCount) {
+      h = nearerBall(h, p, i + 1u);
+    }
+    if (i + 2u < f.ballCount) {
+      h = nearerBall(h, p, i + 2u);
+    }
+    if (i + 3u < f.ballCount) {
+      h = nearerBall(h, p, i + 3u);
     }
   }
   return h;

@@ -102,6 +102,27 @@ struct Lighting {
   uint rays;
 };
 
+// One ball's coloured light at a surface point, with its soft shadow (nothing when the ball is behind the surface).
+SHADE_FN Lighting ballLight(SceneBall b, vec3 p, vec3 origin, vec3 n, vec3 v, Surface s, float noise, FrameParams f) {
+  Lighting L;
+  L.radiance = vec3(0.0f);
+  L.evals = 0u;
+  L.rays = 0u;
+  PRECISE vec3 toBall = vec3(b.pos.x, b.pos.y, b.pos.z) - p;
+  float dist = length3(toBall);
+  vec3 lb = normalize3(toBall, n);
+  PRECISE float nl = ftz(max(dot3(n, lb), 0.0f));
+  if (nl > 0.0f && dist > b.pos.w) {
+    ShadowResult sh = softShadow(origin, lb, dist - b.pos.w, noise, f.shadowSteps);
+    L.evals = sh.steps;
+    L.rays = 1u;
+    PRECISE float atten = sdiv(b.colour.w * f.glow * 6.0f, 1.0f + dist * dist * 0.08f);
+    PRECISE vec3 c = vec3(b.colour.x, b.colour.y, b.colour.z) * (atten * sh.light);
+    L.radiance = s.albedo * c * nl + c * (s.shininess * 0.5f * specular32(n, lb, v));
+  }
+  return L;
+}
+
 SHADE_FN Lighting lightSurface(vec3 p, vec3 n, vec3 v, Surface s, float noise, FrameParams f) {
   Lighting L;
   L.radiance = s.albedo * 0.04f + s.emission;
@@ -123,20 +144,10 @@ SHADE_FN Lighting lightSurface(vec3 p, vec3 n, vec3 v, Surface s, float noise, F
   }
 
   for (uint i = 0u; i < f.lightCount; i++) {
-    SceneBall b = sceneBall(i);
-    PRECISE vec3 toBall = vec3(b.pos.x, b.pos.y, b.pos.z) - p;
-    float dist = length3(toBall);
-    vec3 lb = normalize3(toBall, n);
-    PRECISE float nl = ftz(max(dot3(n, lb), 0.0f));
-    if (nl <= 0.0f || dist <= b.pos.w) {
-      continue;
-    }
-    ShadowResult sh = softShadow(origin, lb, dist - b.pos.w, noise, f.shadowSteps);
-    L.evals = L.evals + sh.steps;
-    L.rays = L.rays + 1u;
-    PRECISE float atten = sdiv(b.colour.w * f.glow * 6.0f, 1.0f + dist * dist * 0.08f);
-    PRECISE vec3 c = vec3(b.colour.x, b.colour.y, b.colour.z) * (atten * sh.light);
-    L.radiance = L.radiance + s.albedo * c * nl + c * (s.shininess * 0.5f * specular32(n, lb, v));
+    Lighting b = ballLight(sceneBall(i), p, origin, n, v, s, noise, f);
+    L.radiance = L.radiance + b.radiance;
+    L.evals = L.evals + b.evals;
+    L.rays = L.rays + b.rays;
   }
   return L;
 }

@@ -53,6 +53,7 @@ std::vector<std::uint8_t> heatmap(const replay::FrameDiff& d) {
 Exit runValidate(const ValidateArgs& a) {
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
+  job->options.diagnostics = true;  // depth, material and steps tell a march divergence from a shading one
   auto cpu = makeRenderer("cpu", "");
   if (!cpu) return report(cpu.error());
   auto gpu = makeRenderer("gpu", a.render.device);
@@ -80,6 +81,11 @@ Exit runValidate(const ValidateArgs& a) {
                "levels, mean {:.3f}, {} over one level) {}\n",
                f.tick, d.hdrDifferingPixels, d.pixels, d.hdrMaxAbs, d.hdrMaxUlp, d.nonFinite, d.displayMaxLevels,
                d.displayMeanLevels, d.displayOverOneLevel, ok ? (d.identical() ? "bit-exact" : "within bounds") : "FAIL");
+    if (!d.identical()) {
+      fmt::print("            primary rays: {} differ in steps, {} in material, {} in depth; first differing pixel ({}, {})\n",
+                 d.stepsDiffering, d.materialDiffering, d.depthDiffering, d.firstDifferingPixel % f.width,
+                 d.firstDifferingPixel / f.width);
+    }
     json files = json::array();
     if (!a.heatmaps.empty()) {
       const std::string path = fmt::format("{}/diff_{:06}.png", a.heatmaps, f.tick);
@@ -90,6 +96,8 @@ Exit runValidate(const ValidateArgs& a) {
                       {"hdr_max_abs", d.hdrMaxAbs}, {"hdr_max_ulp", d.hdrMaxUlp}, {"non_finite", d.nonFinite},
                       {"display_differing_pixels", d.displayDifferingPixels}, {"display_max_levels", d.displayMaxLevels},
                       {"display_mean_levels", d.displayMeanLevels}, {"display_over_one_level", d.displayOverOneLevel},
+                      {"steps_differing", d.stepsDiffering}, {"material_differing", d.materialDiffering},
+                      {"depth_differing", d.depthDiffering},
                       {"cpu_hdr_hash", hex(replay::hashHdr(reference.at(f.tick)))}, {"gpu_hdr_hash", hex(replay::hashHdr(f))},
                       {"cpu_ms", reference.at(f.tick).milliseconds}, {"gpu_ms", f.milliseconds},
                       {"within_tolerance", ok}, {"heatmaps", files}});
