@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstring>
 
 #include "gpu_context.h"
@@ -26,6 +27,7 @@ constexpr int kBindings = 8;
 constexpr double kBandTargetMs = 100.0;  // aim for submissions far below any driver watchdog (typically 2 s)
 constexpr std::uint64_t kFenceTimeoutNs = 120ull * 1000 * 1000 * 1000;
 constexpr std::uint32_t kMaxQueries = 512;
+constexpr std::uint64_t BRICK_LOOP_ITERATIONS = shade::BRICK_SLOTS / 8;  // mapOpaque takes eight bricks a turn
 
 struct Push {
   std::uint32_t width, height, halfWidth, halfHeight, rowOffset, count;
@@ -299,9 +301,25 @@ class VulkanRenderer final : public GpuRenderer {
 
   // ---- Frame -------------------------------------------------------------------------------------------------------
 
+  // Mesa's lavapipe ends every loop of a shader invocation once their iterations add up to 65535 (gallivm's
+  // LP_MAX_TGSI_LOOP_ITERATIONS), silently. Warn when a frame's worst pixel could need more.
+  void warnAboutLoopCap(const shade::FrameParams& f) {
+    if (warnedLoopCap_ || ctx_->info.driverName.find("llvmpipe") == std::string::npos) return;
+    const std::uint64_t evals = std::uint64_t{f.maxSteps} + 4 + std::uint64_t{1 + f.lightCount} * f.shadowSteps;
+    const std::uint64_t perEval = 1 + BRICK_LOOP_ITERATIONS + f.debrisCount / 8 + 7 + 3;
+    const std::uint64_t worst = evals * perEval;
+    if (worst <= 65535) return;
+    warnedLoopCap_ = true;
+    std::fprintf(stderr, "radiance: warning: lavapipe stops shader loops after 65535 iterations per pixel; this frame "
+                 "may need up to %llu (%u steps, %u shadow steps, %u debris): some pixels can be cut short and differ "
+                 "from the CPU reference. Real GPUs have no such limit.\n",
+                 static_cast<unsigned long long>(worst), f.maxSteps, f.shadowSteps, f.debrisCount);
+  }
+
   Result<replay::Frame> renderFrame(const sim::State& state, const replay::RenderSettings& settings,
                                     const replay::RenderOptions& options) {
     const replay::PackedScene scene = replay::packScene(state, settings, options);
+    warnAboutLoopCap(scene.data.frame);
     std::memcpy(buffers_[0].mapped, &scene.data, sizeof scene.data);
     const std::uint32_t w = options.width, h = options.height;
     const std::uint32_t hw = shade::halfSize(w), hh = shade::halfSize(h);
@@ -411,6 +429,7 @@ class VulkanRenderer final : public GpuRenderer {
   std::uint32_t gpuParticles_ = 0;
   std::uint64_t physicsTicks_ = 0;
   int mode_ = 0;
+  bool warnedLoopCap_ = false;
 };
 
 }  // namespace

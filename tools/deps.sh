@@ -5,8 +5,10 @@ RADIANCE_PACKAGES=(
   cmake ninja-build g++ pkg-config
   libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev libxxhash-dev libzstd-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libtbb-dev libopenexr-dev libpng-dev
+  libvulkan-dev mesa-vulkan-drivers glslang-tools glslang-dev spirv-tools
 )
-RADIANCE_TEST_PACKAGES=(clang libclang-rt-14-dev)
+RADIANCE_TEST_PACKAGES=(clang libclang-rt-14-dev vulkan-validationlayers)
 
 radiance_install() {
   local missing=()

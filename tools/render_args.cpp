@@ -20,6 +20,9 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
       ->check(CLI::IsMember({"strict", "fast"}))
       ->capture_default_str();
   cmd->add_option("--threads", a.threads, "CPU threads (0: every core)")->capture_default_str();
+  cmd->add_option("--debris-cap", a.debrisCap,
+                  "Re-simulate the trace's inputs with this debris cap (8..8192); balls and bricks play out the same")
+      ->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
 }
 
 void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
@@ -32,6 +35,12 @@ void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
 Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   auto trace = replay::readTraceFile(a.trace);
   if (!trace) return trace.error();
+  if (a.debrisCap != 0 && a.debrisCap != trace->meta.debrisCap) {
+    // The debris draws from its own RNG stream, so only the debris differs from the recorded run.
+    replay::Metadata meta = trace->meta;
+    meta.debrisCap = a.debrisCap;
+    *trace = replay::record(meta, replay::Script{trace->inputs, trace->events});
+  }
   auto frames = replay::parseFrames(a.frames, trace->meta.ticks);
   if (!frames) return frames.error();
   auto size = replay::parseSize(a.size);

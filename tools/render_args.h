@@ -19,6 +19,7 @@ struct RenderArgs {
   float hitEpsilon = 0.001f;
   std::string mode = "strict";
   unsigned threads = 0;
+  std::uint32_t debrisCap = 0;  // 0: the trace's own cap; else the trace's inputs re-simulated with this cap
   std::string backend = "cpu";
   std::string device;
 };

@@ -1,0 +1,155 @@
+// tests/gpu_test.cpp — the Vulkan back end on whatever device the machine has (lavapipe in CI): strict mode must equal
+// the CPU reference bit for bit on every shipped trace, fast mode must stay within its bounds, the GPU physics kernel
+// must match the CPU sim every tick, and the Vulkan validation layers must stay silent throughout.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+
+#include "render_cpu/render_cpu.h"
+#include "render_gpu/render_gpu.h"
+#include "test_paths.h"
+
+namespace rad {
+namespace {
+
+class Gpu : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ::setenv("RADIANCE_VK_VALIDATION", "1", 1);
+    auto r = render_gpu::makeGpuRenderer({});
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    gpu_ = std::move(*r).release();
+  }
+  static void TearDownTestSuite() {
+    EXPECT_EQ(gpu_->validationMessages(), 0u) << "the Vulkan validation layers reported problems";
+    delete gpu_;
+    gpu_ = nullptr;
+  }
+
+  static std::vector<replay::Frame> render(replay::Renderer& r, const replay::Trace& t, std::vector<std::uint32_t> ticks,
+                                           replay::RenderOptions o) {
+    std::vector<replay::Frame> frames;
+    const Status s = r.render(t, replay::FrameSet{std::move(ticks)}, o, [&](const replay::Frame& f) {
+      frames.push_back(f);
+      return success();
+    });
+    EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
+    return frames;
+  }
+
+  static replay::Trace load(const std::string& name) {
+    auto t = replay::readTraceFile(test::tracePath(name));
+    EXPECT_TRUE(t.ok());
+    return t.ok() ? std::move(t).value() : replay::Trace{};
+  }
+
+  static render_gpu::GpuRenderer* gpu_;
+};
+render_gpu::GpuRenderer* Gpu::gpu_ = nullptr;
+
+replay::RenderOptions sized(std::uint32_t w, std::uint32_t h, replay::Accuracy a) {
+  replay::RenderOptions o;
+  o.width = w;
+  o.height = h;
+  o.accuracy = a;
+  o.diagnostics = true;
+  return o;
+}
+
+TEST_F(Gpu, StrictIsBitExactWithTheCpuOnEveryShippedTrace) {
+  struct Case {
+    const char* trace;
+    std::uint32_t tick, w, h;
+  };
+  auto cpu = render_cpu::makeCpuRenderer();
+  for (const Case& c : {Case{"bench_1.rtrace", 1200, 97, 41}, Case{"bench_2.rtrace", 2000, 97, 41},
+                        Case{"bench_3.rtrace", 1700, 48, 27}, Case{"bench_4.rtrace", 2400, 48, 27},
+                        Case{"bench_warmup.rtrace", 400, 33, 19}, Case{"test_short.rtrace", 250, 31, 17},
+                        Case{"test_manual.rtrace", 450, 40, 22}, Case{"hard/twelve_balls.rtrace", 200, 48, 27},
+                        Case{"hard/wall_hug.rtrace", 150, 29, 31}, Case{"hard/cap_churn.rtrace", 305, 40, 22}}) {
+    SCOPED_TRACE(c.trace);
+    const replay::Trace t = load(c.trace);
+    const auto options = sized(c.w, c.h, replay::Accuracy::Strict);
+    const auto reference = render(*cpu, t, {c.tick}, options);
+    const auto frames = render(*gpu_, t, {c.tick}, options);
+    ASSERT_EQ(reference.size(), 1u);
+    ASSERT_EQ(frames.size(), 1u);
+    const replay::FrameDiff d = replay::compareFrames(reference[0], frames[0]);
+    EXPECT_TRUE(d.identical()) << d.hdrDifferingPixels << " pixels differ, max " << d.hdrMaxUlp << " ulp; "
+                               << d.stepsDiffering << " differ in march steps";
+    EXPECT_EQ(replay::hashHdr(reference[0]), replay::hashHdr(frames[0]));
+    EXPECT_EQ(reference[0].evals, frames[0].evals);
+  }
+}
+
+TEST_F(Gpu, FastModeStaysWithinItsBounds) {
+  const replay::Trace t = load("bench_2.rtrace");
+  auto cpu = render_cpu::makeCpuRenderer();
+  const auto reference = render(*cpu, t, {1500, 2000}, sized(64, 36, replay::Accuracy::Strict));
+  const auto frames = render(*gpu_, t, {1500, 2000}, sized(64, 36, replay::Accuracy::Fast));
+  ASSERT_EQ(frames.size(), 2u);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const replay::FrameDiff d = replay::compareFrames(reference[i], frames[i]);
+    EXPECT_EQ(d.nonFinite, 0u);
+    EXPECT_LE(static_cast<double>(d.displayOverOneLevel), 0.01 * static_cast<double>(d.pixels));
+    EXPECT_LE(d.displayMeanLevels, 0.5);
+  }
+}
+
+TEST_F(Gpu, PhysicsKernelMatchesTheCpuSimEveryTick) {
+  // test_manual toggles, clears and re-caps debris; cap_churn changes the cap while debris flies.
+  for (const char* name : {"test_manual.rtrace", "hard/cap_churn.rtrace"}) {
+    SCOPED_TRACE(name);
+    const replay::Trace t = load(name);
+    const std::uint64_t before = gpu_->physicsTicksVerified();
+    const auto frames = render(*gpu_, t, {0, t.meta.ticks}, sized(8, 8, replay::Accuracy::Strict));
+    EXPECT_EQ(frames.size(), 2u);
+    EXPECT_EQ(gpu_->physicsTicksVerified() - before, t.meta.ticks) << "every tick must be stepped and checked";
+  }
+}
+
+TEST_F(Gpu, DeviceIsListedWithFloatControls) {
+  auto devices = render_gpu::listDevices();
+  ASSERT_TRUE(devices.ok());
+  ASSERT_FALSE(devices->empty());
+  EXPECT_FALSE(gpu_->device().name.empty());
+  EXPECT_EQ(gpu_->device().uuid.size(), 32u);
+}
+
+// Bad environments and bad requests: a clear message and the documented exit status, never a crash.
+int radianceStatus(const std::string& env, const std::string& args, std::string* err) {
+  const std::string errFile = "/tmp/radiance-gpu-test-" + std::to_string(::getpid()) + ".err";
+  const std::string cmd = env + " " + test::radianceBinary() + " " + args + " >/dev/null 2>" + errFile;
+  const int raw = std::system(cmd.c_str());
+  std::ifstream in(errFile);
+  err->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::remove(errFile.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+TEST(GpuCli, UnknownDeviceNoDeviceAndBadSizes) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  std::string err;
+  EXPECT_EQ(radianceStatus("", "render --backend gpu --device no-such-gpu --trace " + trace + " --size 8x8 -o /tmp/rgx", &err), 2);
+  EXPECT_NE(err.find("no Vulkan device matches 'no-such-gpu'"), std::string::npos) << err;
+  EXPECT_EQ(radianceStatus("", "render --backend gpu --device 42 --trace " + trace + " --size 8x8 -o /tmp/rgx", &err), 2);
+  EXPECT_NE(err.find("no Vulkan device 42"), std::string::npos) << err;
+  for (const char* env : {"VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json"}) {
+    EXPECT_EQ(radianceStatus(env, "devices", &err), 3) << err;
+    EXPECT_NE(err.find("Vulkan"), std::string::npos) << err;
+    EXPECT_EQ(radianceStatus(env, "validate --trace " + trace + " --size 8x8", &err), 3) << err;
+  }
+  EXPECT_EQ(radianceStatus("", "render --backend gpu --trace " + trace + " --size 0x8 -o /tmp/rgx", &err), 2);
+  EXPECT_NE(err.find("size 0x8 is outside"), std::string::npos) << err;
+  EXPECT_EQ(radianceStatus("", "render --backend gpu --trace " + trace + " --size 7680x4320 -o /tmp/rgx", &err), 2);
+  EXPECT_NE(err.find("outside 1x1..3840x2160"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace rad
