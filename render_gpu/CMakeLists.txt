@@ -54,5 +54,3 @@ add_library(radiance_render_gpu STATIC gpu_context.cpp gpu_renderer.cpp)
 add_dependencies(radiance_render_gpu radiance_kernels)
 target_include_directories(radiance_render_gpu PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(radiance_render_gpu PUBLIC radiance_replay PRIVATE radiance_flags Vulkan::Vulkan fmt::fmt)
-# `VkFooInfo info{VK_STRUCTURE_TYPE_FOO}` (sType set, the rest zero) is the idiom of Vulkan code; it is not a bug here.
-target_compile_options(radiance_render_gpu PRIVATE -Wno-missing-field-initializers)

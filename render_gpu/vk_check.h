@@ -3,6 +3,10 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
+// `VkFooInfo info{VK_STRUCTURE_TYPE_FOO}` (sType set, every other member zero) is the idiom of Vulkan code, not a
+// forgotten field; -Wextra would flag each one.
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
 #include <string>
 
 #include "sim/result.h"
