@@ -23,7 +23,7 @@ using uint = std::uint32_t;
 }  // namespace rad::shade
 #define SHADE_BEGIN namespace rad::shade {
 #define SHADE_END }
-#define SHADE_FN inline
+#define SHADE_FN [[gnu::always_inline]] inline
 #define SHADE_CONST constexpr
 #define PRECISE
 #else
