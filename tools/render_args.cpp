@@ -16,7 +16,7 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--steps", a.steps, "Primary-ray march steps, 1..1024 (default: the trace's setting, 72)");
   cmd->add_option("--shadow-steps", a.shadowSteps, "Soft-shadow march steps, 1..160")->capture_default_str();
   cmd->add_option("--hit-epsilon", a.hitEpsilon, "Scene distance below which a ray hits")->capture_default_str();
-  cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic)")
+  cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic; the CPU reference always renders strict)")
       ->check(CLI::IsMember({"strict", "fast"}))
       ->capture_default_str();
   cmd->add_option("--threads", a.threads, "CPU threads (0: every core)")->capture_default_str();
