@@ -64,16 +64,6 @@ SHADE_FN float clamp01(float x) {
   return min(max(x, 0.0f), 1.0f);
 }
 
-SHADE_FN float saturateMix(float a, float b, float t) {
-  PRECISE float r = a + (b - a) * t;
-  return r;
-}
-
-SHADE_FN vec3 mix3(vec3 a, vec3 b, float t) {
-  PRECISE vec3 r = a + (b - a) * t;
-  return r;
-}
-
 struct SinCos {
   float s;
   float c;
