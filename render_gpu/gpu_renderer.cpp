@@ -289,7 +289,7 @@ class VulkanRenderer final : public GpuRenderer {
     if (options_.verifyPhysics) {
       const auto* gpu = static_cast<const sim::Particle*>(buffers_[2].mapped);
       const std::uint64_t gpuHash = sim::hashDebris({gpu, state.debris.size()});
-      const std::uint64_t cpuHash = sim::hashState(state).parts[static_cast<int>(sim::Part::Debris)];
+      const std::uint64_t cpuHash = sim::hashDebris(state.debris);
       if (gpuHash != cpuHash) {
         return checkFailed(fmt::format("GPU physics diverged from the CPU sim at tick {}: debris hash {:#018x} on {}, "
                                        "{:#018x} on the CPU", state.game.tick, gpuHash, ctx_->info.name, cpuHash));

@@ -43,12 +43,6 @@ class Gpu : public ::testing::Test {
     return frames;
   }
 
-  static replay::Trace load(const std::string& name) {
-    auto t = replay::readTraceFile(test::tracePath(name));
-    EXPECT_TRUE(t.ok());
-    return t.ok() ? std::move(t).value() : replay::Trace{};
-  }
-
   static render_gpu::GpuRenderer* gpu_;
 };
 render_gpu::GpuRenderer* Gpu::gpu_ = nullptr;
@@ -74,7 +68,7 @@ TEST_F(Gpu, StrictIsBitExactWithTheCpuOnEveryShippedTrace) {
                         Case{"test_manual.rtrace", 450, 40, 22}, Case{"hard/twelve_balls.rtrace", 200, 48, 27},
                         Case{"hard/wall_hug.rtrace", 150, 29, 31}, Case{"hard/cap_churn.rtrace", 305, 40, 22}}) {
     SCOPED_TRACE(c.trace);
-    const replay::Trace t = load(c.trace);
+    const replay::Trace t = test::loadTrace(c.trace);
     const auto options = sized(c.w, c.h, replay::Accuracy::Strict);
     const auto reference = render(*cpu, t, {c.tick}, options);
     const auto frames = render(*gpu_, t, {c.tick}, options);
@@ -89,7 +83,7 @@ TEST_F(Gpu, StrictIsBitExactWithTheCpuOnEveryShippedTrace) {
 }
 
 TEST_F(Gpu, FastModeStaysWithinItsBounds) {
-  const replay::Trace t = load("bench_2.rtrace");
+  const replay::Trace t = test::loadTrace("bench_2.rtrace");
   auto cpu = render_cpu::makeCpuRenderer();
   const auto reference = render(*cpu, t, {1500, 2000}, sized(64, 36, replay::Accuracy::Strict));
   const auto frames = render(*gpu_, t, {1500, 2000}, sized(64, 36, replay::Accuracy::Fast));
@@ -106,7 +100,7 @@ TEST_F(Gpu, PhysicsKernelMatchesTheCpuSimEveryTick) {
   // test_manual toggles, clears and re-caps debris; cap_churn changes the cap while debris flies.
   for (const char* name : {"test_manual.rtrace", "hard/cap_churn.rtrace"}) {
     SCOPED_TRACE(name);
-    const replay::Trace t = load(name);
+    const replay::Trace t = test::loadTrace(name);
     const std::uint64_t before = gpu_->physicsTicksVerified();
     const auto frames = render(*gpu_, t, {0, t.meta.ticks}, sized(8, 8, replay::Accuracy::Strict));
     EXPECT_EQ(frames.size(), 2u);

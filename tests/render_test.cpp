@@ -17,12 +17,6 @@ using replay::PackedScene;
 using replay::RenderOptions;
 using replay::RenderSettings;
 
-replay::Trace load(const std::string& name) {
-  auto t = replay::readTraceFile(test::tracePath(name));
-  EXPECT_TRUE(t.ok()) << (t.ok() ? "" : t.error().message);
-  return t.ok() ? std::move(t).value() : replay::Trace{};
-}
-
 RenderOptions sized(std::uint32_t w, std::uint32_t h) {
   RenderOptions o;
   o.width = w;
@@ -97,7 +91,7 @@ TEST(Stability, ShippedTracesAtOddSizes) {
                         Case{"bench_warmup.rtrace", 400, 30, 17}, Case{"test_manual.rtrace", 450, 31, 19},
                         Case{"hard/twelve_balls.rtrace", 200, 48, 27}, Case{"hard/wall_hug.rtrace", 101, 48, 27},
                         Case{"hard/cap_churn.rtrace", 305, 48, 27}}) {
-    const replay::Trace t = load(c.trace);
+    const replay::Trace t = test::loadTrace(c.trace);
     const RenderOptions o = sized(c.w, c.h);
     expectStable(sceneAt(t, c.tick, o), o, std::string(c.trace) + " tick " + std::to_string(c.tick));
   }
@@ -106,7 +100,7 @@ TEST(Stability, ShippedTracesAtOddSizes) {
 // ---- Sizes and budgets -------------------------------------------------------------------------------------------
 
 TEST(Stability, TinyAndOddSizes) {
-  const replay::Trace t = load("bench_2.rtrace");
+  const replay::Trace t = test::loadTrace("bench_2.rtrace");
   for (auto [w, h] : {std::pair{1u, 1u}, {2u, 2u}, {3u, 7u}, {200u, 9u}, {9u, 200u}, {17u, 1u}}) {
     const RenderOptions o = sized(w, h);
     expectStable(sceneAt(t, 2000, o), o, std::to_string(w) + "x" + std::to_string(h));
@@ -114,7 +108,7 @@ TEST(Stability, TinyAndOddSizes) {
 }
 
 TEST(Stability, StepBudgetsOneAnd1024) {
-  const replay::Trace t = load("bench_1.rtrace");
+  const replay::Trace t = test::loadTrace("bench_1.rtrace");
   for (std::uint32_t steps : {1u, 1024u}) {
     RenderOptions o = sized(40, 24);
     o.steps = steps;
@@ -127,7 +121,7 @@ TEST(Stability, StepBudgetsOneAnd1024) {
 }
 
 TEST(Stability, BrightnessAndGlowExtremes) {
-  const replay::Trace t = load("hard/twelve_balls.rtrace");
+  const replay::Trace t = test::loadTrace("hard/twelve_balls.rtrace");
   auto s = replay::stateAt(t, 250);
   ASSERT_TRUE(s.ok());
   for (auto [brightness, glow] : {std::pair{0.0f, 0.0f}, {10.0f, 10.0f}, {0.0f, 10.0f}, {10.0f, 0.0f}}) {
@@ -205,7 +199,7 @@ TEST(Stability, EmptyFieldAndEscapingRays) {
 }
 
 TEST(Stability, GrazingRaysAlongFloorAndWalls) {
-  const replay::Trace t = load("bench_1.rtrace");
+  const replay::Trace t = test::loadTrace("bench_1.rtrace");
   const RenderOptions o = sized(40, 24);
   const PackedScene scene = sceneAt(t, 600, o);
   // Rays skimming just above the floor and just inside a wall: they crawl, and must stay finite and in budget.

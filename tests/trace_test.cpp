@@ -33,12 +33,6 @@ std::string hex(std::uint64_t v) {
   return buf;
 }
 
-Trace load(const std::string& name) {
-  auto t = readTraceFile(test::tracePath(name));
-  EXPECT_TRUE(t.ok()) << (t.ok() ? "" : t.error().message);
-  return t.ok() ? std::move(t).value() : Trace{};
-}
-
 Trace small(std::uint32_t ticks, std::uint32_t keyframeInterval) {
   Metadata m;
   m.name = "small";
@@ -59,7 +53,7 @@ TEST(Golden, EveryShippedTraceVerifiesToItsGoldenHash) {
   ASSERT_GE(golden.size(), 7u);
   for (const auto& [file, hash] : golden) {
     SCOPED_TRACE(file);
-    const Trace t = load(file);
+    const Trace t = test::loadTrace(file);
     auto r = verify(t);
     ASSERT_TRUE(r.ok());
     EXPECT_FALSE(r->divergence.has_value()) << describe(*r->divergence);
@@ -72,7 +66,7 @@ TEST(Golden, CanonicalRunsAreFortySecondsWithTheirOwnSeeds) {
   std::set<std::uint64_t> seeds;
   int manyBallRuns = 0;
   for (const char* name : {"bench_1.rtrace", "bench_2.rtrace", "bench_3.rtrace", "bench_4.rtrace"}) {
-    const Trace t = load(name);
+    const Trace t = test::loadTrace(name);
     EXPECT_EQ(t.meta.ticks, 2400u);
     EXPECT_TRUE(t.meta.autoplay);
     seeds.insert(t.meta.seed);
@@ -90,7 +84,7 @@ TEST(Golden, CanonicalRunsAreFortySecondsWithTheirOwnSeeds) {
 
 TEST(Golden, ChangingBehaviourChangesTheHash) {
   // The golden hashes are only worth something if they move when the game does: flip one button in one tick.
-  Trace t = load("bench_1.rtrace");
+  Trace t = test::loadTrace("bench_1.rtrace");
   Script script{t.inputs, t.events};
   script.inputs[1000].buttons ^= sim::kSpawnOne;
   const Trace changed = record(t.meta, script);
@@ -107,7 +101,7 @@ TEST(Record, SameInputsGiveIdenticalBytes) {
 TEST(Record, ShippedTracesReRecordToTheSameInputsHashesAndKeyframes) {
   for (const char* name : {"bench_2.rtrace", "test_manual.rtrace"}) {
     SCOPED_TRACE(name);
-    const Trace t = load(name);
+    const Trace t = test::loadTrace(name);
     const Trace again = record(t.meta, Script{t.inputs, t.events});
     EXPECT_EQ(again.hashes, t.hashes);
     ASSERT_EQ(again.keyframes.size(), t.keyframes.size());
@@ -128,7 +122,7 @@ TEST(Record, EncodeDecodeRoundTrip) {
 }
 
 TEST(Record, FortySecondTraceWithoutKeyframesIsUnder64KB) {
-  const Trace t = load("bench_1.rtrace");
+  const Trace t = test::loadTrace("bench_1.rtrace");
   Metadata m = t.meta;
   m.keyframeInterval = 0;
   const auto bytes = encodeTrace(record(m, Script{t.inputs, t.events}));
@@ -138,7 +132,7 @@ TEST(Record, FortySecondTraceWithoutKeyframesIsUnder64KB) {
 // ---- Seeking -----------------------------------------------------------------------------------------------------
 
 TEST(Seek, FromKeyframeEqualsFromTickZero) {
-  const Trace t = load("bench_2.rtrace");
+  const Trace t = test::loadTrace("bench_2.rtrace");
   ASSERT_FALSE(t.keyframes.empty());
   for (std::uint32_t tick : {0u, 1u, 599u, 600u, 601u, 1337u, 1800u, 2399u, 2400u}) {
     SCOPED_TRACE(tick);
@@ -156,7 +150,7 @@ TEST(Seek, FromKeyframeEqualsFromTickZero) {
 // ---- Desync ------------------------------------------------------------------------------------------------------
 
 TEST(Desync, MutatedInputIsFoundAtItsTickAndPart) {
-  Trace t = load("bench_1.rtrace");
+  Trace t = test::loadTrace("bench_1.rtrace");
   t.inputs[700].buttons |= sim::kSpawnRgb;  // three extra balls appear during tick 700 -> state 701
   auto r = verify(t);
   ASSERT_TRUE(r.ok());
@@ -167,7 +161,7 @@ TEST(Desync, MutatedInputIsFoundAtItsTickAndPart) {
 }
 
 TEST(Desync, DamagedKeyframeIsCaught) {
-  Trace t = load("test_manual.rtrace");
+  Trace t = test::loadTrace("test_manual.rtrace");
   ASSERT_GE(t.keyframes.size(), 2u);
   auto state = decodeKeyframe(t.keyframes[1], "k");
   ASSERT_TRUE(state.ok());
@@ -182,7 +176,7 @@ TEST(Desync, DamagedKeyframeIsCaught) {
 }
 
 TEST(Diff, FindsFirstDivergentTickAndPart) {
-  const Trace a = load("bench_3.rtrace");
+  const Trace a = test::loadTrace("bench_3.rtrace");
   Script script{a.inputs, a.events};
   script.inputs[1234].buttons |= sim::kToggleDebris;
   const Trace b = record(a.meta, script);
