@@ -36,6 +36,7 @@ struct RenderOptions {
   Accuracy accuracy = Accuracy::Strict;
   unsigned threads = 0;  // CPU back end: 0 = every core
   bool diagnostics = false;
+  bool images = true;  // false: timing and counts only (the benchmark); a GPU then reads nothing back
 };
 Status checkOptions(const RenderOptions& options);
 

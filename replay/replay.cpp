@@ -165,6 +165,13 @@ Trace record(const Metadata& meta, const Script& script) {
   return t;
 }
 
+Trace withDebrisCap(const Trace& trace, std::uint32_t cap) {
+  if (cap == trace.meta.debrisCap) return trace;
+  Metadata meta = trace.meta;
+  meta.debrisCap = cap;
+  return record(meta, Script{trace.inputs, trace.events});
+}
+
 // ---- Replay ------------------------------------------------------------------------------------------------------
 
 std::string describe(const Divergence& d) {

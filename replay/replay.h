@@ -118,6 +118,9 @@ std::string scriptActions();
 
 // `meta.ticks` and `script.inputs.size()` must agree.
 Trace record(const Metadata& meta, const Script& script);
+// The same inputs re-simulated with another debris cap. The debris draws from its own RNG stream, so balls and
+// bricks play out exactly as recorded; only the debris differs. Returns the trace unchanged when the cap is its own.
+Trace withDebrisCap(const Trace& trace, std::uint32_t cap);
 
 // ---- Replay ------------------------------------------------------------------------------------------------------
 

@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   cli::addRenderCommand(app, run);
   cli::addValidateCommand(app, run);
   cli::addDevicesCommand(app, run);
+  cli::addBenchCommands(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

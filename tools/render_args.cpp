@@ -35,12 +35,7 @@ void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
 Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   auto trace = replay::readTraceFile(a.trace);
   if (!trace) return trace.error();
-  if (a.debrisCap != 0 && a.debrisCap != trace->meta.debrisCap) {
-    // The debris draws from its own RNG stream, so only the debris differs from the recorded run.
-    replay::Metadata meta = trace->meta;
-    meta.debrisCap = a.debrisCap;
-    *trace = replay::record(meta, replay::Script{trace->inputs, trace->events});
-  }
+  if (a.debrisCap != 0) *trace = replay::withDebrisCap(*trace, a.debrisCap);
   auto frames = replay::parseFrames(a.frames, trace->meta.ticks);
   if (!frames) return frames.error();
   auto size = replay::parseSize(a.size);

@@ -1,0 +1,151 @@
+// tools/bench/bench.h — the benchmark (SPEC §6): telemetry, the score and its outlier rules, statistics, the run
+// protocol over the Renderer interface, and the result files (JSON, CSV, self-contained HTML report).
+//
+//   Telemetry ........ one sample per 0.1 s of trace time; CSV in and out (`radiance score` re-scores any file)
+//   Score ............ per-sample score, percentiles, the spike and burst rules, per-run and overall statistics
+//   Presets .......... Default, "RTX 5090", Extreme, quick; every setting overridable
+//   Protocol ......... warm-up, measured runs, frames in flight, self-verification against the CPU reference
+//   Results .......... JSON, telemetry CSV and the HTML report
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "replay/renderer.h"
+
+namespace rad::bench {
+
+// ---- Telemetry ---------------------------------------------------------------------------------------------------
+
+inline constexpr std::uint32_t kTicksPerSample = 6;  // 0.1 s of trace time at 60 ticks per second
+
+struct Sample {
+  std::uint32_t run = 1;      // measured run, 1-based
+  double timeS = 0.0;         // trace time at the end of the sample's window
+  double fps = 0.0;           // frames in the window / wall time from the previous window's last frame to its last
+  double gpuMs = 0.0;         // mean device time per frame (GPU timestamps; the CPU back end's own render time)
+  std::uint32_t bricks = 0, debris = 0, balls = 0;
+  std::uint32_t frames = 0;   // frames rendered in the window
+};
+
+// The CSV has a header naming at least time_s, fps, bricks, debris and balls; `run` and `gpu_ms` are optional and
+// other columns are ignored. Rows without a `run` all belong to run 1. Bad input: exit status 2 with the line.
+Result<std::vector<Sample>> parseTelemetryCsv(std::string_view text);
+// Writes what parseTelemetryCsv reads back, plus each sample's outlier flags (0 = kept).
+std::string formatTelemetryCsv(std::span<const Sample> samples, std::span<const std::uint8_t> flags);
+
+// ---- Score -------------------------------------------------------------------------------------------------------
+
+// Why a sample was flagged (bits; 0 = not an outlier).
+enum OutlierFlag : std::uint8_t { kHighSpike = 1, kLowSpike = 2, kHighBurst = 4 };
+std::string outlierReason(std::uint8_t flags);  // "high spike", "high burst of 3"... for tooltips
+
+// Linear interpolation between closest ranks: position p·(n−1) in the sorted values. NaN for an empty set.
+double percentile(std::vector<double> values, double p);
+// The outlier rules of SPEC §6 over one run's FPS samples in order; none flagged when n < 3.
+std::vector<std::uint8_t> findOutliers(std::span<const double> fps);
+// sqrt(W·H) · FPS · (1 + debris/320) · (1 + (balls−1)/4) · (1 + bricks/80) / 64
+double sampleScore(const Sample& s, std::uint32_t width, std::uint32_t height);
+
+struct Stats {
+  std::uint32_t run = 0;         // 0 for the overall row
+  std::size_t samples = 0, outliers = 0;
+  double score = 0.0;            // mean score of the non-outlier samples
+  double avgFps = 0.0, medianFps = 0.0, minFps = 0.0, maxFps = 0.0;  // all samples
+  double cleanedAvgFps = 0.0, cleanedMinFps = 0.0, cleanedMaxFps = 0.0;  // non-outliers (NaN when none)
+  double low1Fps = 0.0, low01Fps = 0.0;  // mean FPS of the slowest 1 % and 0.1 % of samples (at least one)
+  double gpuMsP50 = 0.0, gpuMsP95 = 0.0, gpuMsP99 = 0.0;
+};
+
+struct Scored {
+  std::vector<std::uint8_t> flags;  // per sample, in the order given
+  std::vector<Stats> runs;          // in order of first appearance
+  Stats overall;
+  double stability = 1.0;           // worst run's average FPS / best run's
+  bool fallingRunOverRun = false;   // every run slower than the one before and the last ≥ 3 % below the first
+  bool manyOutliers = false;        // more than 10 % of all samples flagged
+};
+// Groups the samples by run (each run's samples in the order given), flags outliers per run, and computes the score
+// (the mean over every run's non-outlier samples) and the statistics.
+Scored scoreSamples(std::span<const Sample> samples, std::uint32_t width, std::uint32_t height);
+
+// ---- Presets -----------------------------------------------------------------------------------------------------
+
+struct Settings {
+  std::string preset;                 // the preset these settings started from
+  std::uint32_t width = 854, height = 480;
+  std::uint32_t debris = 80;          // debris cap the canonical traces are re-simulated with
+  std::uint32_t steps = 72;
+  std::uint32_t frameStep = 1;        // render every k-th tick (k divides 6 or is 6)
+  std::uint32_t runs = 1;             // 1 (single) or 4 (multi)
+  std::uint32_t warmupTicks = 60;     // the warm-up renders the first second of bench_warmup
+  std::uint32_t verifyFrames = 2;     // strict frames per run checked against the CPU reference
+  std::uint32_t verifyWidth = 256, verifyHeight = 144;  // at most this size (the run's own if smaller)
+  replay::Accuracy accuracy = replay::Accuracy::Fast;
+};
+std::vector<std::string> presetNames();                 // default, rtx5090, extreme, quick
+Result<Settings> presetSettings(std::string_view name); // "RTX 5090" and "rtx5090" both name the 720p preset
+Status checkSettings(const Settings& s);
+
+// ---- Protocol ----------------------------------------------------------------------------------------------------
+
+struct TraceInfo {
+  std::string name;         // bench_1 ...
+  std::uint64_t fileHash = 0;   // XXH3 of the file's bytes
+  std::uint64_t finalHash = 0;  // state hash after the last tick (as recorded, and verified before the run)
+  std::uint32_t ticks = 0;
+};
+
+struct Verification {
+  std::uint32_t run = 0, tick = 0;
+  std::uint64_t referenceHash = 0, testHash = 0;  // HDR hashes: CPU reference, back end under test
+  bool identical() const { return referenceHash == testHash; }
+};
+
+struct Progress {
+  std::string phase;  // "warm-up", "run 2/4", "verify run 2"
+  std::uint32_t frame = 0, frames = 0;
+  double fpsSoFar = 0.0;
+};
+
+struct Environment {
+  std::string backend, device, driver, vulkanVersion;
+  std::string build, machine;
+};
+
+struct BenchResult {
+  Settings settings;
+  Environment environment;
+  std::vector<TraceInfo> traces;
+  std::vector<Sample> samples;
+  std::vector<Verification> verifications;
+  Scored scored;
+  bool complete = true;       // false when stopped early (Ctrl-C): what was measured is kept
+  std::string started;        // local time, "2026-12-13 10:15:00"
+  double wallSeconds = 0.0;
+  bool verified() const;      // every verification identical and at least one ran
+};
+
+struct RunHooks {
+  std::function<void(const Progress&)> progress;  // called after every frame
+  const std::atomic<bool>* stop = nullptr;         // set (e.g. by SIGINT) to stop after the current frame
+};
+
+// Runs the protocol with `renderer` (the back end measured) and `reference` (the CPU reference for the verification).
+Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tracesDir, replay::Renderer& renderer,
+                                 replay::Renderer& reference, const RunHooks& hooks);
+
+// ---- Results -----------------------------------------------------------------------------------------------------
+
+std::string resultJson(const BenchResult& r);
+// One HTML file with the charting library inlined: opens offline.
+std::string reportHtml(const BenchResult& r);
+// "benchmark_2026-12-13_101500" from the result's start time.
+std::string resultBaseName(const BenchResult& r);
+
+}  // namespace rad::bench

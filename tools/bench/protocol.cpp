@@ -1,0 +1,302 @@
+// tools/bench/protocol.cpp — presets and the run protocol of SPEC §6.
+//
+//   Presets .......... the four named workloads
+//   Traces ........... the canonical traces, verified before anything is timed
+//   Runs ............. warm-up (discarded), then the measured runs: frames -> 0.1 s samples
+//   Verification ..... a few strict frames per run, back end under test against the CPU reference
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <iterator>
+
+#include <fmt/format.h>
+#include <xxhash.h>
+
+#include "bench.h"
+
+namespace rad::bench {
+
+// ---- Presets -----------------------------------------------------------------------------------------------------
+
+namespace {
+
+struct Preset {
+  const char* name;
+  const char* alias;
+  Settings settings;
+};
+
+Settings make(const char* name, std::uint32_t w, std::uint32_t h, std::uint32_t debris, std::uint32_t frameStep) {
+  Settings s;
+  s.preset = name;
+  s.width = w;
+  s.height = h;
+  s.debris = debris;
+  s.frameStep = frameStep;
+  return s;
+}
+
+// Default and "RTX 5090" render every tick; Extreme renders one frame per 0.1 s sample (it is 20x the work of
+// Default per frame). The quick preset is sized to finish in about two minutes on 2 cores with lavapipe.
+const Preset kPresets[] = {
+    {"default", "Default", make("default", 854, 480, 80, 1)},
+    {"rtx5090", "RTX 5090", make("rtx5090", 1280, 720, 80, 1)},
+    {"extreme", "Extreme", make("extreme", 1920, 1080, 640, 6)},
+    {"quick", "Quick", make("quick", 96, 54, 80, 6)},
+};
+
+}  // namespace
+
+std::vector<std::string> presetNames() {
+  std::vector<std::string> names;
+  for (const Preset& p : kPresets) names.emplace_back(p.name);
+  return names;
+}
+
+Result<Settings> presetSettings(std::string_view name) {
+  for (const Preset& p : kPresets) {
+    if (name == p.name || name == p.alias) return p.settings;
+  }
+  return badInput(fmt::format("unknown preset '{}': choose default, rtx5090 (\"RTX 5090\"), extreme or quick", name));
+}
+
+Status checkSettings(const Settings& s) {
+  if (s.runs != 1 && s.runs != 4) return badInput(fmt::format("--runs must be 1 or 4, not {}", s.runs));
+  if (s.frameStep == 0 || (kTicksPerSample % s.frameStep != 0)) {
+    return badInput(fmt::format("frame step {} must divide {} (each 0.1 s sample needs whole frames)", s.frameStep,
+                                kTicksPerSample));
+  }
+  if (s.debris > sim::kMaxDebrisCap || (s.debris != 0 && s.debris < sim::kMinDebrisCap)) {
+    return badInput(fmt::format("--debris must be 0 or {}..{}, not {}", sim::kMinDebrisCap, sim::kMaxDebrisCap, s.debris));
+  }
+  replay::RenderOptions o;
+  o.width = s.width;
+  o.height = s.height;
+  o.steps = s.steps;
+  return replay::checkOptions(o);
+}
+
+bool BenchResult::verified() const {
+  if (verifications.empty()) return false;
+  for (const Verification& v : verifications) {
+    if (!v.identical()) return false;
+  }
+  return true;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// ---- Traces ------------------------------------------------------------------------------------------------------
+
+struct LoadedTrace {
+  TraceInfo info;
+  replay::Trace trace;
+};
+
+Result<LoadedTrace> loadCanonical(const std::string& dir, const std::string& name, std::uint32_t debris) {
+  const std::string path = dir + "/" + name + ".rtrace";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return badInput(fmt::format("cannot open canonical trace {} (use --traces DIR to say where traces/ is)", path));
+  }
+  const std::vector<char> bytes{std::istreambuf_iterator<char>(in), {}};
+  auto trace = replay::decodeTrace({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, path);
+  if (!trace) return trace.error();
+  // A trace that does not replay means this build's sim is not the one that recorded it: nothing would compare.
+  auto verified = replay::verify(*trace);
+  if (!verified) return verified.error();
+  if (verified->divergence) {
+    return checkFailed(fmt::format("canonical trace {} does not replay on this build: {}", path,
+                                   replay::describe(*verified->divergence)));
+  }
+  LoadedTrace out;
+  out.info = {name, XXH3_64bits(bytes.data(), bytes.size()), verified->finalHash, trace->meta.ticks};
+  const std::uint32_t cap = debris == 0 ? trace->meta.debrisCap : debris;
+  out.trace = replay::withDebrisCap(*trace, cap);
+  if (debris == 0) {
+    // No debris at all: the canonical inputs with debris switched off from the first tick.
+    replay::Script script{out.trace.inputs, out.trace.events};
+    script.inputs.front().buttons = static_cast<std::uint16_t>(script.inputs.front().buttons | sim::kToggleDebris);
+    out.trace = replay::record(out.trace.meta, script);
+  }
+  return out;
+}
+
+replay::FrameSet runFrames(std::uint32_t firstTick, std::uint32_t lastTick, std::uint32_t step) {
+  replay::FrameSet set;
+  for (std::uint32_t t = firstTick; t <= lastTick; t += step) set.ticks.push_back(t);
+  return set;
+}
+
+// ---- Runs --------------------------------------------------------------------------------------------------------
+
+class RunRecorder {
+ public:
+  RunRecorder(std::uint32_t run, std::uint32_t frameStep, std::vector<Sample>& out)
+      : run_(run), framesPerSample_(kTicksPerSample / frameStep), out_(out) {}
+
+  void start() { windowStart_ = Clock::now(); }
+
+  void add(const replay::Frame& f) {
+    const Clock::time_point now = Clock::now();
+    gpuMs_ += f.milliseconds;
+    if (++frames_ < framesPerSample_) return;
+    Sample s;
+    s.run = run_;
+    s.timeS = static_cast<double>(f.tick) / static_cast<double>(sim::kTicksPerSecond);
+    s.fps = static_cast<double>(frames_) / std::chrono::duration<double>(now - windowStart_).count();
+    s.gpuMs = gpuMs_ / static_cast<double>(frames_);
+    s.bricks = f.counts.bricks;
+    s.debris = f.counts.debris;
+    s.balls = f.counts.balls;
+    s.frames = frames_;
+    out_.push_back(s);
+    windowStart_ = now;
+    frames_ = 0;
+    gpuMs_ = 0.0;
+  }
+
+ private:
+  std::uint32_t run_, framesPerSample_;
+  std::vector<Sample>& out_;
+  Clock::time_point windowStart_;
+  std::uint32_t frames_ = 0;
+  double gpuMs_ = 0.0;
+};
+
+// Renders `frames`; every frame goes to `onFrame`. Returns false when the stop flag ended it early.
+Result<bool> renderTimed(replay::Renderer& renderer, const replay::Trace& trace, const replay::FrameSet& frames,
+                         const replay::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
+                         const std::function<void(const replay::Frame&)>& onFrame) {
+  bool stopped = false;
+  std::uint32_t done = 0;
+  const Clock::time_point start = Clock::now();
+  const Status s = renderer.render(trace, frames, options, [&](const replay::Frame& f) -> Status {
+    onFrame(f);
+    ++done;
+    if (hooks.progress) {
+      hooks.progress({phase, done, static_cast<std::uint32_t>(frames.ticks.size()), done / secondsSince(start)});
+    }
+    if (hooks.stop != nullptr && hooks.stop->load()) {
+      stopped = true;
+      return checkFailed("stopped");
+    }
+    return success();
+  });
+  if (stopped) return false;
+  if (!s) return s.error();
+  return true;
+}
+
+// ---- Verification ------------------------------------------------------------------------------------------------
+
+// `count` ticks spread evenly over the run, on its frame grid.
+std::vector<std::uint32_t> verifyTicks(std::uint32_t lastTick, std::uint32_t step, std::uint32_t count) {
+  std::vector<std::uint32_t> ticks;
+  for (std::uint32_t i = 1; i <= count; ++i) {
+    std::uint32_t t = static_cast<std::uint32_t>(std::uint64_t{lastTick} * i / (count + 1));
+    t = std::max(step, t / step * step);
+    if (ticks.empty() || ticks.back() != t) ticks.push_back(t);
+  }
+  return ticks;
+}
+
+Result<bool> verifyRun(const Settings& s, std::uint32_t run, const replay::Trace& trace, replay::Renderer& renderer,
+                       replay::Renderer& reference, const RunHooks& hooks, std::vector<Verification>& out) {
+  replay::FrameSet frames{verifyTicks(trace.meta.ticks, s.frameStep, s.verifyFrames)};
+  if (frames.ticks.empty()) return true;
+  replay::RenderOptions o;
+  o.width = std::min(s.width, s.verifyWidth);
+  o.height = std::min(s.height, s.verifyHeight);
+  o.steps = s.steps;
+  o.accuracy = replay::Accuracy::Strict;
+  std::vector<std::uint64_t> expected;
+  const std::string phase = fmt::format("verify run {}", run);
+  auto ref = renderTimed(reference, trace, frames, o, hooks, phase + " (CPU reference)",
+                         [&](const replay::Frame& f) { expected.push_back(replay::hashHdr(f) ^ replay::hashDisplay(f)); });
+  if (!ref || !*ref) return ref;
+  std::size_t i = 0;
+  return renderTimed(renderer, trace, frames, o, hooks, phase, [&](const replay::Frame& f) {
+    out.push_back({run, f.tick, expected[i++], replay::hashHdr(f) ^ replay::hashDisplay(f)});
+  });
+}
+
+std::string localTime(const char* format) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, format, &tm);
+  return buf;
+}
+
+}  // namespace
+
+Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tracesDir, replay::Renderer& renderer,
+                                 replay::Renderer& reference, const RunHooks& hooks) {
+  if (auto s = checkSettings(settings); !s) return s.error();
+  BenchResult result;
+  result.settings = settings;
+  result.environment.backend = renderer.name();
+  result.started = localTime("%Y-%m-%d %H:%M:%S");
+  const Clock::time_point began = Clock::now();
+
+  auto warmup = loadCanonical(tracesDir, "bench_warmup", settings.debris);
+  if (!warmup) return warmup.error();
+  std::vector<LoadedTrace> runs;
+  for (std::uint32_t r = 1; r <= settings.runs; ++r) {
+    auto t = loadCanonical(tracesDir, fmt::format("bench_{}", r), settings.debris);
+    if (!t) return t.error();
+    result.traces.push_back(t->info);
+    runs.push_back(std::move(*t));
+  }
+
+  replay::RenderOptions options;
+  options.width = settings.width;
+  options.height = settings.height;
+  options.steps = settings.steps;
+  options.accuracy = settings.accuracy;
+  options.images = false;
+
+  // Warm-up: pipelines built, caches and clocks up; nothing recorded.
+  const std::uint32_t warmupLast = std::min(settings.warmupTicks, warmup->trace.meta.ticks);
+  auto warmed = renderTimed(renderer, warmup->trace, runFrames(settings.frameStep, warmupLast, settings.frameStep),
+                            options, hooks, "warm-up", [](const replay::Frame&) {});
+  if (!warmed) return warmed.error();
+  result.complete = *warmed;
+
+  for (std::uint32_t r = 1; r <= settings.runs && result.complete; ++r) {
+    const replay::Trace& trace = runs[r - 1].trace;
+    const replay::FrameSet frames = runFrames(settings.frameStep, trace.meta.ticks, settings.frameStep);
+    RunRecorder recorder(r, settings.frameStep, result.samples);
+    recorder.start();
+    auto measured = renderTimed(renderer, trace, frames, options, hooks, fmt::format("run {}/{}", r, settings.runs),
+                                [&](const replay::Frame& f) { recorder.add(f); });
+    if (!measured) return measured.error();
+    result.complete = *measured;
+    if (!result.complete || settings.verifyFrames == 0) continue;
+    auto verified = verifyRun(settings, r, trace, renderer, reference, hooks, result.verifications);
+    if (!verified) return verified.error();
+    result.complete = *verified;
+  }
+  result.scored = scoreSamples(result.samples, settings.width, settings.height);
+  result.wallSeconds = secondsSince(began);
+  return result;
+}
+
+std::string resultBaseName(const BenchResult& r) {
+  std::string stamp = r.started;  // "YYYY-MM-DD HH:MM:SS"
+  std::string out = "benchmark_";
+  for (std::size_t i = 0; i < stamp.size(); ++i) {
+    if (stamp[i] == ' ') out += '_';
+    else if (stamp[i] != ':') out += stamp[i];
+  }
+  return out;
+}
+
+}  // namespace rad::bench

@@ -1,0 +1,278 @@
+// tools/cmd_bench.cpp — `radiance bench` (the benchmark of SPEC §6) and `radiance score` (re-scores any telemetry
+// CSV with the same rules).
+//
+// bench: a progress line while it runs, a one-screen summary at the end, and three files in the output directory
+// (benchmark_<time>.json, .csv, .html). Ctrl-C stops after the current frame and still writes them, marked
+// incomplete; a second Ctrl-C ends the process at once. Exit status 0 when complete and verified, 1 when stopped early
+// or a verified frame differs from the CPU reference, 2 bad usage, 3 no device.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "bench/bench.h"
+#include "cli.h"
+#include "render_cpu/render_cpu.h"
+#include "render_gpu/render_gpu.h"
+
+namespace rad::cli {
+namespace {
+
+// ---- Ctrl-C ------------------------------------------------------------------------------------------------------
+
+std::atomic<bool> gStop{false};
+
+extern "C" void onInterrupt(int) {
+  gStop.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process
+}
+
+// ---- bench -------------------------------------------------------------------------------------------------------
+
+struct BenchArgs {
+  std::string preset = "default";
+  std::string size;
+  std::int64_t debris = -1, steps = -1, runs = -1, frameStep = -1, verifyFrames = -1;
+  std::string backend = "gpu";
+  std::string device;
+  std::string mode = "fast";
+  unsigned threads = 0;
+  std::string traces = "traces";
+  std::string output;
+};
+
+Result<bench::Settings> settingsFrom(const BenchArgs& a) {
+  auto s = bench::presetSettings(a.preset);
+  if (!s) return s.error();
+  if (!a.size.empty()) {
+    auto size = replay::parseSize(a.size);
+    if (!size) return size.error();
+    s->width = size->width;
+    s->height = size->height;
+  }
+  if (a.debris >= 0) s->debris = static_cast<std::uint32_t>(a.debris);
+  if (a.steps >= 0) s->steps = static_cast<std::uint32_t>(a.steps);
+  if (a.runs >= 0) s->runs = static_cast<std::uint32_t>(a.runs);
+  if (a.frameStep >= 0) s->frameStep = static_cast<std::uint32_t>(a.frameStep);
+  if (a.verifyFrames >= 0) s->verifyFrames = static_cast<std::uint32_t>(a.verifyFrames);
+  s->accuracy = a.mode == "strict" ? replay::Accuracy::Strict : replay::Accuracy::Fast;
+  if (auto st = bench::checkSettings(*s); !st) return st.error();
+  return s;
+}
+
+// Progress on one rewritten line on a terminal; elsewhere (CI logs) a line every 10 s and at every phase change.
+class ProgressLine {
+ public:
+  ProgressLine() : tty_(::isatty(STDERR_FILENO) != 0) {}
+  void operator()(const bench::Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool newPhase = p.phase != phase_;
+    if (!tty_ && !newPhase && p.frame != p.frames && now - last_ < std::chrono::seconds(10)) return;
+    last_ = now;
+    phase_ = p.phase;
+    std::fprintf(stderr, "%s%-34s frame %5u/%-5u %8.2f FPS%s", tty_ ? "\r" : "", p.phase.c_str(), p.frame, p.frames,
+                 p.fpsSoFar, tty_ ? "   " : "\n");
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (tty_ && !phase_.empty()) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool tty_;
+  std::string phase_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+void printSummary(const bench::BenchResult& r, const std::string& reportPath) {
+  const bench::Settings& s = r.settings;
+  fmt::print("\nRadiance benchmark — {} preset: {}x{}, {} debris, {} steps, {} run{}, {} mode{}\n", s.preset, s.width,
+             s.height, s.debris, s.steps, s.runs, s.runs == 1 ? "" : "s", replay::accuracyName(s.accuracy),
+             r.complete ? "" : "  [INCOMPLETE: stopped early]");
+  fmt::print("Device: {}\n", r.environment.backend);
+  fmt::print("  {:<18} {:>7} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>5} {:>8} {:>8}\n", "", "samples", "avg FPS",
+             "median", "min", "max", "clean min", "clean max", "outl.", "1% low", "0.1% low");
+  const auto row = [](const bench::Stats& st, const std::string& label) {
+    fmt::print("  {:<18} {:>7} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f} {:>9.2f} {:>5} {:>8.2f} {:>8.2f}\n", label,
+               st.samples, st.avgFps, st.medianFps, st.minFps, st.maxFps, st.cleanedMinFps, st.cleanedMaxFps,
+               st.outliers, st.low1Fps, st.low01Fps);
+  };
+  for (const bench::Stats& st : r.scored.runs) {
+    const std::string trace = st.run >= 1 && st.run <= r.traces.size() ? r.traces[st.run - 1].name : "";
+    row(st, fmt::format("run {} {}", st.run, trace));
+  }
+  row(r.scored.overall, "overall");
+  fmt::print("GPU ms per frame: p50 {:.2f}, p95 {:.2f}, p99 {:.2f}\n", r.scored.overall.gpuMsP50,
+             r.scored.overall.gpuMsP95, r.scored.overall.gpuMsP99);
+  fmt::print("Stability (worst run / best run): {:.3f}\n", r.scored.stability);
+  if (r.scored.fallingRunOverRun) fmt::print("WARNING: performance fell run over run: the device may be throttling\n");
+  if (r.scored.manyOutliers) fmt::print("WARNING: more than 10 % of the samples are outliers: consider running again\n");
+  std::size_t identical = 0;
+  for (const bench::Verification& v : r.verifications) identical += v.identical() ? 1 : 0;
+  if (r.verifications.empty()) {
+    fmt::print("Verification: none ran\n");
+  } else if (r.verified()) {
+    fmt::print("Verification: verified ({} strict frames bit-identical to the CPU reference)\n", identical);
+  } else {
+    for (const bench::Verification& v : r.verifications) {
+      if (!v.identical()) fmt::print("Verification: run {} tick {} DIFFERS from the CPU reference\n", v.run, v.tick);
+    }
+  }
+  fmt::print("SCORE: {:.0f}{}  ({:.1f} s)\n", r.scored.overall.score, r.complete ? "" : " (incomplete)", r.wallSeconds);
+  fmt::print("Report: {}\n", reportPath);
+}
+
+Status writeText(const std::string& path, const std::string& text) {
+  return replay::writeFileAtomically(path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+}
+
+Status writeResults(const bench::BenchResult& r, const std::string& dir, std::string& reportPath) {
+  const std::string base = dir + "/" + bench::resultBaseName(r);
+  if (auto s = writeText(base + ".json", bench::resultJson(r)); !s) return s;
+  if (auto s = writeText(base + ".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)); !s) return s;
+  reportPath = base + ".html";
+  return writeText(reportPath, bench::reportHtml(r));
+}
+
+Exit runBench(const BenchArgs& a) {
+  auto settings = settingsFrom(a);
+  if (!settings) return report(settings.error());
+  std::error_code ec;
+  std::filesystem::create_directories(a.output, ec);
+  if (ec || !std::filesystem::is_directory(a.output)) {
+    return report(badInput(fmt::format("{}: cannot create output directory", a.output)));
+  }
+  bench::Environment env;
+  const replay::BuildInfo build = currentBuild();
+  env.build = fmt::format("radiance {} ({}, {})", build.version, build.compiler, build.buildType);
+  env.machine = build.machine;
+  std::unique_ptr<replay::Renderer> renderer;
+  if (a.backend == "gpu") {
+    auto gpu = render_gpu::makeGpuRenderer({a.device, true});
+    if (!gpu) return report(gpu.error());
+    const render_gpu::DeviceInfo& d = (*gpu)->device();
+    env.device = d.name;
+    env.driver = fmt::format("{} {}", d.driverName, d.driverInfo);
+    env.vulkanVersion = d.apiVersion;
+    renderer = std::move(*gpu);
+  } else {
+    if (!a.device.empty()) return report(badInput("--device applies to the gpu back end only"));
+    renderer = render_cpu::makeCpuRenderer();
+    env.device = build.machine;
+    env.driver = "CPU reference (oneTBB)";
+  }
+  std::unique_ptr<replay::Renderer> reference = render_cpu::makeCpuRenderer();
+
+  gStop.store(false);
+  std::signal(SIGINT, onInterrupt);
+  ProgressLine progress;
+  bench::RunHooks hooks{[&](const bench::Progress& p) { progress(p); }, &gStop};
+  std::string traces = a.traces;
+  if (traces == "traces" && !std::filesystem::exists("traces/bench_1.rtrace")) traces = RADIANCE_SOURCE_TRACES;
+  auto result = bench::runBenchmark(*settings, traces, *renderer, *reference, hooks);
+  std::signal(SIGINT, SIG_DFL);
+  progress.finish();
+  if (!result) return report(result.error());
+  result->environment.device = env.device;
+  result->environment.driver = env.driver;
+  result->environment.vulkanVersion = env.vulkanVersion;
+  result->environment.build = env.build;
+  result->environment.machine = env.machine;
+
+  std::string reportPath;
+  if (auto s = writeResults(*result, a.output, reportPath); !s) return report(s.error());
+  printSummary(*result, reportPath);
+  return result->complete && result->verified() ? Exit::Ok : Exit::CheckFailed;
+}
+
+// ---- score -------------------------------------------------------------------------------------------------------
+
+struct ScoreArgs {
+  std::string telemetry, size, html;
+  bool json = false;
+};
+
+constexpr std::uintmax_t kMaxTelemetryBytes = 256u << 20;
+
+Result<std::string> readText(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec) return badInput(fmt::format("{}: cannot read ({})", path, ec.message()));
+  if (bytes > kMaxTelemetryBytes) return badInput(fmt::format("{}: {} bytes is too large for a telemetry file", path, bytes));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return badInput(fmt::format("{}: cannot open", path));
+  return std::string{std::istreambuf_iterator<char>(in), {}};
+}
+
+Exit runScore(const ScoreArgs& a) {
+  auto size = replay::parseSize(a.size);
+  if (!size) return report(size.error());
+  auto text = readText(a.telemetry);
+  if (!text) return report(text.error());
+  auto samples = bench::parseTelemetryCsv(*text);
+  if (!samples) return report(Error{samples.error().exit, a.telemetry + ": " + samples.error().message});
+  bench::BenchResult r;
+  r.settings.preset = "re-scored from " + a.telemetry;
+  r.settings.width = size->width;
+  r.settings.height = size->height;
+  r.samples = std::move(*samples);
+  r.scored = bench::scoreSamples(r.samples, size->width, size->height);
+  r.settings.runs = static_cast<std::uint32_t>(r.scored.runs.size());
+  r.environment.backend = "(from the telemetry file)";
+  if (!a.html.empty()) {
+    if (auto s = writeText(a.html, bench::reportHtml(r)); !s) return report(s.error());
+  }
+  if (a.json) {
+    fmt::print("{}", bench::resultJson(r));
+  } else {
+    const bench::Stats& o = r.scored.overall;
+    fmt::print("{}: {} samples in {} run{}, {} outliers; cleaned average {:.3f} FPS; stability {:.3f}\nscore {:.3f}\n",
+               a.telemetry, o.samples, r.scored.runs.size(), r.scored.runs.size() == 1 ? "" : "s", o.outliers,
+               o.cleanedAvgFps, r.scored.stability, o.score);
+  }
+  return Exit::Ok;
+}
+
+}  // namespace
+
+void addBenchCommands(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "The benchmark: warm-up, 1 or 4 measured runs of the canonical traces, score, JSON + CSV + HTML report");
+  cmd->add_option("--preset", args->preset, "default (480p, 80 debris), rtx5090 (720p), extreme (1080p, 640 debris, "
+                                            "every 6th tick) or quick (96x54, about two minutes on lavapipe)")
+      ->capture_default_str();
+  cmd->add_option("--size", args->size, "Override the preset's size: WxH or 480p, 720p, 1080p, 2.5k, 4k");
+  cmd->add_option("--debris", args->debris, "Override the debris cap: 0 or 8..8192");
+  cmd->add_option("--steps", args->steps, "Override the march steps: 1..1024");
+  cmd->add_option("--runs", args->runs, "Measured runs: 1 (single) or 4 (multi)");
+  cmd->add_option("--frame-step", args->frameStep, "Render every k-th tick: 1, 2, 3 or 6");
+  cmd->add_option("--verify-frames", args->verifyFrames, "Strict frames per run checked against the CPU reference (0: none)");
+  cmd->add_option("--backend", args->backend, "gpu (Vulkan) or cpu (the reference renderer)")
+      ->check(CLI::IsMember({"cpu", "gpu"}))
+      ->capture_default_str();
+  cmd->add_option("--device", args->device, "GPU device: index, name or UUID (see `radiance devices`)");
+  cmd->add_option("--mode", args->mode, "Accuracy of the measured frames: fast (native GPU arithmetic) or strict")
+      ->check(CLI::IsMember({"strict", "fast"}))
+      ->capture_default_str();
+  cmd->add_option("--traces", args->traces, "Directory holding bench_warmup.rtrace and bench_1..4.rtrace")->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "Output directory for the JSON, CSV and HTML files (created if missing)")
+      ->required();
+  cmd->callback([&run, args] { run = [args] { return runBench(*args); }; });
+
+  auto score = std::make_shared<ScoreArgs>();
+  CLI::App* sc = app.add_subcommand("score", "Score and outliers of a telemetry CSV, by the benchmark's own rules");
+  sc->add_option("--telemetry", score->telemetry, "CSV with a header naming at least time_s,fps,bricks,debris,balls "
+                                                  "(optional: run, gpu_ms)")->required();
+  sc->add_option("--size", score->size, "The resolution the telemetry was measured at: WxH or a preset")->required();
+  sc->add_flag("--json", score->json, "Print JSON: score, samples, cleaned_avg_fps, outliers (0-based rows), statistics");
+  sc->add_option("--html", score->html, "Also write an HTML report of the re-scored telemetry here");
+  sc->callback([&run, score] { run = [score] { return runScore(*score); }; });
+}
+
+}  // namespace rad::cli
