@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp exact_test.cpp)
-target_link_libraries(radiance_tests PRIVATE radiance_replay radiance_render_cpu radiance_flags GTest::gtest_main)
+add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp exact_test.cpp bench_test.cpp)
+target_link_libraries(radiance_tests PRIVATE radiance_bench radiance_replay radiance_render_cpu radiance_flags GTest::gtest_main)
 target_compile_definitions(radiance_tests PRIVATE
   RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
@@ -16,6 +16,11 @@ target_compile_definitions(radiance_gpu_tests PRIVATE RADIANCE_TRACES_DIR="${PRO
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
 add_test(NAME gpu.Suite COMMAND radiance_gpu_tests)
 set_tests_properties(gpu.Suite PROPERTIES TIMEOUT 1200)
+
+# The benchmark end to end on the default device, and its report in headless Chromium (screenshots in report/).
+add_test(NAME bench.QuickRunAndReportInBrowser
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/report)
+set_tests_properties(bench.QuickRunAndReportInBrowser PROPERTIES TIMEOUT 900)
 
 # The shared shading headers must stay valid GLSL (compiled through a tiny compute shader that includes them all)
 # and keep to the common subset's rules (no swizzles).

@@ -57,7 +57,8 @@ void expectRefused(const Outcome& r, int status, const std::string& text) {
 }
 
 TEST_F(Cli, HelpOnEveryCommand) {
-  for (const char* cmd : {"", "record", "trace", "trace info", "trace verify", "trace dump", "trace diff"}) {
+  for (const char* cmd : {"", "record", "trace", "trace info", "trace verify", "trace dump", "trace diff",
+                          "render", "validate", "devices", "bench", "score"}) {
     const Outcome r = radiance(std::string(cmd) + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
@@ -157,6 +158,45 @@ TEST_F(Cli, DumpPrintsFloatsThatReadBackBitExact) {
 TEST_F(Cli, FailedWriteLeavesNothingBehind) {
   expectRefused(radiance("record --seed 1 --ticks 10 -o " + path("no/such/dir/x.rtrace")), 2, "cannot create");
   EXPECT_TRUE(fs::is_empty(dir_ / "") || !fs::exists(dir_ / "no"));
+}
+
+// ---- bench and score -----------------------------------------------------------------------------------------------
+
+TEST_F(Cli, ScorePrintsTheSpecJson) {
+  // One run at 64x64 with one ball: a sample scores its FPS. 30 is a high spike (P90 = 22, 30 > 1.4 * 10).
+  write("t.csv", "time_s,fps,bricks,debris,balls\n0.1,10,0,0,1\n0.2,10,0,0,1\n0.3,30,0,0,1\n0.4,10,0,0,1\n0.5,10,0,0,1\n");
+  const Outcome r = radiance("score --telemetry " + path("t.csv") + " --size 64x64 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("score").get<double>(), 10.0);
+  EXPECT_EQ(j.at("samples").get<int>(), 5);
+  EXPECT_EQ(j.at("cleaned_avg_fps").get<double>(), 10.0);
+  EXPECT_EQ(j.at("outliers"), nlohmann::json::array({2}));
+}
+
+TEST_F(Cli, ScoreRefusesMalformedTelemetryWithStatusTwo) {
+  write("missing.csv", "time_s,fps,bricks,debris\n0.1,10,80,0\n");
+  expectRefused(radiance("score --telemetry " + path("missing.csv") + " --size 854x480"), 2, "missing column(s) balls");
+  write("word.csv", "time_s,fps,bricks,debris,balls\n0.1,fast,80,0,1\n");
+  expectRefused(radiance("score --telemetry " + path("word.csv") + " --size 854x480"), 2, "line 2: fps must be");
+  write("empty.csv", "");
+  expectRefused(radiance("score --telemetry " + path("empty.csv") + " --size 854x480"), 2, "empty");
+  expectRefused(radiance("score --telemetry " + path("nope.csv") + " --size 854x480"), 2, "cannot read");
+  write("ok.csv", "time_s,fps,bricks,debris,balls\n0.1,10,80,0,1\n");
+  expectRefused(radiance("score --telemetry " + path("ok.csv") + " --size 0x480"), 2, "outside");
+  // --html is not written when the input is bad.
+  EXPECT_EQ(radiance("score --telemetry " + path("word.csv") + " --size 854x480 --html " + path("r.html")).status, 2);
+  EXPECT_FALSE(fs::exists(path("r.html")));
+}
+
+TEST_F(Cli, BenchRefusesBadSettingsBeforeRendering) {
+  expectRefused(radiance("bench --preset ultra -o " + path("b")), 2, "unknown preset");
+  expectRefused(radiance("bench --runs 3 -o " + path("b")), 2, "--runs must be 1 or 4");
+  expectRefused(radiance("bench --frame-step 4 -o " + path("b")), 2, "must divide 6");
+  expectRefused(radiance("bench --size 5000x5000 -o " + path("b")), 2, "outside");
+  expectRefused(radiance("bench --backend cpu --debris 3 -o " + path("b")), 2, "--debris must be");
+  expectRefused(radiance("bench --backend cpu --traces " + path("none") + " -o " + path("b")), 2, "cannot open canonical trace");
+  EXPECT_TRUE(!fs::exists(path("b")) || fs::is_empty(path("b")));
 }
 
 }  // namespace

@@ -15,7 +15,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "bench/bench.h"
+#include "tools/bench/bench.h"
 #include "cli.h"
 #include "render_cpu/render_cpu.h"
 #include "render_gpu/render_gpu.h"
@@ -217,6 +217,7 @@ Exit runScore(const ScoreArgs& a) {
   auto samples = bench::parseTelemetryCsv(*text);
   if (!samples) return report(Error{samples.error().exit, a.telemetry + ": " + samples.error().message});
   bench::BenchResult r;
+  r.rescored = true;
   r.settings.preset = "re-scored from " + a.telemetry;
   r.settings.width = size->width;
   r.settings.height = size->height;

@@ -8,7 +8,7 @@ RADIANCE_PACKAGES=(
   libtbb-dev libopenexr-dev libpng-dev
   libvulkan-dev mesa-vulkan-drivers glslang-tools glslang-dev spirv-tools
 )
-RADIANCE_TEST_PACKAGES=(clang libclang-rt-14-dev vulkan-validationlayers)
+RADIANCE_TEST_PACKAGES=(clang libclang-rt-14-dev vulkan-validationlayers chromium fonts-dejavu-core)
 
 radiance_install() {
   local missing=()

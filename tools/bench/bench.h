@@ -126,6 +126,7 @@ struct BenchResult {
   std::vector<Verification> verifications;
   Scored scored;
   bool complete = true;       // false when stopped early (Ctrl-C): what was measured is kept
+  bool rescored = false;      // re-scored from a telemetry file: settings other than the size are unknown
   std::string started;        // local time, "2026-12-13 10:15:00"
   double wallSeconds = 0.0;
   bool verified() const;      // every verification identical and at least one ran

@@ -47,6 +47,7 @@ std::vector<std::string> warnings(const BenchResult& r) {
 }
 
 std::string verificationText(const BenchResult& r) {
+  if (r.rescored) return "re-scored telemetry: verification is not part of the file";
   if (r.verifications.empty()) return "not verified (no strict frames were checked)";
   if (r.verified()) return fmt::format("verified ({} strict frames identical to the CPU reference)", r.verifications.size());
   std::string ticks;
@@ -162,9 +163,7 @@ code{color:#b9c2ff}
 // data-outliers with the number of outliers it marked (the browser test reads both).
 constexpr const char* kScript = R"(
 (function () {
-  const errorBox = document.getElementById('errors');
-  function fail(message) { errorBox.hidden = false; errorBox.textContent += 'Report script error: ' + message + '\n'; }
-  window.addEventListener('error', function (e) { fail(e.message); });
+  const fail = window.reportError_;
   if (typeof Chart === 'undefined') { fail('the charting library did not load'); return; }
   const data = JSON.parse(document.getElementById('bench-data').textContent);
   const samples = data.samples;
@@ -268,7 +267,9 @@ std::string reportHtml(const BenchResult& r) {
   const auto cfg = [](const char* k, const std::string& v) {
     return fmt::format("<div><span>{}:</span> {}</div>", k, escapeHtml(v.empty() ? "–" : v));
   };
-  const std::string config =
+  const std::string config = r.rescored ?
+      cfg("source", s.preset) + cfg("resolution", fmt::format("{}x{}", s.width, s.height)) +
+      cfg("runs", std::to_string(r.scored.runs.size())) + cfg("samples", std::to_string(r.samples.size())) :
       cfg("preset", s.preset) + cfg("resolution", fmt::format("{}x{}", s.width, s.height)) +
       cfg("debris", std::to_string(s.debris)) + cfg("march steps", std::to_string(s.steps)) +
       cfg("frames", s.frameStep == 1 ? "every tick" : fmt::format("every {}th tick", s.frameStep)) +
@@ -282,11 +283,15 @@ std::string reportHtml(const BenchResult& r) {
   html += fmt::format("<title>Radiance benchmark {} — score {}</title>\n", escapeHtml(r.started), num(r.scored.overall.score, 0));
   html += fmt::format("<style>{}</style>\n</head><body>\n<main>\n", kStyle);
   html += "<h1>RADIANCE · benchmark report</h1>\n<div id=\"errors\" hidden></div>\n";
+  // Registered before the libraries load, so an error anywhere on the page shows.
+  html += "<script>window.reportError_ = function (m) { const b = document.getElementById('errors'); b.hidden = false; "
+          "b.textContent += 'Report script error: ' + m + '\\n'; };\n"
+          "window.addEventListener('error', function (e) { window.reportError_(e.message); });</script>\n";
   html += fmt::format("<div class=\"top\"><div class=\"score\"><div class=\"l\">score{}</div><div class=\"v\">{}</div>"
                       "<div class=\"l\">cleaned avg {} FPS · stability {}</div><div class=\"{}\">{}</div></div>"
                       "<div class=\"cfg\">{}</div></div>\n",
                       r.complete ? "" : " (incomplete)", num(r.scored.overall.score, 0),
-                      num(r.scored.overall.cleanedAvgFps, 2), num(r.scored.stability, 3), r.verified() ? "ok" : "bad",
+                      num(r.scored.overall.cleanedAvgFps, 2), num(r.scored.stability, 3), r.verified() || r.rescored ? "ok" : "bad",
                       escapeHtml(verificationText(r)), config);
   html += warningsHtml;
   html += "<h2>Statistics</h2>\n<table><thead><tr><th></th><th>samples</th><th>avg FPS</th><th>median</th><th>min</th>"

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# tests/report_test.sh RADIANCE OUT — the benchmark end to end on the default Vulkan device (lavapipe in CI), and its
+# HTML report in a real browser (headless Chromium):
+#   1. a quick benchmark at a small size writes the JSON, the CSV and the report, complete and verified; `score`
+#      re-scores its CSV to exactly the same numbers
+#   2. a hand-made telemetry file with five known outliers (a high spike, a high burst of three, a low spike) is
+#      re-scored and reported; the outliers are the expected rows
+#   3. both reports load in Chromium without a script error, draw four charts with a size, and mark as many outliers
+#      as the JSON names; screenshots are saved in OUT
+set -euo pipefail
+radiance=$1
+out=$2
+rm -rf "$out"
+mkdir -p "$out"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+chromium=$(command -v chromium || command -v chromium-browser || true)
+[ -n "$chromium" ] || fail "chromium is not installed (tools/test.sh installs Debian's chromium)"
+browser() { "$chromium" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run \
+  --disable-background-networking --hide-scrollbars --enable-logging=stderr "$@"; }
+
+# ---- 1. quick benchmark ------------------------------------------------------------------------------------------
+"$radiance" bench --preset quick --size 24x14 -o "$out/quick" >"$out/quick.log" 2>&1 || { cat "$out/quick.log"; fail "bench"; }
+json=$(ls "$out"/quick/benchmark_*.json)
+csv=$(ls "$out"/quick/benchmark_*.csv)
+html=$(ls "$out"/quick/benchmark_*.html)
+[ "${html%.html}" = "${json%.json}" ] && [ "${csv%.csv}" = "${json%.json}" ] || fail "the three files do not share a name"
+grep -q '"complete": true' "$json" || fail "quick bench not complete"
+grep -q '"verified": true' "$json" || fail "quick bench not verified: $(grep -A3 '"verification"' "$json")"
+[ "$(wc -l <"$csv")" -eq 401 ] || fail "expected 400 samples in $csv, found $(($(wc -l <"$csv") - 1))"
+grep -q "^Report: $html\$" "$out/quick.log" || fail "the summary does not end with the report's path"
+bench_scores=$(grep -o '"score": [^,]*' "$json" | tr '\n' ' ')
+rescored=$("$radiance" score --telemetry "$csv" --size 24x14 --json | grep -o '"score": [^,]*' | tr '\n' ' ')
+[ "$bench_scores" = "$rescored" ] || fail "re-scoring the CSV gives '$rescored', the benchmark said '$bench_scores'"
+echo "quick bench: $(grep '^SCORE' "$out/quick.log"), verified, CSV re-scores identically"
+
+# ---- 2. known outliers -------------------------------------------------------------------------------------------
+{
+  echo "run,time_s,fps,gpu_ms,bricks,debris,balls"
+  for run in 1 2; do
+    for i in $(seq 0 59); do
+      fps=$((40 + i % 10))  # P90 = 49 and P10 = 40 in both runs
+      if [ "$run" = 1 ] && [ "$i" = 12 ]; then fps=120; fi                     # high spike
+      if [ "$run" = 1 ] && [ "$i" -ge 32 ] && [ "$i" -le 34 ]; then fps=130; fi  # high burst of three
+      if [ "$run" = 2 ] && [ "$i" = 25 ]; then fps=10; fi                      # low spike
+      echo "$run,$(( (i + 1) / 10 )).$(( (i + 1) % 10 )),$fps,$((1000 / fps)),$((80 - i)),$((i * 4)),$((1 + i % 3))"
+    done
+  done
+} >"$out/known.csv"
+"$radiance" score --telemetry "$out/known.csv" --size 854x480 --json --html "$out/known.html" >"$out/known.json"
+outliers=$(tr -d ' \n' <"$out/known.json" | grep -o '"outliers":\[[0-9,]*\]')
+[ "$outliers" = '"outliers":[12,32,33,34,85]' ] || fail "known outliers: expected rows 12, 32-34 and 85, got $outliers"
+echo "known telemetry: outliers $outliers"
+
+# ---- 3. the reports in Chromium ----------------------------------------------------------------------------------
+check_report() {
+  local page=$1 name=$2 expected=$3
+  browser --virtual-time-budget=10000 --dump-dom "file://$page" >"$out/$name.dom" 2>"$out/$name.console" ||
+    fail "chromium could not load $page"
+  if grep -E 'Uncaught|SyntaxError|ReferenceError|TypeError' "$out/$name.console"; then fail "$name: script error"; fi
+  grep -q '<div id="errors" hidden="">' "$out/$name.dom" || fail "$name: the page reported an error: $(grep -A2 'id="errors"' "$out/$name.dom")"
+  grep -q '<body data-charts="4">' "$out/$name.dom" || fail "$name: the charts were not all created"
+  for chart in fps-chart bricks-chart debris-chart scatter-chart; do
+    tag=$(grep -o "<canvas id=\"$chart\"[^>]*>" "$out/$name.dom") || fail "$name: no canvas $chart"
+    echo "$tag" | grep -q 'data-rendered="yes"' || fail "$name: $chart has no size"
+    echo "$tag" | grep -Eq 'width="[1-9][0-9]*" height="[1-9][0-9]*"' || fail "$name: $chart canvas has no size"
+  done
+  for chart in fps-chart scatter-chart; do
+    grep -o "<canvas id=\"$chart\"[^>]*>" "$out/$name.dom" | grep -q "data-outliers=\"$expected\"" ||
+      fail "$name: $chart does not mark $expected outliers"
+  done
+  browser --window-size=1280,2600 --virtual-time-budget=10000 --screenshot="$out/$name.png" "file://$page" 2>/dev/null ||
+    fail "$name: no screenshot"
+  [ "$(stat -c %s "$out/$name.png")" -gt 20000 ] || fail "$name: the screenshot is blank"
+  echo "$name report: 4 charts drawn, $expected outliers marked, no script error; screenshot $out/$name.png"
+}
+quick_outliers=$(grep -o '"outliers": [0-9][0-9]*' "$json" | head -1 | grep -o '[0-9]*$')
+check_report "$html" quick "$quick_outliers"
+check_report "$out/known.html" known 5
