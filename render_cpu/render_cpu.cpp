@@ -136,7 +136,10 @@ CpuFrame renderInArena(const replay::PackedScene& scene, const replay::RenderOpt
   f.rays = rays.load();
   f.evals = evals.load();
   out.floatFlags = flags.load();
-  f.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const auto end = std::chrono::steady_clock::now();
+  f.milliseconds = std::chrono::duration<double, std::milli>(end - start).count();
+  f.startedMs = std::chrono::duration<double, std::milli>(start.time_since_epoch()).count();
+  f.finishedMs = std::chrono::duration<double, std::milli>(end.time_since_epoch()).count();
   return out;
 }
 

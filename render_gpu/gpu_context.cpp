@@ -301,24 +301,30 @@ GpuContext::~GpuContext() {
 
 // ---- Buffers -----------------------------------------------------------------------------------------------------
 
-Result<Buffer> GpuContext::createBuffer(VkDeviceSize size) {
+Result<Buffer> GpuContext::createBuffer(VkDeviceSize size, Memory where) {
   Buffer b;
   b.size = size;
   VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bi.size = size;
-  bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   VK_CHECK(vkCreateBuffer(device, &bi, nullptr, &b.buffer));
   VkMemoryRequirements req{};
   vkGetBufferMemoryRequirements(device, b.buffer, &req);
-  const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  const bool host = where == Memory::Host;
+  const VkMemoryPropertyFlags need =
+      host ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+  // Readback from uncached (write-combined) memory is slow on the CPU: prefer cached host memory.
+  const VkMemoryPropertyFlags prefer = host ? need | VK_MEMORY_PROPERTY_HOST_CACHED_BIT : need;
   std::uint32_t type = UINT32_MAX;
-  for (std::uint32_t i = 0; i < memory_.memoryTypeCount && type == UINT32_MAX; ++i) {
-    if ((req.memoryTypeBits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & want) == want) type = i;
+  for (VkMemoryPropertyFlags want : {prefer, need}) {
+    for (std::uint32_t i = 0; i < memory_.memoryTypeCount && type == UINT32_MAX; ++i) {
+      if ((req.memoryTypeBits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & want) == want) type = i;
+    }
   }
   if (type == UINT32_MAX) {
     vkDestroyBuffer(device, b.buffer, nullptr);
-    return environmentError(fmt::format("{} has no host-visible coherent memory", info.name));
+    return environmentError(fmt::format("{} has no {} memory for a buffer", info.name, host ? "host-visible coherent" : "device-local"));
   }
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
@@ -328,7 +334,7 @@ Result<Buffer> GpuContext::createBuffer(VkDeviceSize size) {
     return vkError(r, "vkAllocateMemory");
   }
   VK_CHECK(vkBindBufferMemory(device, b.buffer, b.memory, 0));
-  VK_CHECK(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+  if (host) VK_CHECK(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
   return b;
 }
 

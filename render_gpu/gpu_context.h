@@ -12,11 +12,15 @@
 
 namespace rad::render_gpu {
 
+// Where a buffer lives: Device (GPU-only data: fastest for the kernels) or Host (written or read by the CPU:
+// host-visible, coherent, cached where the device offers it, persistently mapped).
+enum class Memory { Device, Host };
+
 struct Buffer {
   VkBuffer buffer = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
   VkDeviceSize size = 0;
-  void* mapped = nullptr;  // host-visible, coherent, persistently mapped
+  void* mapped = nullptr;  // Host buffers only
 };
 
 class GpuContext {
@@ -26,7 +30,8 @@ class GpuContext {
   GpuContext(const GpuContext&) = delete;
   GpuContext& operator=(const GpuContext&) = delete;
 
-  Result<Buffer> createBuffer(VkDeviceSize size);
+  // Storage buffers that can also be copied from and to.
+  Result<Buffer> createBuffer(VkDeviceSize size, Memory where);
   void destroyBuffer(Buffer& b);
 
   VkDevice device = VK_NULL_HANDLE;

@@ -1,11 +1,16 @@
 // render_gpu/gpu_renderer.cpp — the Vulkan implementation of replay::Renderer.
 //
 //   Kernels .......... the embedded SPIR-V (strict and fast variants of each kernel), pipelines, descriptors
-//   Submission ....... one command buffer, a fence and timestamp queries; every submission is waited on
-//   Physics .......... per tick: the CPU sim steps, the physics kernel steps the same debris on the GPU, spawned
-//                      particles are appended, and the GPU's debris is hashed against the CPU's
-//   Frame ............ shapes, the render kernel in bands (no submission long enough for a watchdog), bloom and
-//                      composite, read back into a replay::Frame
+//   Frame slots ...... frames in flight: each slot owns its scene buffer, output images, readback buffer, command
+//                      buffers, fence and timestamp queries; GPU-only data (particles, shapes, bloom) is shared
+//   Recording ........ per frame: the ticks since the previous frame (the CPU sim steps, the physics kernel steps the
+//                      same debris on the GPU, spawned particles are appended), debris shapes, the render kernel in
+//                      bands (no submission long enough for a watchdog), bloom and composite
+//   Completion ....... the oldest slot's fence: timestamps, the GPU physics check, read back, the sink
+//
+// The CPU records frame N+1 while the GPU renders frame N, so the GPU never waits for the sim. Every command buffer
+// starts with one full compute/transfer barrier: the queue runs the frames strictly in order, and the shared buffers
+// need no more than that.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -26,7 +31,6 @@ enum Kernel { kPhysics, kShapes, kRender, kBloomDown, kBlurX, kBlurY, kComposite
 constexpr int kBindings = 8;
 constexpr double kBandTargetMs = 100.0;  // aim for submissions far below any driver watchdog (typically 2 s)
 constexpr std::uint64_t kFenceTimeoutNs = 120ull * 1000 * 1000 * 1000;
-constexpr std::uint32_t kMaxQueries = 512;
 constexpr std::uint64_t BRICK_LOOP_ITERATIONS = shade::BRICK_SLOTS / 8;  // mapOpaque takes eight bricks a turn
 
 struct Push {
@@ -55,6 +59,51 @@ SpirvModule spirvFor(Kernel k, Accuracy a) {
 }
 
 std::uint32_t groups(std::uint32_t n, std::uint32_t size) { return (n + size - 1) / size; }
+
+// ---- Frame slots ---------------------------------------------------------------------------------------------------
+
+enum Binding { kSceneBuffer, kShapesBuffer, kParticlesBuffer, kHdrBuffer, kDiagBuffer, kBloomABuffer, kBloomBBuffer, kDisplayBuffer };
+bool perSlot(int binding) {
+  return binding == kSceneBuffer || binding == kHdrBuffer || binding == kDiagBuffer || binding == kDisplayBuffer;
+}
+
+// Two frames in flight on a real GPU. A CPU device (lavapipe) gets one: its "GPU" is the cores the recording thread
+// runs on, and a second frame in flight only adds contention (measured on 2 cores: 478 ms a frame against 319).
+constexpr std::uint32_t kFramesInFlight = 2;
+constexpr std::uint32_t kMaxCommandBuffers = 2 + (replay::kMaxHeight + 7) / 8;  // physics+shapes, bands, post
+constexpr std::uint32_t kMaxQueries = 2 * kMaxCommandBuffers;                    // a start and an end each
+constexpr VkDeviceSize kParticleBytes = sizeof(sim::Particle);
+constexpr VkDeviceSize kMaxUpdateBytes = 65536 / kParticleBytes * kParticleBytes;  // vkCmdUpdateBuffer's limit
+
+// Where the readback buffer keeps each image, for `pixels` pixels.
+struct ReadbackLayout {
+  VkDeviceSize hdr, diag, display, debris, size;
+  explicit ReadbackLayout(VkDeviceSize pixels)
+      : hdr(0), diag(pixels * 16), display(pixels * 32), debris(pixels * 36),
+        size(pixels * 36 + kParticleBytes * shade::MAX_DEBRIS) {}
+};
+
+// What a submitted frame will be once its fence signals.
+struct PendingFrame {
+  replay::Frame frame;                 // tick, size, counts and budget; images filled at completion
+  std::uint32_t debris = 0;            // particles after the frame's ticks
+  std::uint64_t expectedDebrisHash = 0;
+  std::uint32_t ticks = 0;             // ticks the GPU physics stepped for this frame
+  std::uint32_t firstBand = 0, bands = 0;  // command buffers holding render bands
+  bool images = false, diagnostics = false, checkPhysics = false;
+};
+
+struct Slot {
+  std::array<Buffer, kBindings> own{};  // the per-slot bindings (scene, hdr, diag, display)
+  Buffer readback;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  std::vector<VkCommandBuffer> cmds;
+  std::uint32_t used = 0;
+  VkFence fence = VK_NULL_HANDLE;
+  VkQueryPool queries = VK_NULL_HANDLE;
+  bool pending = false;
+  PendingFrame what;
+};
 
 class VulkanRenderer final : public GpuRenderer {
  public:
@@ -86,42 +135,39 @@ class VulkanRenderer final : public GpuRenderer {
     pl.pushConstantRangeCount = 1;
     pl.pPushConstantRanges = &range;
     VK_CHECK(vkCreatePipelineLayout(dev(), &pl, nullptr, &pipelineLayout_));
-    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings};
+    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * kFramesInFlight};
     VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    dp.maxSets = 1;
+    dp.maxSets = kFramesInFlight;
     dp.poolSizeCount = 1;
     dp.pPoolSizes = &ps;
     VK_CHECK(vkCreateDescriptorPool(dev(), &dp, nullptr, &pool_));
-    VkDescriptorSetAllocateInfo da{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    da.descriptorPool = pool_;
-    da.descriptorSetCount = 1;
-    da.pSetLayouts = &setLayout_;
-    VK_CHECK(vkAllocateDescriptorSets(dev(), &da, &set_));
     VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     cp.queueFamilyIndex = ctx_->queueFamily;
     VK_CHECK(vkCreateCommandPool(dev(), &cp, nullptr, &commandPool_));
-    VkCommandBufferAllocateInfo ca{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    ca.commandPool = commandPool_;
-    ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ca.commandBufferCount = 1;
-    VK_CHECK(vkAllocateCommandBuffers(dev(), &ca, &cmd_));
-    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VK_CHECK(vkCreateFence(dev(), &fi, nullptr, &fence_));
-    VkQueryPoolCreateInfo qp{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-    qp.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    qp.queryCount = kMaxQueries;
-    VK_CHECK(vkCreateQueryPool(dev(), &qp, nullptr, &queries_));
-    // The scene and the particle buffers never change size; the image buffers follow the frame size.
-    auto scene = ctx_->createBuffer(sizeof(shade::SceneData));
-    if (!scene) return scene.error();
-    buffers_[0] = *scene;
-    auto shapes = ctx_->createBuffer(sizeof(shade::DebrisShape) * shade::MAX_DEBRIS);
+    for (Slot& s : slots_) {
+      VkDescriptorSetAllocateInfo da{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+      da.descriptorPool = pool_;
+      da.descriptorSetCount = 1;
+      da.pSetLayouts = &setLayout_;
+      VK_CHECK(vkAllocateDescriptorSets(dev(), &da, &s.set));
+      VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+      VK_CHECK(vkCreateFence(dev(), &fi, nullptr, &s.fence));
+      VkQueryPoolCreateInfo qp{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+      qp.queryType = VK_QUERY_TYPE_TIMESTAMP;
+      qp.queryCount = kMaxQueries;
+      VK_CHECK(vkCreateQueryPool(dev(), &qp, nullptr, &s.queries));
+      auto scene = ctx_->createBuffer(sizeof(shade::SceneData), Memory::Host);
+      if (!scene) return scene.error();
+      s.own[kSceneBuffer] = *scene;
+    }
+    // The particle and shape buffers never change size; the image buffers follow the frame size.
+    auto shapes = ctx_->createBuffer(sizeof(shade::DebrisShape) * shade::MAX_DEBRIS, Memory::Device);
     if (!shapes) return shapes.error();
-    buffers_[1] = *shapes;
-    auto particles = ctx_->createBuffer(sizeof(shade::Particle) * shade::MAX_DEBRIS);
+    shared_[kShapesBuffer] = *shapes;
+    auto particles = ctx_->createBuffer(kParticleBytes * shade::MAX_DEBRIS, Memory::Device);
     if (!particles) return particles.error();
-    buffers_[2] = *particles;
+    shared_[kParticlesBuffer] = *particles;
     return success();
   }
 
@@ -135,14 +181,18 @@ class VulkanRenderer final : public GpuRenderer {
     auto start = replay::stateAt(trace, frames.ticks.front());
     if (!start) return start.error();
     sim::State state = std::move(*start);
-    uploadParticles(state.debris, 0);
-    for (std::uint32_t tick : frames.ticks) {
-      while (state.game.tick < tick) {
-        if (auto s = stepTick(state, trace.inputs[state.game.tick]); !s) return s;
+    const std::size_t n = frames.ticks.size();
+    const std::uint32_t inFlight = ctx_->info.type == "cpu" ? 1 : kFramesInFlight;
+    // Frame i uses slot i % inFlight; the slot's previous frame (i - inFlight) completes first, so the sink sees
+    // frames in tick order.
+    for (std::size_t i = 0; i < n + inFlight; ++i) {
+      Slot& slot = slots_[i % inFlight];
+      if (slot.pending) {
+        if (auto s = complete(slot, sink); !s) return drain(s);
       }
-      auto frame = renderFrame(state, replay::renderSettingsAt(trace, tick), options);
-      if (!frame) return frame.error();
-      if (auto s = sink(*frame); !s) return s;
+      if (i >= n) continue;
+      if (auto s = recordFrame(slot, state, trace, frames.ticks[i], options, i == 0); !s) return drain(s);
+      if (auto s = submit(slot); !s) return drain(s);
     }
     return success();
   }
@@ -196,110 +246,106 @@ class VulkanRenderer final : public GpuRenderer {
       return badInput(fmt::format("{}x{} exceeds what {} can address in one storage buffer or dispatch", w, h, ctx_->info.name));
     }
     vkDeviceWaitIdle(dev());
-    for (int i = 3; i < kBindings; ++i) ctx_->destroyBuffer(buffers_[i]);
+    width_ = height_ = 0;  // until every buffer exists again
     const VkDeviceSize sizes[kBindings] = {0, 0, 0, pixels * 16, pixels * 16, half * 16, half * 16, pixels * 4};
-    for (int i = 3; i < kBindings; ++i) {
-      auto b = ctx_->createBuffer(sizes[i]);
-      if (!b) return b.error();
-      buffers_[i] = *b;
+    for (int b : {kBloomABuffer, kBloomBBuffer}) {
+      ctx_->destroyBuffer(shared_[b]);
+      auto buffer = ctx_->createBuffer(sizes[b], Memory::Device);
+      if (!buffer) return buffer.error();
+      shared_[b] = *buffer;
     }
-    VkDescriptorBufferInfo infos[kBindings];
-    VkWriteDescriptorSet writes[kBindings];
-    for (int i = 0; i < kBindings; ++i) {
-      infos[i] = {buffers_[i].buffer, 0, VK_WHOLE_SIZE};
-      writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      writes[i].dstSet = set_;
-      writes[i].dstBinding = static_cast<std::uint32_t>(i);
-      writes[i].descriptorCount = 1;
-      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      writes[i].pBufferInfo = &infos[i];
+    for (Slot& s : slots_) {
+      for (int b : {kHdrBuffer, kDiagBuffer, kDisplayBuffer}) {
+        ctx_->destroyBuffer(s.own[b]);
+        auto buffer = ctx_->createBuffer(sizes[b], Memory::Device);
+        if (!buffer) return buffer.error();
+        s.own[b] = *buffer;
+      }
+      ctx_->destroyBuffer(s.readback);
+      auto readback = ctx_->createBuffer(ReadbackLayout(pixels).size, Memory::Host);
+      if (!readback) return readback.error();
+      s.readback = *readback;
+      VkDescriptorBufferInfo infos[kBindings];
+      VkWriteDescriptorSet writes[kBindings];
+      for (int i = 0; i < kBindings; ++i) {
+        infos[i] = {(perSlot(i) ? s.own[i] : shared_[i]).buffer, 0, VK_WHOLE_SIZE};
+        writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        writes[i].dstSet = s.set;
+        writes[i].dstBinding = static_cast<std::uint32_t>(i);
+        writes[i].descriptorCount = 1;
+        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        writes[i].pBufferInfo = &infos[i];
+      }
+      vkUpdateDescriptorSets(dev(), kBindings, writes, 0, nullptr);
     }
-    vkUpdateDescriptorSets(dev(), kBindings, writes, 0, nullptr);
     width_ = w;
     height_ = h;
     return success();
   }
 
-  // ---- Submission --------------------------------------------------------------------------------------------------
+  // ---- Recording ---------------------------------------------------------------------------------------------------
 
-  void barrier() {
+  // Everything earlier in the queue (this frame's commands and the previous frames') is done and visible.
+  static void barrier(VkCommandBuffer c) {
     VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0,
-                         nullptr, 0, nullptr);
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                       VK_ACCESS_TRANSFER_WRITE_BIT;
+    const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+    vkCmdPipelineBarrier(c, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
   }
 
-  void dispatch(VkPipeline pipeline, const Push& push, std::uint32_t gx, std::uint32_t gy) {
-    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_, 0, 1, &set_, 0, nullptr);
-    vkCmdPushConstants(cmd_, pipelineLayout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-    vkCmdDispatch(cmd_, gx, gy, 1);
+  void dispatch(VkCommandBuffer c, const Slot& s, VkPipeline pipeline, const Push& push, std::uint32_t gx,
+                std::uint32_t gy) {
+    vkCmdBindPipeline(c, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    vkCmdBindDescriptorSets(c, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_, 0, 1, &s.set, 0, nullptr);
+    vkCmdPushConstants(c, pipelineLayout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    vkCmdDispatch(c, gx, gy, 1);
   }
 
-  // Records with `record`, submits, waits; returns the GPU milliseconds between the submission's two timestamps.
-  template <typename Fn>
-  Result<double> submit(Fn&& record) {
-    VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+  // The slot's next command buffer, begun, after a barrier and a start timestamp. Timestamps are written at the
+  // bottom of the pipe: the start one once everything before it has finished, so a command buffer's two stamps
+  // bracket its own work only.
+  Result<VkCommandBuffer> beginCommands(Slot& s) {
+    if (s.used == kMaxCommandBuffers) return badInput("a frame needs more command buffers than the renderer keeps");
+    if (s.used == s.cmds.size()) {
+      VkCommandBufferAllocateInfo ca{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+      ca.commandPool = commandPool_;
+      ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+      ca.commandBufferCount = 1;
+      VkCommandBuffer c = VK_NULL_HANDLE;
+      VK_CHECK(vkAllocateCommandBuffers(dev(), &ca, &c));
+      s.cmds.push_back(c);
+    }
+    VkCommandBuffer c = s.cmds[s.used++];
+    VK_CHECK(vkResetCommandBuffer(c, 0));
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
-    vkCmdResetQueryPool(cmd_, queries_, 0, 2);
-    vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
-    record();
-    VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    toHost.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0,
-                         nullptr, 0, nullptr);
-    vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
-    VK_CHECK(vkEndCommandBuffer(cmd_));
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &cmd_;
-    VK_CHECK(vkQueueSubmit(ctx_->queue, 1, &si, fence_));
-    const VkResult waited = vkWaitForFences(dev(), 1, &fence_, VK_TRUE, kFenceTimeoutNs);
-    if (waited == VK_TIMEOUT) return environmentError("the GPU did not finish a submission within 120 s");
-    VK_CHECK(waited);
-    VK_CHECK(vkResetFences(dev(), 1, &fence_));
-    std::uint64_t stamps[2] = {0, 0};
-    VK_CHECK(vkGetQueryPoolResults(dev(), queries_, 0, 2, sizeof stamps, stamps, sizeof(std::uint64_t),
-                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-    return static_cast<double>(stamps[1] - stamps[0]) * ctx_->info.timestampPeriodNs / 1.0e6;
+    VK_CHECK(vkBeginCommandBuffer(c, &bi));
+    if (s.used == 1) vkCmdResetQueryPool(c, s.queries, 0, kMaxQueries);
+    barrier(c);
+    vkCmdWriteTimestamp(c, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries, 2 * (s.used - 1));
+    return c;
   }
 
-  // ---- Physics -----------------------------------------------------------------------------------------------------
-
-  void uploadParticles(const std::vector<sim::Particle>& debris, std::size_t from) {
-    auto* gpu = static_cast<sim::Particle*>(buffers_[2].mapped);
-    std::memcpy(gpu + from, debris.data() + from, (debris.size() - from) * sizeof(sim::Particle));
-    gpuParticles_ = static_cast<std::uint32_t>(debris.size());
-  }
-
-  // One tick: the CPU sim steps everything; the GPU steps the surviving debris with the shared kernel; the particles
-  // the tick spawned are appended; then the GPU's debris must hash like the CPU's.
-  Status stepTick(sim::State& state, sim::Input input) {
-    const sim::TickReport report = sim::step(state, input);
-    if (report.debrisKept > 0) {
-      Push push{0, 0, 0, 0, 0, report.debrisKept, report.debrisPaddleX, 0.0f};
-      auto ms = submit([&] { dispatch(pipelines_[mode_][kPhysics], push, groups(report.debrisKept, 64), 1); });
-      if (!ms) return ms.error();
-    }
-    uploadParticles(state.debris, report.debrisKept);
-    if (options_.verifyPhysics) {
-      const auto* gpu = static_cast<const sim::Particle*>(buffers_[2].mapped);
-      const std::uint64_t gpuHash = sim::hashDebris({gpu, state.debris.size()});
-      const std::uint64_t cpuHash = sim::hashDebris(state.debris);
-      if (gpuHash != cpuHash) {
-        return checkFailed(fmt::format("GPU physics diverged from the CPU sim at tick {}: debris hash {:#018x} on {}, "
-                                       "{:#018x} on the CPU", state.game.tick, gpuHash, ctx_->info.name, cpuHash));
-      }
-      ++physicsTicks_;
-    }
+  Status endCommands(const Slot& s, VkCommandBuffer c) {
+    vkCmdWriteTimestamp(c, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries, 2 * (s.used - 1) + 1);
+    VK_CHECK(vkEndCommandBuffer(c));
     return success();
   }
 
-  // ---- Frame -------------------------------------------------------------------------------------------------------
+  // Appends debris[from..] to the GPU's particles through the command stream (the buffer may be in use by
+  // frames still in flight, so the host never writes it directly).
+  void appendParticles(VkCommandBuffer c, const std::vector<sim::Particle>& debris, std::size_t from) {
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(debris.data());
+    VkDeviceSize offset = from * kParticleBytes;
+    const VkDeviceSize end = debris.size() * kParticleBytes;
+    while (offset < end) {
+      const VkDeviceSize n = std::min(kMaxUpdateBytes, end - offset);
+      vkCmdUpdateBuffer(c, shared_[kParticlesBuffer].buffer, offset, n, bytes + offset);
+      offset += n;
+    }
+  }
 
   // Mesa's lavapipe ends every loop of a shader invocation once their iterations add up to 65535 (gallivm's
   // LP_MAX_TGSI_LOOP_ITERATIONS), silently. Warn when a frame's worst pixel could need more.
@@ -316,64 +362,170 @@ class VulkanRenderer final : public GpuRenderer {
                  static_cast<unsigned long long>(worst), f.maxSteps, f.shadowSteps, f.debrisCount);
   }
 
-  Result<replay::Frame> renderFrame(const sim::State& state, const replay::RenderSettings& settings,
-                                    const replay::RenderOptions& options) {
-    const replay::PackedScene scene = replay::packScene(state, settings, options);
+  // One frame into `s`: the ticks up to `tick` (CPU and GPU physics), shapes, the render bands, bloom, composite
+  // and the copies the host will read.
+  Status recordFrame(Slot& s, sim::State& state, const replay::Trace& trace, std::uint32_t tick,
+                     const replay::RenderOptions& options, bool first) {
+    s.used = 0;
+    PendingFrame& p = s.what;
+    p = PendingFrame{};
+    auto c = beginCommands(s);
+    if (!c) return c.error();
+    if (first) appendParticles(*c, state.debris, 0);
+    while (state.game.tick < tick) {
+      const sim::TickReport report = sim::step(state, trace.inputs[state.game.tick]);
+      if (report.debrisKept > 0) {
+        barrier(*c);
+        Push push{0, 0, 0, 0, 0, report.debrisKept, report.debrisPaddleX, 0.0f};
+        dispatch(*c, s, pipelines_[mode_][kPhysics], push, groups(report.debrisKept, 64), 1);
+      }
+      if (state.debris.size() > report.debrisKept) {
+        barrier(*c);
+        appendParticles(*c, state.debris, report.debrisKept);
+      }
+      ++p.ticks;
+    }
+    const auto particles = static_cast<std::uint32_t>(state.debris.size());
+    const replay::PackedScene scene = replay::packScene(state, replay::renderSettingsAt(trace, tick), options);
     warnAboutLoopCap(scene.data.frame);
-    std::memcpy(buffers_[0].mapped, &scene.data, sizeof scene.data);
+    std::memcpy(s.own[kSceneBuffer].mapped, &scene.data, sizeof scene.data);  // the slot's previous frame is complete
     const std::uint32_t w = options.width, h = options.height;
     const std::uint32_t hw = shade::halfSize(w), hh = shade::halfSize(h);
     const float strength = scene.data.frame.bloomStrength;
-    Push push{w, h, hw, hh, 0, gpuParticles_, 0.0f, strength};
-    double gpuMs = 0.0;
+    Push push{w, h, hw, hh, 0, particles, 0.0f, strength};
+    const ReadbackLayout layout(VkDeviceSize{w} * h);
 
-    // Debris shapes from the GPU's own particles (the physics kernel's output), then the render kernel in bands.
-    auto shaped = submit([&] { if (gpuParticles_ > 0) dispatch(pipelines_[mode_][kShapes], push, groups(gpuParticles_, 64), 1); });
-    if (!shaped) return shaped.error();
-    gpuMs += *shaped;
-    for (std::uint32_t row = 0; row < h;) {
-      const std::uint32_t rows = std::min(bandRows_, h - row);
-      push.rowOffset = row;
-      auto band = submit([&] { dispatch(pipelines_[mode_][kRender], push, groups(w, 8), groups(rows, 8)); });
-      if (!band) return band.error();
-      gpuMs += *band;
-      row += rows;
-      // Keep each submission well inside a watchdog: shrink bands of heavy frames, grow bands of light ones.
-      if (*band > kBandTargetMs && bandRows_ > 8) bandRows_ = std::max(8u, bandRows_ / 2);
-      else if (*band < kBandTargetMs / 4 && bandRows_ < 4096) bandRows_ *= 2;
+    // Debris shapes from the GPU's own particles (the physics kernel's output), and a copy of those particles for
+    // the check against the CPU sim.
+    barrier(*c);
+    if (particles > 0) dispatch(*c, s, pipelines_[mode_][kShapes], push, groups(particles, 64), 1);
+    p.checkPhysics = options_.verifyPhysics && particles > 0;
+    if (p.checkPhysics) {
+      const VkBufferCopy region{0, layout.debris, particles * kParticleBytes};
+      vkCmdCopyBuffer(*c, shared_[kParticlesBuffer].buffer, s.readback.buffer, 1, &region);
+      p.expectedDebrisHash = sim::hashDebris(state.debris);
     }
-    push.rowOffset = 0;
-    auto post = submit([&] {
-      if (strength > 0.0f) {
-        dispatch(pipelines_[mode_][kBloomDown], push, groups(hw, 8), groups(hh, 8));
-        barrier();
-        dispatch(pipelines_[mode_][kBlurX], push, groups(hw, 8), groups(hh, 8));
-        barrier();
-        dispatch(pipelines_[mode_][kBlurY], push, groups(hw, 8), groups(hh, 8));
-        barrier();
-      }
-      dispatch(strength > 0.0f ? pipelines_[mode_][kComposite] : compositeNoBloom_[mode_], push, groups(w, 8), groups(h, 8));
-    });
-    if (!post) return post.error();
-    gpuMs += *post;
-    return readBack(scene, options, gpuMs);
-  }
+    if (auto e = endCommands(s, *c); !e) return e;
 
-  replay::Frame readBack(const replay::PackedScene& scene, const replay::RenderOptions& options, double gpuMs) {
-    const std::size_t n = std::size_t{width_} * height_;
-    replay::Frame f;
-    f.tick = scene.data.frame.frameIndex;
-    f.width = width_;
-    f.height = height_;
+    // The render kernel in bands of whole 8-row tiles.
+    p.firstBand = s.used;
+    for (std::uint32_t row = 0; row < h; row += bandRows_) {
+      auto band = beginCommands(s);
+      if (!band) return band.error();
+      push.rowOffset = row;
+      dispatch(*band, s, pipelines_[mode_][kRender], push, groups(w, 8), groups(std::min(bandRows_, h - row), 8));
+      if (auto e = endCommands(s, *band); !e) return e;
+      ++p.bands;
+    }
+
+    auto post = beginCommands(s);
+    if (!post) return post.error();
+    push.rowOffset = 0;
+    if (strength > 0.0f) {
+      dispatch(*post, s, pipelines_[mode_][kBloomDown], push, groups(hw, 8), groups(hh, 8));
+      barrier(*post);
+      dispatch(*post, s, pipelines_[mode_][kBlurX], push, groups(hw, 8), groups(hh, 8));
+      barrier(*post);
+      dispatch(*post, s, pipelines_[mode_][kBlurY], push, groups(hw, 8), groups(hh, 8));
+      barrier(*post);
+    }
+    dispatch(*post, s, strength > 0.0f ? pipelines_[mode_][kComposite] : compositeNoBloom_[mode_], push, groups(w, 8),
+             groups(h, 8));
+    p.images = options.images;
+    p.diagnostics = options.diagnostics;
+    if (p.images) {
+      barrier(*post);
+      const VkDeviceSize pixels = VkDeviceSize{w} * h;
+      const VkBufferCopy hdr{0, layout.hdr, pixels * 16}, diag{0, layout.diag, pixels * 16},
+          display{0, layout.display, pixels * 4};
+      vkCmdCopyBuffer(*post, s.own[kHdrBuffer].buffer, s.readback.buffer, 1, &hdr);
+      vkCmdCopyBuffer(*post, s.own[kDiagBuffer].buffer, s.readback.buffer, 1, &diag);
+      vkCmdCopyBuffer(*post, s.own[kDisplayBuffer].buffer, s.readback.buffer, 1, &display);
+    }
+    VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    toHost.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(*post, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0, nullptr, 0, nullptr);
+    if (auto e = endCommands(s, *post); !e) return e;
+
+    p.debris = particles;
+    replay::Frame& f = p.frame;
+    f.tick = tick;
+    f.width = w;
+    f.height = h;
     f.counts = scene.counts;
     f.maxSteps = scene.data.frame.maxSteps;
-    f.milliseconds = gpuMs;
+    return success();
+  }
+
+  // Each command buffer is its own submission (a watchdog judges submissions); the fence follows the last.
+  Status submit(Slot& s) {
+    std::vector<VkSubmitInfo> infos(s.used, VkSubmitInfo{VK_STRUCTURE_TYPE_SUBMIT_INFO});
+    for (std::uint32_t i = 0; i < s.used; ++i) {
+      infos[i].commandBufferCount = 1;
+      infos[i].pCommandBuffers = &s.cmds[i];
+    }
+    VK_CHECK(vkQueueSubmit(ctx_->queue, s.used, infos.data(), s.fence));
+    s.pending = true;
+    return success();
+  }
+
+  // ---- Completion --------------------------------------------------------------------------------------------------
+
+  Status waitFor(Slot& s) {
+    s.pending = false;
+    const VkResult waited = vkWaitForFences(dev(), 1, &s.fence, VK_TRUE, kFenceTimeoutNs);
+    if (waited == VK_TIMEOUT) return environmentError("the GPU did not finish a frame within 120 s");
+    VK_CHECK(waited);
+    VK_CHECK(vkResetFences(dev(), 1, &s.fence));
+    return success();
+  }
+
+  Status complete(Slot& s, const replay::FrameSink& sink) {
+    if (auto w = waitFor(s); !w) return w;
+    PendingFrame& p = s.what;
+    std::array<std::uint64_t, kMaxQueries> stamps{};
+    VK_CHECK(vkGetQueryPoolResults(dev(), s.queries, 0, 2 * s.used, sizeof(std::uint64_t) * 2 * s.used, stamps.data(),
+                                   sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    const auto ms = [&](std::uint32_t i) {
+      return static_cast<double>(stamps[2 * i + 1] - stamps[2 * i]) * ctx_->info.timestampPeriodNs / 1.0e6;
+    };
+    double total = 0.0, slowestBand = 0.0;
+    for (std::uint32_t i = 0; i < s.used; ++i) total += ms(i);
+    for (std::uint32_t i = p.firstBand; i < p.firstBand + p.bands; ++i) slowestBand = std::max(slowestBand, ms(i));
+    // Keep each submission well inside a watchdog: shrink bands of heavy frames, grow bands of light ones.
+    if (slowestBand > kBandTargetMs && bandRows_ > 8) bandRows_ = std::max(8u, bandRows_ / 2);
+    else if (slowestBand < kBandTargetMs / 4 && bandRows_ < 4096) bandRows_ *= 2;
+
+    const ReadbackLayout layout(VkDeviceSize{p.frame.width} * p.frame.height);
+    const auto* bytes = static_cast<const std::uint8_t*>(s.readback.mapped);
+    if (p.checkPhysics) {
+      const auto* gpu = reinterpret_cast<const sim::Particle*>(bytes + layout.debris);
+      const std::uint64_t gpuHash = sim::hashDebris({gpu, p.debris});
+      if (gpuHash != p.expectedDebrisHash) {
+        return checkFailed(fmt::format("GPU physics diverged from the CPU sim by tick {}: debris hash {:#018x} on {}, "
+                                       "{:#018x} on the CPU", p.frame.tick, gpuHash, ctx_->info.name, p.expectedDebrisHash));
+      }
+    }
+    if (options_.verifyPhysics) physicsTicks_ += p.ticks;
+    p.frame.milliseconds = total;
+    const double period = ctx_->info.timestampPeriodNs / 1.0e6;
+    p.frame.startedMs = static_cast<double>(stamps[0]) * period;
+    p.frame.finishedMs = static_cast<double>(stamps[2 * s.used - 1]) * period;
+    if (p.images) readBack(bytes, layout, p);
+    return sink(p.frame);
+  }
+
+  void readBack(const std::uint8_t* bytes, const ReadbackLayout& layout, PendingFrame& p) {
+    replay::Frame& f = p.frame;
+    const std::size_t n = std::size_t{f.width} * f.height;
     f.hdr.resize(n * 3);
     f.display.resize(n * 3);
-    const auto* hdr = static_cast<const float*>(buffers_[3].mapped);
-    const auto* diag = static_cast<const std::uint32_t*>(buffers_[4].mapped);
-    const auto* display = static_cast<const std::uint32_t*>(buffers_[7].mapped);
-    if (options.diagnostics) {
+    const auto* hdr = reinterpret_cast<const float*>(bytes + layout.hdr);
+    const auto* diag = reinterpret_cast<const std::uint32_t*>(bytes + layout.diag);
+    const auto* display = reinterpret_cast<const std::uint32_t*>(bytes + layout.display);
+    if (p.diagnostics) {
       f.depth.resize(n);
       f.material.resize(n);
       f.steps.resize(n);
@@ -386,13 +538,20 @@ class VulkanRenderer final : public GpuRenderer {
       const std::uint32_t* d = diag + 4 * i;
       f.rays += d[1] >> 8u;
       f.evals += d[3];
-      if (options.diagnostics) {
+      if (p.diagnostics) {
         std::memcpy(&f.depth[i], &d[0], sizeof(float));
         f.material[i] = static_cast<std::uint8_t>(d[1] & 0xffu);
         f.steps[i] = static_cast<std::uint16_t>(d[2]);
       }
     }
-    return f;
+  }
+
+  // After an error: let every submitted frame finish (nothing may be destroyed or reused while in flight).
+  Status drain(Status error) {
+    for (Slot& s : slots_) {
+      if (s.pending) (void)waitFor(s);
+    }
+    return error;
   }
 
   void destroy() {
@@ -402,9 +561,13 @@ class VulkanRenderer final : public GpuRenderer {
       for (VkPipeline p : modePipelines) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
     }
     for (VkPipeline p : compositeNoBloom_) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
-    for (Buffer& b : buffers_) ctx_->destroyBuffer(b);
-    if (queries_ != VK_NULL_HANDLE) vkDestroyQueryPool(dev(), queries_, nullptr);
-    if (fence_ != VK_NULL_HANDLE) vkDestroyFence(dev(), fence_, nullptr);
+    for (Buffer& b : shared_) ctx_->destroyBuffer(b);
+    for (Slot& s : slots_) {
+      for (Buffer& b : s.own) ctx_->destroyBuffer(b);
+      ctx_->destroyBuffer(s.readback);
+      if (s.queries != VK_NULL_HANDLE) vkDestroyQueryPool(dev(), s.queries, nullptr);
+      if (s.fence != VK_NULL_HANDLE) vkDestroyFence(dev(), s.fence, nullptr);
+    }
     if (commandPool_ != VK_NULL_HANDLE) vkDestroyCommandPool(dev(), commandPool_, nullptr);
     if (pool_ != VK_NULL_HANDLE) vkDestroyDescriptorPool(dev(), pool_, nullptr);
     if (pipelineLayout_ != VK_NULL_HANDLE) vkDestroyPipelineLayout(dev(), pipelineLayout_, nullptr);
@@ -416,17 +579,13 @@ class VulkanRenderer final : public GpuRenderer {
   VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
   VkCommandPool commandPool_ = VK_NULL_HANDLE;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
-  VkQueryPool queries_ = VK_NULL_HANDLE;
   VkPipeline pipelines_[2][kKernelCount] = {};
   VkPipeline compositeNoBloom_[2] = {};
-  std::array<Buffer, kBindings> buffers_{};
+  std::array<Buffer, kBindings> shared_{};  // the shared bindings (shapes, particles, bloom)
+  std::array<Slot, kFramesInFlight> slots_{};
   std::uint32_t width_ = 0, height_ = 0;
   std::uint32_t bandRows_ = 64;
-  std::uint32_t gpuParticles_ = 0;
   std::uint64_t physicsTicks_ = 0;
   int mode_ = 0;
   bool warnedLoopCap_ = false;

@@ -72,6 +72,9 @@ struct Frame {
   SceneCounts counts;
   std::uint32_t maxSteps = 0;         // the budget this frame was rendered with
   double milliseconds = 0.0;          // wall time (CPU) or GPU time (GPU) of this frame
+  // When the frame's work started and finished, in ms on the back end's own clock (GPU timestamps, or the CPU's
+  // steady clock): frame-to-frame differences of finishedMs are the wall time between frames, gaps included.
+  double startedMs = 0.0, finishedMs = 0.0;
   std::uint64_t rays = 0;             // primary and shadow rays
   std::uint64_t evals = 0;            // scene SDF evaluations
 };

@@ -97,14 +97,38 @@ TEST_F(Gpu, FastModeStaysWithinItsBounds) {
 }
 
 TEST_F(Gpu, PhysicsKernelMatchesTheCpuSimEveryTick) {
-  // test_manual toggles, clears and re-caps debris; cap_churn changes the cap while debris flies.
+  // test_manual toggles, clears and re-caps debris; cap_churn changes the cap while debris flies. Rendering every
+  // tick (with two frames in flight) checks the GPU's debris against the CPU's after every single tick.
   for (const char* name : {"test_manual.rtrace", "hard/cap_churn.rtrace"}) {
     SCOPED_TRACE(name);
     const replay::Trace t = test::loadTrace(name);
+    std::vector<std::uint32_t> everyTick;
+    for (std::uint32_t tick = 0; tick <= t.meta.ticks; ++tick) everyTick.push_back(tick);
+    replay::RenderOptions o = sized(2, 2, replay::Accuracy::Fast);
+    o.images = false;
     const std::uint64_t before = gpu_->physicsTicksVerified();
-    const auto frames = render(*gpu_, t, {0, t.meta.ticks}, sized(8, 8, replay::Accuracy::Strict));
-    EXPECT_EQ(frames.size(), 2u);
+    const auto frames = render(*gpu_, t, everyTick, o);
+    EXPECT_EQ(frames.size(), everyTick.size());
     EXPECT_EQ(gpu_->physicsTicksVerified() - before, t.meta.ticks) << "every tick must be stepped and checked";
+    // Sparse frames step many ticks per frame and are checked at each frame.
+    const std::uint64_t sparse = gpu_->physicsTicksVerified();
+    EXPECT_EQ(render(*gpu_, t, {0, t.meta.ticks / 3, t.meta.ticks}, sized(8, 8, replay::Accuracy::Strict)).size(), 3u);
+    EXPECT_EQ(gpu_->physicsTicksVerified() - sparse, t.meta.ticks);
+  }
+}
+
+TEST_F(Gpu, TimingOnlyFramesCarryCountsAndTimeButNoImages) {
+  const replay::Trace t = test::loadTrace("bench_1.rtrace");
+  replay::RenderOptions o = sized(16, 8, replay::Accuracy::Fast);
+  o.images = false;
+  const auto frames = render(*gpu_, t, {600, 1200}, o);
+  ASSERT_EQ(frames.size(), 2u);
+  for (const replay::Frame& f : frames) {
+    EXPECT_TRUE(f.hdr.empty());
+    EXPECT_TRUE(f.display.empty());
+    EXPECT_GT(f.milliseconds, 0.0);
+    EXPECT_GT(f.counts.bricks, 0u);
+    EXPECT_GT(f.counts.debris, 0u);
   }
 }
 

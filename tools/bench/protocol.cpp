@@ -135,28 +135,32 @@ replay::FrameSet runFrames(std::uint32_t firstTick, std::uint32_t lastTick, std:
 
 // ---- Runs --------------------------------------------------------------------------------------------------------
 
+// Frames -> 0.1 s samples. A sample's FPS is its frames over the time from the previous sample's last frame
+// finishing to its own last frame finishing, on the back end's clock (GPU timestamps: the frames in flight finish
+// when the GPU says, not when the host notices).
 class RunRecorder {
  public:
   RunRecorder(std::uint32_t run, std::uint32_t frameStep, std::vector<Sample>& out)
       : run_(run), framesPerSample_(kTicksPerSample / frameStep), out_(out) {}
 
-  void start() { windowStart_ = Clock::now(); }
-
   void add(const replay::Frame& f) {
-    const Clock::time_point now = Clock::now();
+    if (!started_) {
+      windowStart_ = f.startedMs;
+      started_ = true;
+    }
     gpuMs_ += f.milliseconds;
     if (++frames_ < framesPerSample_) return;
     Sample s;
     s.run = run_;
     s.timeS = static_cast<double>(f.tick) / static_cast<double>(sim::kTicksPerSecond);
-    s.fps = static_cast<double>(frames_) / std::chrono::duration<double>(now - windowStart_).count();
+    s.fps = static_cast<double>(frames_) * 1000.0 / std::max(f.finishedMs - windowStart_, 1.0e-6);
     s.gpuMs = gpuMs_ / static_cast<double>(frames_);
     s.bricks = f.counts.bricks;
     s.debris = f.counts.debris;
     s.balls = f.counts.balls;
     s.frames = frames_;
     out_.push_back(s);
-    windowStart_ = now;
+    windowStart_ = f.finishedMs;
     frames_ = 0;
     gpuMs_ = 0.0;
   }
@@ -164,7 +168,8 @@ class RunRecorder {
  private:
   std::uint32_t run_, framesPerSample_;
   std::vector<Sample>& out_;
-  Clock::time_point windowStart_;
+  bool started_ = false;
+  double windowStart_ = 0.0;
   std::uint32_t frames_ = 0;
   double gpuMs_ = 0.0;
 };
@@ -274,7 +279,6 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
     const replay::Trace& trace = runs[r - 1].trace;
     const replay::FrameSet frames = runFrames(settings.frameStep, trace.meta.ticks, settings.frameStep);
     RunRecorder recorder(r, settings.frameStep, result.samples);
-    recorder.start();
     auto measured = renderTimed(renderer, trace, frames, options, hooks, fmt::format("run {}/{}", r, settings.runs),
                                 [&](const replay::Frame& f) { recorder.add(f); });
     if (!measured) return measured.error();
