@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "tools/bench/bench.h"
 
@@ -312,6 +313,26 @@ TEST(TelemetryCsv, RefusesMalformedFiles) {
       EXPECT_EQ(s.error().exit, Exit::BadInput) << text;
     }
   }
+}
+
+// ---- Accuracy ----------------------------------------------------------------------------------------------------
+
+TEST(Accuracy, ImageErrorByHand) {
+  replay::Frame reference, test;
+  reference.hdr = {0.5f, 0.5f, 0.5f, 1.0f, 1.0f, 1.0f};
+  test.hdr = {0.5f, 0.75f, 0.5f, 1.0f, 1.0f, 1.0f};
+  reference.display = {10, 10, 10, 200, 200, 200};
+  test.display = {10, 13, 10, 200, 200, 201};
+  const ImageError e = imageError(reference, test);
+  EXPECT_DOUBLE_EQ(e.hdrMeanAbs, 0.25 / 6.0);
+  EXPECT_DOUBLE_EQ(e.hdrMaxAbs, 0.25);
+  EXPECT_DOUBLE_EQ(e.displayMeanLevels, 4.0 / 6.0);
+  EXPECT_EQ(e.displayMaxLevels, 3);
+  EXPECT_DOUBLE_EQ(e.shareOverOneLevel, 0.5);  // the first pixel is off by 3, the second by 1
+  EXPECT_DOUBLE_EQ(e.psnr, 10.0 * std::log10(255.0 * 255.0 / (10.0 / 6.0)));
+  EXPECT_TRUE(std::isinf(imageError(reference, reference).psnr));
+  test.hdr[0] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(imageError(reference, test).nonFinite, 1u);
 }
 
 // ---- Presets -----------------------------------------------------------------------------------------------------

@@ -2,11 +2,12 @@
 # tests/report_test.sh RADIANCE OUT — the benchmark end to end on the default Vulkan device (lavapipe in CI), and its
 # HTML report in a real browser (headless Chromium):
 #   1. a quick benchmark at a small size writes the JSON, the CSV and the report, complete and verified; `score`
-#      re-scores its CSV to exactly the same numbers
+#      re-scores its CSV to exactly the same numbers; Ctrl-C (SIGINT) mid-run still writes all three, incomplete
 #   2. a hand-made telemetry file with five known outliers (a high spike, a high burst of three, a low spike) is
 #      re-scored and reported; the outliers are the expected rows
 #   3. both reports load in Chromium without a script error, draw four charts with a size, and mark as many outliers
 #      as the JSON names; screenshots are saved in OUT
+#   4. a small accuracy sweep: the error falls as the march steps rise, and its page draws one chart per knob
 set -euo pipefail
 radiance=$1
 out=$2
@@ -32,6 +33,20 @@ bench_scores=$(grep -o '"score": [^,]*' "$json" | tr '\n' ' ')
 rescored=$("$radiance" score --telemetry "$csv" --size 24x14 --json | grep -o '"score": [^,]*' | tr '\n' ' ')
 [ "$bench_scores" = "$rescored" ] || fail "re-scoring the CSV gives '$rescored', the benchmark said '$bench_scores'"
 echo "quick bench: $(grep '^SCORE' "$out/quick.log"), verified, CSV re-scores identically"
+
+# ---- 1b. Ctrl-C keeps what was measured, marked incomplete --------------------------------------------------------
+"$radiance" bench --preset quick --size 24x14 --verify-frames 0 -o "$out/stopped" >"$out/stopped.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do grep -q 'run 1/1' "$out/stopped.log" && break; sleep 0.1; done  # measuring has begun
+kill -INT "$pid"
+status=0
+wait "$pid" || status=$?
+[ "$status" = 1 ] || { cat "$out/stopped.log"; fail "an interrupted bench exits $status, expected 1"; }
+stopped=$(ls "$out"/stopped/benchmark_*.json) || fail "an interrupted bench wrote no result"
+grep -q '"complete": false' "$stopped" || fail "an interrupted result is not marked incomplete"
+ls "$out"/stopped/benchmark_*.html "$out"/stopped/benchmark_*.csv >/dev/null || fail "an interrupted bench lost its CSV or report"
+grep -q 'INCOMPLETE' "$out/stopped.log" || fail "the summary does not say incomplete"
+echo "interrupted bench: exit 1, $(($(wc -l <"${stopped%.json}.csv") - 1)) samples kept, marked incomplete"
 
 # ---- 2. known outliers -------------------------------------------------------------------------------------------
 {
@@ -76,3 +91,17 @@ check_report() {
 quick_outliers=$(grep -o '"outliers": [0-9][0-9]*' "$json" | head -1 | grep -o '[0-9]*$')
 check_report "$html" quick "$quick_outliers"
 check_report "$out/known.html" known 5
+
+# ---- 4. the accuracy sweep ---------------------------------------------------------------------------------------
+"$radiance" accuracy --knobs steps,debris --repeats 1 --frames 1500 --size 32x18 -o "$out/accuracy" >"$out/accuracy.log" 2>&1 ||
+  { cat "$out/accuracy.log"; fail "accuracy"; }
+err() { grep -E "^$1 " "$out/accuracy.log" | awk '{print $5}'; }  # display mean (levels)
+awk -v a="$(err 'steps 8')" -v b="$(err 'steps 72')" 'BEGIN { exit !(a > b) }' ||
+  fail "8 steps should be less accurate than 72: $(err 'steps 8') vs $(err 'steps 72') levels"
+grep -q '"cost_only": true' "$out/accuracy/accuracy.json" || fail "the debris knob should be cost only"
+browser --virtual-time-budget=10000 --dump-dom "file://$out/accuracy/accuracy.html" >"$out/accuracy.dom" 2>"$out/accuracy.console"
+grep -q '<div id="errors" hidden="">' "$out/accuracy.dom" || fail "the accuracy page reported an error"
+grep -q '<body data-charts="2">' "$out/accuracy.dom" || fail "the accuracy page did not draw its two charts"
+[ "$(grep -o 'data-rendered="yes"' "$out/accuracy.dom" | wc -l)" = 2 ] || fail "an accuracy chart has no size"
+[ "$(grep -o 'data:image/png;base64' "$out/accuracy.dom" | wc -l)" = 3 ] || fail "the accuracy page lacks its three images"
+echo "accuracy sweep: 8 steps $(err 'steps 8') levels, 72 steps $(err 'steps 72'); page draws 2 charts and 3 images"

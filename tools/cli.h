@@ -20,6 +20,7 @@ void addRenderCommand(CLI::App& app, Runner& run);
 void addDevicesCommand(CLI::App& app, Runner& run);
 void addValidateCommand(CLI::App& app, Runner& run);
 void addBenchCommands(CLI::App& app, Runner& run);
+void addAccuracyCommand(CLI::App& app, Runner& run);
 
 // Prints "radiance: <message>" on stderr and returns the error's exit status.
 Exit report(const Error& error);

@@ -1,4 +1,4 @@
-// tools/images.cpp — OpenEXR and libpng writers.
+// tools/images.cpp — OpenEXR and libpng writers (PNG encodes in memory, then one atomic write).
 #include "images.h"
 
 #include <ImfChannelList.h>
@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <vector>
+
+#include "replay/replay.h"
 
 namespace rad::images {
 namespace {
@@ -54,17 +56,23 @@ Status writeExr(const std::string& path, std::uint32_t width, std::uint32_t heig
   return commit(tmp, path);
 }
 
-Status writePng(const std::string& path, std::uint32_t width, std::uint32_t height, int channels,
-                std::span<const std::uint8_t> pixels) {
-  const std::string tmp = tempName(path);
-  std::FILE* file = std::fopen(tmp.c_str(), "wb");
-  if (file == nullptr) return environmentError(fmt::format("{}: cannot create", path));
+namespace {
+void appendToVector(png_structp png, png_bytep data, png_size_t length) {
+  auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + length);
+}
+void flushNothing(png_structp) {}
+}  // namespace
+
+Result<std::vector<std::uint8_t>> encodePng(std::uint32_t width, std::uint32_t height, int channels,
+                                            std::span<const std::uint8_t> pixels) {
+  std::vector<std::uint8_t> out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   volatile bool ok = png != nullptr && info != nullptr;  // volatile: it must survive libpng's longjmp
   if (ok && setjmp(png_jmpbuf(png)) != 0) ok = false;  // libpng reports errors by longjmp
   if (ok) {
-    png_init_io(png, file);
+    png_set_write_fn(png, &out, appendToVector, flushNothing);
     png_set_IHDR(png, info, width, height, 8, channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
@@ -76,12 +84,15 @@ Status writePng(const std::string& path, std::uint32_t width, std::uint32_t heig
     png_write_end(png, nullptr);
   }
   png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
-  const bool closed = std::fclose(file) == 0;
-  if (!ok || !closed) {
-    std::remove(tmp.c_str());
-    return environmentError(fmt::format("{}: cannot write PNG", path));
-  }
-  return commit(tmp, path);
+  if (!ok) return environmentError("cannot encode PNG");
+  return out;
+}
+
+Status writePng(const std::string& path, std::uint32_t width, std::uint32_t height, int channels,
+                std::span<const std::uint8_t> pixels) {
+  auto bytes = encodePng(width, height, channels, pixels);
+  if (!bytes) return environmentError(fmt::format("{}: {}", path, bytes.error().message));
+  return replay::writeFileAtomically(path, *bytes);
 }
 
 }  // namespace rad::images

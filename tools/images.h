@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "sim/result.h"
 
@@ -12,7 +13,9 @@ namespace rad::images {
 // `channels` interleaved floats per pixel (1: Z, 3: RGB).
 Status writeExr(const std::string& path, std::uint32_t width, std::uint32_t height, int channels,
                 std::span<const float> pixels);
-// `channels` interleaved bytes per pixel (1: gray, 3: RGB).
+// `channels` interleaved bytes per pixel (1: gray, 3: RGB): a PNG file's bytes, and the same written to a file.
+Result<std::vector<std::uint8_t>> encodePng(std::uint32_t width, std::uint32_t height, int channels,
+                                            std::span<const std::uint8_t> pixels);
 Status writePng(const std::string& path, std::uint32_t width, std::uint32_t height, int channels,
                 std::span<const std::uint8_t> pixels);
 

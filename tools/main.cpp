@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   cli::addValidateCommand(app, run);
   cli::addDevicesCommand(app, run);
   cli::addBenchCommands(app, run);
+  cli::addAccuracyCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

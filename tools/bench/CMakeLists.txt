@@ -10,7 +10,7 @@ add_custom_command(OUTPUT ${report_js_h}
   COMMENT "Embedding the report's charting library"
   VERBATIM)
 
-add_library(radiance_bench STATIC score.cpp telemetry_csv.cpp protocol.cpp results.cpp ${report_js_h})
+add_library(radiance_bench STATIC score.cpp telemetry_csv.cpp protocol.cpp results.cpp accuracy.cpp ${report_js_h})
 target_include_directories(radiance_bench PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(radiance_bench PUBLIC radiance_replay PRIVATE radiance_flags fmt::fmt nlohmann_json::nlohmann_json
   PkgConfig::XXHASH)

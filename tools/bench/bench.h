@@ -6,6 +6,7 @@
 //   Presets .......... Default, "RTX 5090", Extreme, quick; every setting overridable
 //   Protocol ......... warm-up, measured runs, frames in flight, self-verification against the CPU reference
 //   Results .......... JSON, telemetry CSV and the HTML report
+//   Accuracy ......... what accuracy costs: one knob at a time against a 1024-step strict reference
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -148,5 +149,62 @@ std::string resultJson(const BenchResult& r);
 std::string reportHtml(const BenchResult& r);
 // "benchmark_2026-12-13_101500" from the result's start time.
 std::string resultBaseName(const BenchResult& r);
+
+// The canonical inputs re-simulated with another debris cap; 0 switches debris off from the first tick.
+replay::Trace traceWithDebris(const replay::Trace& trace, std::uint32_t debris);
+
+// ---- Accuracy ----------------------------------------------------------------------------------------------------
+
+// A test frame against the reference. PSNR of the display image (8-bit, all channels); +inf when identical.
+struct ImageError {
+  double hdrMeanAbs = 0.0, hdrMaxAbs = 0.0;
+  double displayMeanLevels = 0.0;
+  int displayMaxLevels = 0;
+  double shareOverOneLevel = 0.0;  // display pixels with a channel off by more than one level
+  double psnr = 0.0;
+  std::uint64_t nonFinite = 0;
+};
+ImageError imageError(const replay::Frame& reference, const replay::Frame& test);
+
+struct AccuracyConfig {
+  std::uint32_t width = 128, height = 72;
+  std::vector<std::uint32_t> ticks;           // frames of the trace
+  std::uint32_t repeats = 3;                  // timing: the median of this many renders
+  std::vector<std::string> knobs;             // steps, shadow-steps, epsilon, mode, debris
+  replay::Accuracy baseMode = replay::Accuracy::Fast;  // every setting but the swept one stays at the default
+  std::string cheapLabel = "steps 16";        // the setting whose image is shown beside the reference
+};
+std::vector<std::string> accuracyKnobs();
+
+struct AccuracyPoint {
+  std::string knob, label;
+  double value = 0.0;
+  bool costOnly = false;             // debris: a different scene, so no error is measured
+  double msPerFrame = 0.0;           // mean over the frames of each frame's median time
+  std::vector<double> msRepeats;     // every repeat's mean time per frame
+  ImageError error;                  // mean over the frames (max for the maxima, min PSNR)
+};
+
+struct Picture {
+  std::string title;
+  std::uint32_t width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
+struct AccuracyReport {
+  AccuracyConfig config;
+  std::string traceName, backend, reference, started;
+  std::vector<AccuracyPoint> points;
+  std::vector<Picture> pictures;     // reference, the cheap setting, their difference (x8)
+  double referenceMs = 0.0;
+  double wallSeconds = 0.0;
+  bool complete = true;
+};
+
+Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const replay::Trace& trace,
+                                        replay::Renderer& renderer, replay::Renderer& reference, const RunHooks& hooks);
+std::string accuracyJson(const AccuracyReport& r);
+// `pngBase64[i]` is pictures[i] encoded (the caller owns image encoding).
+std::string accuracyHtml(const AccuracyReport& r, std::span<const std::string> pngBase64);
 
 }  // namespace rad::bench

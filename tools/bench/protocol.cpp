@@ -14,6 +14,7 @@
 #include <xxhash.h>
 
 #include "bench.h"
+#include "render_with_hooks.h"
 
 namespace rad::bench {
 
@@ -116,14 +117,7 @@ Result<LoadedTrace> loadCanonical(const std::string& dir, const std::string& nam
   }
   LoadedTrace out;
   out.info = {name, XXH3_64bits(bytes.data(), bytes.size()), verified->finalHash, trace->meta.ticks};
-  const std::uint32_t cap = debris == 0 ? trace->meta.debrisCap : debris;
-  out.trace = replay::withDebrisCap(*trace, cap);
-  if (debris == 0) {
-    // No debris at all: the canonical inputs with debris switched off from the first tick.
-    replay::Script script{out.trace.inputs, out.trace.events};
-    script.inputs.front().buttons = static_cast<std::uint16_t>(script.inputs.front().buttons | sim::kToggleDebris);
-    out.trace = replay::record(out.trace.meta, script);
-  }
+  out.trace = traceWithDebris(*trace, debris);
   return out;
 }
 
@@ -132,6 +126,41 @@ replay::FrameSet runFrames(std::uint32_t firstTick, std::uint32_t lastTick, std:
   for (std::uint32_t t = firstTick; t <= lastTick; t += step) set.ticks.push_back(t);
   return set;
 }
+
+}  // namespace
+
+replay::Trace traceWithDebris(const replay::Trace& trace, std::uint32_t debris) {
+  if (debris != 0) return replay::withDebrisCap(trace, debris);
+  // No debris at all: the same inputs with debris switched off from the first tick.
+  replay::Script script{trace.inputs, trace.events};
+  script.inputs.front().buttons = static_cast<std::uint16_t>(script.inputs.front().buttons | sim::kToggleDebris);
+  return replay::record(trace.meta, script);
+}
+
+Result<bool> renderTimed(replay::Renderer& renderer, const replay::Trace& trace, const replay::FrameSet& frames,
+                         const replay::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
+                         const std::function<void(const replay::Frame&)>& onFrame) {
+  bool stopped = false;
+  std::uint32_t done = 0;
+  const Clock::time_point start = Clock::now();
+  const Status s = renderer.render(trace, frames, options, [&](const replay::Frame& f) -> Status {
+    onFrame(f);
+    ++done;
+    if (hooks.progress) {
+      hooks.progress({phase, done, static_cast<std::uint32_t>(frames.ticks.size()), done / secondsSince(start)});
+    }
+    if (hooks.stop != nullptr && hooks.stop->load()) {
+      stopped = true;
+      return checkFailed("stopped");
+    }
+    return success();
+  });
+  if (stopped) return false;
+  if (!s) return s.error();
+  return true;
+}
+
+namespace {
 
 // ---- Runs --------------------------------------------------------------------------------------------------------
 
@@ -173,30 +202,6 @@ class RunRecorder {
   std::uint32_t frames_ = 0;
   double gpuMs_ = 0.0;
 };
-
-// Renders `frames`; every frame goes to `onFrame`. Returns false when the stop flag ended it early.
-Result<bool> renderTimed(replay::Renderer& renderer, const replay::Trace& trace, const replay::FrameSet& frames,
-                         const replay::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
-                         const std::function<void(const replay::Frame&)>& onFrame) {
-  bool stopped = false;
-  std::uint32_t done = 0;
-  const Clock::time_point start = Clock::now();
-  const Status s = renderer.render(trace, frames, options, [&](const replay::Frame& f) -> Status {
-    onFrame(f);
-    ++done;
-    if (hooks.progress) {
-      hooks.progress({phase, done, static_cast<std::uint32_t>(frames.ticks.size()), done / secondsSince(start)});
-    }
-    if (hooks.stop != nullptr && hooks.stop->load()) {
-      stopped = true;
-      return checkFailed("stopped");
-    }
-    return success();
-  });
-  if (stopped) return false;
-  if (!s) return s.error();
-  return true;
-}
 
 // ---- Verification ------------------------------------------------------------------------------------------------
 

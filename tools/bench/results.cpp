@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench.h"
-#include "report_js.h"
+#include "html.h"
 
 namespace rad::bench {
 namespace {
@@ -245,9 +245,7 @@ std::string reportHtml(const BenchResult& r) {
     samples.push_back({{"run", s.run}, {"t", s.timeS}, {"fps", s.fps}, {"gpu", s.gpuMs}, {"bricks", s.bricks},
                        {"debris", s.debris}, {"balls", s.balls}, {"flag", flag}, {"reason", outlierReason(flag)}});
   }
-  std::string data = json{{"result", result}, {"samples", samples}}.dump();
-  // Inside <script>, "</" could end the element early.
-  for (std::size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 3)) data.replace(at, 2, "<\\/");
+  const std::string data = html::scriptJson(json{{"result", result}, {"samples", samples}}.dump());
 
   const Settings& s = r.settings;
   const Environment& e = r.environment;
@@ -278,42 +276,39 @@ std::string reportHtml(const BenchResult& r) {
       cfg("Vulkan", e.vulkanVersion) + cfg("back end", e.backend) + cfg("build", e.build) + cfg("machine", e.machine) +
       cfg("started", r.started) + cfg("wall time", fmt::format("{:.1f} s", r.wallSeconds));
 
-  std::string html;
-  html += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
-  html += fmt::format("<title>Radiance benchmark {} — score {}</title>\n", escapeHtml(r.started), num(r.scored.overall.score, 0));
-  html += fmt::format("<style>{}</style>\n</head><body>\n<main>\n", kStyle);
-  html += "<h1>RADIANCE · benchmark report</h1>\n<div id=\"errors\" hidden></div>\n";
-  // Registered before the libraries load, so an error anywhere on the page shows.
-  html += "<script>window.reportError_ = function (m) { const b = document.getElementById('errors'); b.hidden = false; "
-          "b.textContent += 'Report script error: ' + m + '\\n'; };\n"
-          "window.addEventListener('error', function (e) { window.reportError_(e.message); });</script>\n";
-  html += fmt::format("<div class=\"top\"><div class=\"score\"><div class=\"l\">score{}</div><div class=\"v\">{}</div>"
+  std::string page;
+  page += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
+  page += fmt::format("<title>Radiance benchmark {} — score {}</title>\n", escapeHtml(r.started), num(r.scored.overall.score, 0));
+  page += fmt::format("<style>{}</style>\n</head><body>\n<main>\n", kStyle);
+  page += "<h1>RADIANCE · benchmark report</h1>\n";
+  page += html::kErrorBox;
+  page += fmt::format("<div class=\"top\"><div class=\"score\"><div class=\"l\">score{}</div><div class=\"v\">{}</div>"
                       "<div class=\"l\">cleaned avg {} FPS · stability {}</div><div class=\"{}\">{}</div></div>"
                       "<div class=\"cfg\">{}</div></div>\n",
                       r.complete ? "" : " (incomplete)", num(r.scored.overall.score, 0),
                       num(r.scored.overall.cleanedAvgFps, 2), num(r.scored.stability, 3), r.verified() || r.rescored ? "ok" : "bad",
                       escapeHtml(verificationText(r)), config);
-  html += warningsHtml;
-  html += "<h2>Statistics</h2>\n<table><thead><tr><th></th><th>samples</th><th>avg FPS</th><th>median</th><th>min</th>"
+  page += warningsHtml;
+  page += "<h2>Statistics</h2>\n<table><thead><tr><th></th><th>samples</th><th>avg FPS</th><th>median</th><th>min</th>"
           "<th>max</th><th>cleaned min</th><th>cleaned max</th><th>outliers</th><th>1 % low</th><th>0.1 % low</th>"
           "<th>cleaned avg</th><th>GPU ms p50 / p95 / p99</th><th>score</th></tr></thead><tbody>\n" + rows + "</tbody></table>\n";
-  html += "<h2>Timelines</h2>\n<p>Scroll to zoom, drag to pan, shift-drag to zoom to a range. Outliers: large blue squares; "
+  page += "<h2>Timelines</h2>\n<p>Scroll to zoom, drag to pan, shift-drag to zoom to a range. Outliers: large blue squares; "
           "hover a point for its sample.</p>\n";
-  html += chartBlock("fps-chart", "FPS per 0.1 s sample", true);
-  html += chartBlock("bricks-chart", "bricks remaining", false);
-  html += chartBlock("debris-chart", "debris in flight", false);
-  html += "<h2>FPS against scene complexity</h2>\n<p>Outliers: magenta crosses.</p>\n";
-  html += chartBlock("scatter-chart", "one point per sample", true);
-  html += "<h2>Traces</h2>\n<table><thead><tr><th>trace</th><th>ticks</th><th>file hash</th><th>final state hash</th></tr>"
+  page += chartBlock("fps-chart", "FPS per 0.1 s sample", true);
+  page += chartBlock("bricks-chart", "bricks remaining", false);
+  page += chartBlock("debris-chart", "debris in flight", false);
+  page += "<h2>FPS against scene complexity</h2>\n<p>Outliers: magenta crosses.</p>\n";
+  page += chartBlock("scatter-chart", "one point per sample", true);
+  page += "<h2>Traces</h2>\n<table><thead><tr><th>trace</th><th>ticks</th><th>file hash</th><th>final state hash</th></tr>"
           "</thead><tbody>\n" + traces + "</tbody></table>\n";
-  html += "<footer>Score per sample = sqrt(W·H) · FPS · (1 + debris/320) · (1 + (balls−1)/4) · (1 + bricks/80) / 64; the "
+  page += "<footer>Score per sample = sqrt(W·H) · FPS · (1 + debris/320) · (1 + (balls−1)/4) · (1 + bricks/80) / 64; the "
           "score is the mean over the non-outlier samples of every measured run. Re-score the telemetry CSV with "
           "<code>radiance score --telemetry FILE.csv --size WxH</code>. Charts: Chart.js 4.5.1 with chartjs-plugin-zoom "
           "2.2.0 and Hammer.js 2.0.8 (MIT), inlined.</footer>\n</main>\n";
-  html += "<script id=\"bench-data\" type=\"application/json\">" + data + "</script>\n";
-  html += "<script>" + std::string(kReportJs) + "</script>\n";
-  html += fmt::format("<script>{}</script>\n</body></html>\n", kScript);
-  return html;
+  page += "<script id=\"bench-data\" type=\"application/json\">" + data + "</script>\n";
+  page += html::chartLibrary();
+  page += fmt::format("<script>{}</script>\n</body></html>\n", kScript);
+  return page;
 }
 
 }  // namespace rad::bench

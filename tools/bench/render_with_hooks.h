@@ -1,0 +1,16 @@
+// tools/bench/render_with_hooks.h — internal to the bench component: one Renderer::render call with the progress
+// display and the stop flag (Ctrl-C) of RunHooks, shared by the benchmark and the accuracy sweep.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "bench.h"
+
+namespace rad::bench {
+
+// Renders `frames`, handing every frame to `onFrame`. Returns false when the stop flag ended it early.
+Result<bool> renderTimed(replay::Renderer& renderer, const replay::Trace& trace, const replay::FrameSet& frames,
+                         const replay::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
+                         const std::function<void(const replay::Frame&)>& onFrame);
+
+}  // namespace rad::bench
