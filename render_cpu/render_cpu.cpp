@@ -192,6 +192,11 @@ PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], con
   return p;
 }
 
+float sceneDistance(const replay::PackedScene& scene, const float point[3]) {
+  shade::tlBinding = {&scene.data, scene.debris.data(), nullptr, 0};
+  return shade::mapScene(vec3(point[0], point[1], point[2])).d;
+}
+
 PixelProbe probePixel(const replay::PackedScene& scene, unsigned x, unsigned y) {
   shade::tlBinding = {&scene.data, scene.debris.data(), nullptr, 0};
   const vec3 rd = shade::cameraRay(shade::pixelUv(x, y, scene.data.frame));

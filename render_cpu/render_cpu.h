@@ -37,6 +37,9 @@ struct PixelProbe {
 };
 PixelProbe probePixel(const replay::PackedScene& scene, unsigned x, unsigned y);
 
+// The scene SDF (balls included) at a point, as the march sees it: for property tests of the distance field.
+float sceneDistance(const replay::PackedScene& scene, const float point[3]);
+
 // March one arbitrary ray through the scene (budget `maxSteps`), for rays no camera pixel takes.
 PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps);
 

@@ -11,8 +11,9 @@ gtest_discover_tests(radiance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # The Vulkan back end needs a device (lavapipe in CI); one process for the suite so that the device is set up once.
 add_executable(radiance_gpu_tests gpu_test.cpp)
-target_link_libraries(radiance_gpu_tests PRIVATE radiance_render_gpu radiance_render_cpu radiance_flags GTest::gtest_main)
+target_link_libraries(radiance_gpu_tests PRIVATE radiance_render_gpu radiance_render_cpu radiance_flags fmt::fmt GTest::gtest_main)
 target_compile_definitions(radiance_gpu_tests PRIVATE RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
+  RADIANCE_SANITIZED=$<BOOL:${RADIANCE_SANITIZE}>
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
 add_test(NAME gpu.Suite COMMAND radiance_gpu_tests)
 set_tests_properties(gpu.Suite PROPERTIES TIMEOUT 1200)

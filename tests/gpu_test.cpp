@@ -1,7 +1,10 @@
 // tests/gpu_test.cpp — the Vulkan back end on whatever device the machine has (lavapipe in CI): strict mode must equal
 // the CPU reference bit for bit on every shipped trace, fast mode must stay within its bounds, the GPU physics kernel
 // must match the CPU sim every tick, and the Vulkan validation layers must stay silent throughout.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -81,6 +84,89 @@ TEST_F(Gpu, StrictIsBitExactWithTheCpuOnEveryShippedTrace) {
     EXPECT_EQ(reference[0].evals, frames[0].evals);
   }
 }
+
+// ---- Hard cases ----------------------------------------------------------------------------------------------------
+//
+// Each case, on the CPU reference and on the Vulkan device (lavapipe in CI), must give an image with no NaN or
+// infinity, marches within their budget, the same bits from both back ends in strict mode, and a sim state inside
+// the arena. On lavapipe, cases with many debris use fewer shadow steps: its shader loops stop after 65535 iterations
+// per pixel (see docs/ARCHITECTURE.md, rule 9), which a real GPU does not.
+
+struct HardCase {
+  const char* name;
+  const char* trace;
+  std::uint32_t tick, w, h;
+  std::uint32_t steps = 72, shadowSteps = 160, lavapipeShadowSteps = 160;
+};
+
+const HardCase kHardCases[] = {
+    {"GrazingRaysAlongFloorAndWalls", "bench_1.rtrace", 600, 80, 45},
+    {"BallAgainstWallAndPaddle", "hard/wall_hug.rtrace", 101, 48, 27},
+    {"BallsRidingTheWall", "hard/wall_hug.rtrace", 150, 29, 31},
+    {"TwelveBallsFourLights", "hard/twelve_balls.rtrace", 250, 48, 27},
+    {"CapChangedWhileDebrisFlies", "hard/cap_churn.rtrace", 305, 40, 22},
+    {"EveryBrickGoneTwelveBallsDebrisManyDeepFullGlow", "hard/crowd.rtrace", 5000, 48, 27, 72, 160, 8},
+    {"CrowdAtTheCornersFullGlow", "hard/crowd.rtrace", 4500, 32, 18, 72, 160, 8},
+    {"OneMarchStep", "bench_1.rtrace", 900, 40, 24, 1},
+    {"MarchSteps1024", "bench_1.rtrace", 900, 40, 24, 1024},
+    {"OneShadowStep", "bench_1.rtrace", 900, 40, 24, 72, 1, 1},
+    {"OnePixel", "bench_2.rtrace", 2000, 1, 1},
+    {"TwoByTwo", "bench_2.rtrace", 2000, 2, 2},
+    {"OneRow", "bench_2.rtrace", 2000, 211, 1},
+    {"FourK", "bench_2.rtrace", 2000, 3840, 2160, 1, 1, 1},
+};
+
+bool insideArena(const sim::State& s, std::string* why) {
+  for (const sim::Ball& b : s.balls) {
+    if (b.state == sim::kBallInactive) continue;
+    if (!(std::fabs(b.x) <= shade::ARENA_HALF_WIDTH && b.y <= shade::ARENA_CEILING_Y && b.y >= shade::ARENA_FLOOR_Y - 1.0f)) {
+      *why = fmt::format("ball at ({}, {})", b.x, b.y);
+      return false;
+    }
+  }
+  for (const sim::Particle& p : s.debris) {
+    if (!(std::fabs(p.pos.x) <= shade::ARENA_HALF_WIDTH && p.pos.y >= shade::ARENA_FLOOR_Y &&
+          p.pos.y <= shade::ARENA_CEILING_Y && std::fabs(p.pos.z) <= shade::ARENA_HALF_DEPTH)) {
+      *why = fmt::format("debris at ({}, {}, {})", p.pos.x, p.pos.y, p.pos.z);
+      return false;
+    }
+  }
+  return true;
+}
+
+class HardCases : public Gpu, public ::testing::WithParamInterface<HardCase> {};
+
+TEST_P(HardCases, FiniteInBudgetInsideTheArenaAndCpuEqualsGpu) {
+  const HardCase& c = GetParam();
+#if RADIANCE_SANITIZED
+  if (c.w * c.h > 1000000) GTEST_SKIP() << "the 4K case runs in the unsanitized build";
+#endif
+  const replay::Trace t = test::loadTrace(c.trace);
+  auto state = replay::stateAt(t, c.tick);
+  ASSERT_TRUE(state.ok());
+  std::string why;
+  EXPECT_TRUE(insideArena(*state, &why)) << why;
+  const bool lavapipe = gpu_->device().driverName.find("llvmpipe") != std::string::npos;
+  replay::RenderOptions o = sized(c.w, c.h, replay::Accuracy::Strict);
+  o.steps = c.steps;
+  o.shadowSteps = lavapipe ? c.lavapipeShadowSteps : c.shadowSteps;
+  auto cpu = render_cpu::makeCpuRenderer();
+  const auto reference = render(*cpu, t, {c.tick}, o);
+  const auto frames = render(*gpu_, t, {c.tick}, o);
+  ASSERT_EQ(reference.size(), 1u);
+  ASSERT_EQ(frames.size(), 1u);
+  for (const replay::Frame* f : {&reference[0], &frames[0]}) {
+    for (float v : f->hdr) ASSERT_TRUE(std::isfinite(v)) << "non-finite HDR value";
+    for (float d : f->depth) ASSERT_TRUE(std::isfinite(d)) << "non-finite depth";
+    for (std::uint16_t steps : f->steps) ASSERT_LE(steps, c.steps) << "a march exceeded its budget";
+  }
+  const replay::FrameDiff d = replay::compareFrames(reference[0], frames[0]);
+  EXPECT_TRUE(d.identical()) << d.hdrDifferingPixels << " pixels differ, max " << d.hdrMaxUlp << " ulp; "
+                             << d.stepsDiffering << " differ in march steps";
+}
+
+INSTANTIATE_TEST_SUITE_P(Gpu, HardCases, ::testing::ValuesIn(kHardCases),
+                         [](const ::testing::TestParamInfo<HardCase>& param) { return std::string(param.param.name); });
 
 TEST_F(Gpu, FastModeStaysWithinItsBounds) {
   const replay::Trace t = test::loadTrace("bench_2.rtrace");

@@ -3,6 +3,7 @@
 // 1, 2 and 8 threads, unit normals at every hit and marches that stay inside their budget.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "render_cpu/render_cpu.h"
@@ -214,6 +215,108 @@ TEST(Stability, GrazingRaysAlongFloorAndWalls) {
       EXPECT_LE(p.steps, budget);
       EXPECT_TRUE(std::isfinite(p.t));
     }
+  }
+}
+
+// ---- Properties of the distance field -----------------------------------------------------------------------------
+//
+// Sphere tracing is only safe if the scene distance never claims more free space than there is. Sampled over a busy
+// frame (bricks, balls, debris, walls) and the crowd (1024 debris many deep, every brick gone): the field is
+// 1-Lipschitz (it never changes faster than the distance between two points), every point inside the free ball it
+// claims is outside all geometry, and away from the creases where the nearest object changes its gradient has length 1.
+
+struct FieldCase {
+  const char* trace;
+  std::uint32_t tick;
+};
+const FieldCase kFieldCases[] = {{"bench_2.rtrace", 2000}, {"hard/crowd.rtrace", 5000}, {"hard/twelve_balls.rtrace", 250}};
+
+struct Sampler {
+  std::uint64_t state;
+  float unit() {  // [0, 1)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<float>(state >> 40) / 16777216.0f;
+  }
+  std::array<float, 3> inArena() {  // the field and a margin around it, in front of the back panel
+    return {-21.0f + 42.0f * unit(), -15.0f + 32.0f * unit(), -3.0f + 9.0f * unit()};
+  }
+  std::array<float, 3> inBall(const std::array<float, 3>& c, float r) {
+    for (;;) {
+      const float x = 2.0f * unit() - 1.0f, y = 2.0f * unit() - 1.0f, z = 2.0f * unit() - 1.0f;
+      if (x * x + y * y + z * z <= 1.0f) return {c[0] + r * x, c[1] + r * y, c[2] + r * z};
+    }
+  }
+};
+
+double distance(const std::array<float, 3>& a, const std::array<float, 3>& b) {
+  const double x = double(a[0]) - b[0], y = double(a[1]) - b[1], z = double(a[2]) - b[2];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
+TEST(DistanceField, IsOneLipschitz) {
+  for (const FieldCase& c : kFieldCases) {
+    SCOPED_TRACE(c.trace);
+    const replay::Trace t = test::loadTrace(c.trace);
+    const PackedScene scene = sceneAt(t, c.tick, sized(8, 8));
+    Sampler rng{0x5DF0u + c.tick};
+    for (int i = 0; i < 20000; ++i) {
+      const std::array<float, 3> p = rng.inArena();
+      const std::array<float, 3> q = rng.inBall(p, 2.0f);
+      const double dp = render_cpu::sceneDistance(scene, p.data()), dq = render_cpu::sceneDistance(scene, q.data());
+      ASSERT_LE(std::fabs(dp - dq), distance(p, q) * (1.0 + 1e-4) + 1e-5)
+          << "at (" << p[0] << ", " << p[1] << ", " << p[2] << ") and (" << q[0] << ", " << q[1] << ", " << q[2] << ")";
+    }
+  }
+}
+
+TEST(DistanceField, NeverOverestimatesTheFreeSpace) {
+  for (const FieldCase& c : kFieldCases) {
+    SCOPED_TRACE(c.trace);
+    const replay::Trace t = test::loadTrace(c.trace);
+    const PackedScene scene = sceneAt(t, c.tick, sized(8, 8));
+    Sampler rng{0xF4EEu + c.tick};
+    int outside = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const std::array<float, 3> p = rng.inArena();
+      const float d = render_cpu::sceneDistance(scene, p.data());
+      if (d <= 0.0f) continue;
+      ++outside;
+      for (int k = 0; k < 32; ++k) {
+        const std::array<float, 3> q = rng.inBall(p, d * 0.999f);
+        ASSERT_GT(render_cpu::sceneDistance(scene, q.data()), -1e-5f)
+            << "a point " << distance(p, q) << " from (" << p[0] << ", " << p[1] << ", " << p[2]
+            << ") is inside geometry although the field claims " << d << " of free space";
+      }
+    }
+    EXPECT_GT(outside, 1000);
+  }
+}
+
+TEST(DistanceField, GradientHasUnitLengthAwayFromCreases) {
+  for (const FieldCase& c : kFieldCases) {
+    SCOPED_TRACE(c.trace);
+    const replay::Trace t = test::loadTrace(c.trace);
+    const PackedScene scene = sceneAt(t, c.tick, sized(8, 8));
+    Sampler rng{0x6EADu + c.tick};
+    int tested = 0, unit = 0;
+    const float h = 1e-3f;
+    for (int i = 0; i < 5000; ++i) {
+      const std::array<float, 3> p = rng.inArena();
+      if (render_cpu::sceneDistance(scene, p.data()) < 0.01f) continue;  // outside geometry, clear of surfaces
+      double g2 = 0.0;
+      for (int axis = 0; axis < 3; ++axis) {
+        std::array<float, 3> a = p, b = p;
+        a[axis] += h;
+        b[axis] -= h;
+        const double g = (double(render_cpu::sceneDistance(scene, a.data())) - render_cpu::sceneDistance(scene, b.data())) /
+                         (double(a[axis]) - b[axis]);
+        g2 += g * g;
+      }
+      ++tested;
+      unit += std::fabs(std::sqrt(g2) - 1.0) < 0.02 ? 1 : 0;
+    }
+    ASSERT_GT(tested, 1000);
+    EXPECT_GE(unit, tested * 97 / 100) << unit << " of " << tested << " gradients have unit length";
   }
 }
 

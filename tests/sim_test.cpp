@@ -266,5 +266,87 @@ TEST(StateHash, EveryPartChangesItsOwnHash) {
   EXPECT_EQ(changed([](State& s) { s.rng.game.state ^= 1u; }), std::vector<Part>{Part::Rng});
 }
 
+
+// ---- Hard sim cases: contacts and gaps stay inside the arena, finite, and never inside a live brick ---------------
+
+// Every active ball and particle finite and inside the arena, and no ball centre inside a live brick.
+void expectSound(const State& s, const char* what) {
+  for (const Ball& b : s.balls) {
+    if (b.state == kBallInactive) continue;
+    ASSERT_TRUE(std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.vx) && std::isfinite(b.vy)) << what;
+    ASSERT_LE(std::fabs(b.x), shade::ARENA_HALF_WIDTH - shade::BALL_RADIUS) << what << " tick " << s.game.tick;
+    ASSERT_LE(b.y, shade::ARENA_CEILING_Y - shade::BALL_RADIUS) << what << " tick " << s.game.tick;
+    for (const Brick& brick : s.bricks) {
+      if (brick.hits == 0u) continue;
+      ASSERT_FALSE(std::fabs(b.x - brick.x) < shade::BRICK_HALF_X && std::fabs(b.y - brick.y) < shade::BRICK_HALF_Y)
+          << what << ": a ball centre is inside a brick at tick " << s.game.tick;
+    }
+  }
+  for (const Particle& p : s.debris) {
+    ASSERT_TRUE(std::isfinite(p.pos.x) && std::isfinite(p.pos.y) && std::isfinite(p.pos.z)) << what;
+    ASSERT_LE(std::fabs(p.pos.x), shade::ARENA_HALF_WIDTH) << what;
+    ASSERT_GE(p.pos.y, shade::ARENA_FLOOR_Y) << what;
+    ASSERT_LE(std::fabs(p.pos.z), shade::ARENA_HALF_DEPTH) << what;
+  }
+}
+
+void runSound(State s, int ticks, const char* what) {
+  for (int i = 0; i < ticks; ++i) {
+    step(s, Input{});
+    expectSound(s, what);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+State withOneBall(Ball b) {
+  State s = makeInitialState({.seed = 5, .level = 0, .debrisCap = 8192, .autoplay = true});
+  for (Ball& other : s.balls) other = Ball{};
+  s.balls[0] = b;
+  return s;
+}
+
+TEST(HardSim, BallExactlyOnABrickCorner) {
+  const State start = makeInitialState({.seed = 5, .level = 0, .debrisCap = 8192, .autoplay = true});
+  const Brick& brick = start.bricks[70];  // bottom row
+  ASSERT_GT(brick.hits, 0u);
+  const float cx = brick.x + shade::BRICK_HALF_X, cy = brick.y - shade::BRICK_HALF_Y;  // the bottom-right corner
+  const float diagonal = shade::BALL_RADIUS * 0.70710677f;
+  const float v = kBallSpeed * 0.70710677f;
+  // Touching the corner from below-right, heading into it; centred exactly on it; sliding along the face into it.
+  runSound(withOneBall({cx + diagonal, cy - diagonal, -v, v, kBallFlying, 0xffffffffu}), 900, "touching the corner");
+  runSound(withOneBall({cx, cy, -v, v, kBallFlying, 0xffffffffu}), 900, "centred on the corner");
+  runSound(withOneBall({cx + 3.0f, cy - shade::BALL_RADIUS + 1e-6f, -kBallSpeed, 0.0f, kBallFlying, 0xffffffffu}), 900,
+           "grazing the bottom face into the corner");
+}
+
+TEST(HardSim, BallAtSpeedThroughAThinGap) {
+  const State start = makeInitialState({.seed = 5, .level = 0, .debrisCap = 8192, .autoplay = true});
+  // Two neighbours in the bottom row; the gap between them is narrower than the ball.
+  const Brick& left = start.bricks[70];
+  const Brick& right = start.bricks[71];
+  ASSERT_EQ(left.y, right.y);
+  const float gap = (right.x - left.x) - 2.0f * shade::BRICK_HALF_X;
+  ASSERT_LT(gap, 2.0f * shade::BALL_RADIUS);
+  const float x = (left.x + right.x) / 2.0f;
+  for (float speed : {kBallSpeed, 2.0f * kBallSpeed}) {  // twice the game's speed too
+    runSound(withOneBall({x, left.y - 3.0f, 0.0f, speed, kBallFlying, 0xffffffffu}), 900, "straight into the gap");
+    runSound(withOneBall({x, left.y - 3.0f, 0.05f, speed, kBallFlying, 0xffffffffu}), 900, "into the gap at an angle");
+  }
+}
+
+TEST(HardSim, CrowdStaysSoundForALongRun) {
+  // Twelve balls over and over, an 8192 cap, every level: thousands of particles and contacts at once.
+  State s = makeInitialState({.seed = 21, .level = 1, .debrisCap = 8192, .autoplay = true});
+  for (int t = 0; t < 6000; ++t) {
+    std::uint16_t buttons = 0;
+    if (t % 600 == 60) buttons = kSpawnRgb;
+    if (t % 600 == 90 || t % 600 == 120) buttons = kSpawnDouble;
+    step(s, Input{buttons});
+    expectSound(s, "crowd");
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(s.debris.size(), 1000u);
+}
+
 }  // namespace
 }  // namespace rad::sim

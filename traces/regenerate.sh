@@ -16,6 +16,7 @@ rec --seed 8 --ticks 600 --debris-cap 40 --keyframe-interval 120 --script test_m
 rec --seed 12 --ticks 300 --autoplay --debris-cap 320 --keyframe-interval 100 --script hard/twelve_balls.script --name hard_twelve_balls -o hard/twelve_balls.rtrace
 rec --seed 13 --ticks 300 --keyframe-interval 100 --script hard/wall_hug.script --name hard_wall_hug -o hard/wall_hug.rtrace
 rec --seed 14 --ticks 480 --autoplay --keyframe-interval 120 --script hard/cap_churn.script --name hard_cap_churn -o hard/cap_churn.rtrace
+rec --seed 21 --ticks 5000 --autoplay --level 1 --debris-cap 8192 --keyframe-interval 0 --script hard/crowd.script --name hard_crowd -o hard/crowd.rtrace
 for f in *.rtrace hard/*.rtrace; do
   printf '%s %s\n' "$f" "$("$bin" trace info "$f" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["final_hash"])')"
 done
