@@ -12,6 +12,7 @@ namespace rad::shade {
 struct CpuBinding {
   const SceneData* scene = nullptr;
   const DebrisShape* debris = nullptr;
+  const CullBounds* cull = nullptr;
   const vec3* post = nullptr;  // input image of the current post-processing pass
   int postWidth = 0;
 };
@@ -21,6 +22,7 @@ inline FrameParams sceneFrame() { return tlBinding.scene->frame; }
 inline SceneBall sceneBall(uint i) { return tlBinding.scene->balls[i]; }
 inline Brick sceneBrick(uint i) { return tlBinding.scene->bricks[i]; }
 inline DebrisShape sceneDebris(uint i) { return tlBinding.debris[i]; }
+inline CullBounds sceneCullBounds(uint g) { return tlBinding.cull[g]; }
 inline vec3 postInput(int x, int y) { return tlBinding.post[y * tlBinding.postWidth + x]; }
 
 }  // namespace rad::shade

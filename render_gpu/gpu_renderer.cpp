@@ -28,7 +28,7 @@ namespace {
 using replay::Accuracy;
 
 enum Kernel { kPhysics, kShapes, kRender, kBloomDown, kBlurX, kBlurY, kComposite, kKernelCount };
-constexpr int kBindings = 8;
+constexpr int kBindings = 9;
 constexpr double kBandTargetMs = 100.0;  // aim for submissions far below any driver watchdog (typically 2 s)
 constexpr std::uint64_t kFenceTimeoutNs = 120ull * 1000 * 1000 * 1000;
 constexpr std::uint64_t BRICK_LOOP_ITERATIONS = shade::BRICK_SLOTS / 8;  // mapOpaque takes eight bricks a turn
@@ -62,9 +62,13 @@ std::uint32_t groups(std::uint32_t n, std::uint32_t size) { return (n + size - 1
 
 // ---- Frame slots ---------------------------------------------------------------------------------------------------
 
-enum Binding { kSceneBuffer, kShapesBuffer, kParticlesBuffer, kHdrBuffer, kDiagBuffer, kBloomABuffer, kBloomBBuffer, kDisplayBuffer };
+enum Binding {
+  kSceneBuffer, kShapesBuffer, kParticlesBuffer, kHdrBuffer, kDiagBuffer, kBloomABuffer, kBloomBBuffer, kDisplayBuffer,
+  kCullBuffer
+};
 bool perSlot(int binding) {
-  return binding == kSceneBuffer || binding == kHdrBuffer || binding == kDiagBuffer || binding == kDisplayBuffer;
+  return binding == kSceneBuffer || binding == kHdrBuffer || binding == kDiagBuffer || binding == kDisplayBuffer ||
+         binding == kCullBuffer;
 }
 
 // Two frames in flight on a real GPU. A CPU device (lavapipe) gets one: its "GPU" is the cores the recording thread
@@ -160,6 +164,9 @@ class VulkanRenderer final : public GpuRenderer {
       auto scene = ctx_->createBuffer(sizeof(shade::SceneData), Memory::Host);
       if (!scene) return scene.error();
       s.own[kSceneBuffer] = *scene;
+      auto cull = ctx_->createBuffer(sizeof(shade::CullBounds) * (shade::BRICK_GROUPS + shade::DEBRIS_GROUPS), Memory::Host);
+      if (!cull) return cull.error();
+      s.own[kCullBuffer] = *cull;
     }
     // The particle and shape buffers never change size; the image buffers follow the frame size.
     auto shapes = ctx_->createBuffer(sizeof(shade::DebrisShape) * shade::MAX_DEBRIS, Memory::Device);
@@ -247,7 +254,7 @@ class VulkanRenderer final : public GpuRenderer {
     }
     vkDeviceWaitIdle(dev());
     width_ = height_ = 0;  // until every buffer exists again
-    const VkDeviceSize sizes[kBindings] = {0, 0, 0, pixels * 16, pixels * 16, half * 16, half * 16, pixels * 4};
+    const VkDeviceSize sizes[kBindings] = {0, 0, 0, pixels * 16, pixels * 16, half * 16, half * 16, pixels * 4, 0};
     for (int b : {kBloomABuffer, kBloomBBuffer}) {
       ctx_->destroyBuffer(shared_[b]);
       auto buffer = ctx_->createBuffer(sizes[b], Memory::Device);
@@ -388,7 +395,9 @@ class VulkanRenderer final : public GpuRenderer {
     const auto particles = static_cast<std::uint32_t>(state.debris.size());
     const replay::PackedScene scene = replay::packScene(state, replay::renderSettingsAt(trace, tick), options);
     warnAboutLoopCap(scene.data.frame);
-    std::memcpy(s.own[kSceneBuffer].mapped, &scene.data, sizeof scene.data);  // the slot's previous frame is complete
+    // The slot's previous frame is complete: its host-visible inputs can be overwritten.
+    std::memcpy(s.own[kSceneBuffer].mapped, &scene.data, sizeof scene.data);
+    std::memcpy(s.own[kCullBuffer].mapped, scene.cull.data(), scene.cull.size() * sizeof(shade::CullBounds));
     const std::uint32_t w = options.width, h = options.height;
     const std::uint32_t hw = shade::halfSize(w), hh = shade::halfSize(h);
     const float strength = scene.data.frame.bloomStrength;
@@ -421,7 +430,8 @@ class VulkanRenderer final : public GpuRenderer {
     auto post = beginCommands(s);
     if (!post) return post.error();
     push.rowOffset = 0;
-    if (strength > 0.0f) {
+    const bool bloom = shade::bloomPassesNeeded(scene.data.frame);
+    if (bloom) {
       dispatch(*post, s, pipelines_[mode_][kBloomDown], push, groups(hw, 8), groups(hh, 8));
       barrier(*post);
       dispatch(*post, s, pipelines_[mode_][kBlurX], push, groups(hw, 8), groups(hh, 8));
@@ -429,8 +439,7 @@ class VulkanRenderer final : public GpuRenderer {
       dispatch(*post, s, pipelines_[mode_][kBlurY], push, groups(hw, 8), groups(hh, 8));
       barrier(*post);
     }
-    dispatch(*post, s, strength > 0.0f ? pipelines_[mode_][kComposite] : compositeNoBloom_[mode_], push, groups(w, 8),
-             groups(h, 8));
+    dispatch(*post, s, bloom ? pipelines_[mode_][kComposite] : compositeNoBloom_[mode_], push, groups(w, 8), groups(h, 8));
     p.images = options.images;
     p.diagnostics = options.diagnostics;
     if (p.images) {

@@ -1,6 +1,9 @@
 // replay/renderer.cpp — what both renderers share: option checks, frame sets, sizes, scene packing, frame hashes.
 #include "renderer.h"
 
+#include <algorithm>
+#include <limits>
+
 #include <fmt/format.h>
 #include <xxhash.h>
 
@@ -87,6 +90,31 @@ std::uint64_t hashDisplay(const Frame& f) { return XXH3_64bits(f.display.data(),
 
 shade::DebrisShape debrisShape(const sim::Particle& p) { return shade::shapeOfParticle(p); }
 
+namespace {
+
+// The box around the centres of each group's live members; lo.w = 1 marks a group with none.
+std::vector<shade::CullBounds> cullBounds(const PackedScene& scene) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const shade::CullBounds empty{glm::vec4(inf, inf, inf, 1.0f), glm::vec4(-inf, -inf, -inf, 0.0f)};
+  const std::size_t debrisGroups = (scene.debris.size() + 7) / 8;
+  std::vector<shade::CullBounds> out(shade::BRICK_GROUPS + debrisGroups, empty);
+  const auto include = [](shade::CullBounds& g, float x, float y, float z) {
+    g.lo = glm::vec4(std::min(g.lo.x, x), std::min(g.lo.y, y), std::min(g.lo.z, z), 0.0f);
+    g.hi = glm::vec4(std::max(g.hi.x, x), std::max(g.hi.y, y), std::max(g.hi.z, z), 0.0f);
+  };
+  for (std::uint32_t i = 0; i < shade::BRICK_SLOTS; ++i) {
+    const shade::Brick& b = scene.data.bricks[i];
+    if (b.hits != 0u) include(out[i / 8], b.x, b.y, 0.0f);
+  }
+  for (std::size_t i = 0; i < scene.debris.size(); ++i) {
+    const glm::vec4& c = scene.debris[i].center;
+    include(out[shade::BRICK_GROUPS + i / 8], c.x, c.y, c.z);
+  }
+  return out;
+}
+
+}  // namespace
+
 PackedScene packScene(const sim::State& state, const RenderSettings& settings, const RenderOptions& options) {
   PackedScene scene{};
   shade::FrameParams& f = scene.data.frame;
@@ -99,6 +127,7 @@ PackedScene packScene(const sim::State& state, const RenderSettings& settings, c
   f.glow = settings.glow;
   f.hitEpsilon = options.hitEpsilon;
   f.bloomStrength = 0.5f * settings.glow;
+  f.savings = options.savings;
   f.paddle = glm::vec4(state.paddle.x, state.paddle.y, state.paddle.halfWidth, state.paddle.halfHeight);
 
   // Active balls, in slot order; the first MAX_BALL_LIGHTS of them light the scene.
@@ -124,6 +153,7 @@ PackedScene packScene(const sim::State& state, const RenderSettings& settings, c
     if (p.pos.w >= 0.5f) scene.debris.push_back(debrisShape(p));
   }
   f.debrisCount = static_cast<std::uint32_t>(scene.debris.size());
+  scene.cull = cullBounds(scene);
   scene.counts = SceneCounts{bricks, balls, f.debrisCount, f.lightCount};
   return scene;
 }

@@ -37,6 +37,9 @@ struct RenderOptions {
   unsigned threads = 0;  // CPU back end: 0 = every core
   bool diagnostics = false;
   bool images = true;  // false: timing and counts only (the benchmark); a GPU then reads nothing back
+  // Work the renderer may skip because it cannot change a bit of the frame (shade::SAVE_*): every saving by default;
+  // 0 (`--effects all`) evaluates every object at every step and runs every pass: the full reference workload.
+  std::uint32_t savings = shade::SAVE_ALL;
 };
 Status checkOptions(const RenderOptions& options);
 
@@ -122,6 +125,8 @@ class Renderer {
 struct PackedScene {
   shade::SceneData data;
   std::vector<shade::DebrisShape> debris;
+  // BRICK_GROUPS brick groups, then one group per eight debris entries (see shade::CullBounds).
+  std::vector<shade::CullBounds> cull;
   SceneCounts counts;
 };
 PackedScene packScene(const sim::State& state, const RenderSettings& settings, const RenderOptions& options);

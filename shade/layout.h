@@ -41,8 +41,18 @@ struct FrameParams {
   float glow;        // ball emission and light intensity
   float hitEpsilon;  // a primary ray hits when the scene distance drops below this
   float bloomStrength;
+  uint savings;      // SAVE_* bits: work the frame may skip because it cannot change the result
+  uint reserved0;
+  uint reserved1;
+  uint reserved2;
   vec4 paddle;       // centre x, centre y, half width, half height
 };
+
+// Savings (FrameParams.savings). Each one skips work that provably cannot change a single bit of the frame; with
+// none set (`--effects all`) every object is evaluated at every step and every pass runs.
+SHADE_CONST uint SAVE_CULL_OBJECTS = 1u;  // skip bricks and debris whose distance bound exceeds the nearest so far
+SHADE_CONST uint SAVE_SKIP_BLOOM = 2u;    // no bloom passes when the bloom strength is 0
+SHADE_CONST uint SAVE_ALL = 3u;
 
 // An active ball as the renderer sees it: pos.w is the radius, colour.w the light intensity.
 struct SceneBall {
@@ -56,6 +66,12 @@ struct DebrisShape {
   vec4 rotation;  // cos a, sin a (about z), cos b, sin b (about x)
   vec4 colour;    // rgb, w unused
 };
+
+// The bloom passes run unless the bloom strength is 0 and the frame may skip them (SAVE_SKIP_BLOOM). Composited
+// at strength 0 the bloom adds +0 to every pixel, so skipping the passes changes no bit.
+SHADE_FN bool bloomPassesNeeded(FrameParams f) {
+  return f.bloomStrength > 0.0f || (f.savings & SAVE_SKIP_BLOOM) == 0u;
+}
 
 // Bloom works at half resolution, rounding up: a w x h frame has a halfSize(w) x halfSize(h) bloom image.
 SHADE_FN uint halfSize(uint n) {
@@ -80,6 +96,18 @@ SHADE_CONST float DEBRIS_HALF_SIZE = 0.3f;
 SHADE_CONST uint MAX_BALLS = 12u;
 SHADE_CONST uint BRICK_SLOTS = 80u;
 SHADE_CONST uint MAX_DEBRIS = 8192u;
+
+// Culling groups: the bricks and the debris in runs of eight consecutive entries (the scene loops' own groups). A
+// group's bounds are the box around its live members' centres (lo, hi; lo.w = 1 when the group has none); a ray step
+// skips a whole group when even the nearest possible member is farther than the nearest object so far. Bricks of a
+// group share a row; debris of a group were spawned by one brick, so the boxes stay small.
+SHADE_CONST uint BRICK_GROUPS = BRICK_SLOTS / 8u;
+SHADE_CONST uint DEBRIS_GROUPS = MAX_DEBRIS / 8u;
+struct CullBounds {
+  vec4 lo;
+  vec4 hi;
+};
+
 // Material ids, carried with the distance of the nearest object and written to the material diagnostic image.
 SHADE_CONST uint MAT_NONE = 0u;
 SHADE_CONST uint MAT_FLOOR = 1u;
@@ -106,11 +134,13 @@ struct SceneData {
   Brick bricks[BRICK_SLOTS];
 };
 }  // namespace rad::shade
-static_assert(offsetof(rad::shade::SceneData, balls) == 64 && offsetof(rad::shade::SceneData, bricks) == 64 + 12 * 32 &&
-              sizeof(rad::shade::SceneData) == 64 + 12 * 32 + 80 * 16, "SceneData must match its std430 layout");
+static_assert(offsetof(rad::shade::SceneData, balls) == 80 && offsetof(rad::shade::SceneData, bricks) == 80 + 12 * 32 &&
+              sizeof(rad::shade::SceneData) == 80 + 12 * 32 + 80 * 16, "SceneData must match its std430 layout");
 static_assert(sizeof(rad::shade::Particle) == 48, "Particle must match its std430 layout (48 bytes)");
 static_assert(sizeof(rad::shade::Brick) == 16, "Brick must match its std430 layout (16 bytes)");
-static_assert(sizeof(rad::shade::FrameParams) == 64, "FrameParams must match its std430 layout (64 bytes)");
+static_assert(sizeof(rad::shade::FrameParams) == 80 && offsetof(rad::shade::FrameParams, paddle) == 64,
+              "FrameParams must match its std430 layout (80 bytes, paddle at 64)");
+static_assert(sizeof(rad::shade::CullBounds) == 32, "CullBounds must match its std430 layout (32 bytes)");
 static_assert(sizeof(rad::shade::SceneBall) == 32, "SceneBall must match its std430 layout (32 bytes)");
 static_assert(sizeof(rad::shade::DebrisShape) == 48, "DebrisShape must match its std430 layout (48 bytes)");
 static_assert(alignof(rad::shade::Particle) <= 16 && alignof(rad::shade::Brick) <= 16);

@@ -81,10 +81,72 @@ SHADE_FN SceneHit mapArena(vec3 p) {
   return h;
 }
 
+// ---- Exact culling --------------------------------------------------------------------------------------------------
+//
+// A bound that never exceeds an object's distance decides whether evaluating the object can matter: when even the
+// bound is farther than the nearest object so far, the object can be neither nearer nor tied, so skipping it leaves
+// the minimum, the material and the index exactly as the full evaluation has them, bit for bit. The bounds need no
+// square root (the full distances each take one, which strict mode computes in integer arithmetic). CULL_MARGIN
+// covers the bounds' own rounding (a few ULPs at these magnitudes) many times over.
+SHADE_CONST float CULL_MARGIN = 0.015625f;
+SHADE_CONST float DEBRIS_BOUND_RADIUS = 0.5197f;  // > DEBRIS_HALF_SIZE * sqrt(3): the tumbled cube's circumsphere
+
+SHADE_FN bool cullingOn() {
+  return (sceneFrame().savings & SAVE_CULL_OBJECTS) != 0u;
+}
+
+// A box's distance is at least its largest per-axis gap; rounding only shrinks the box inside that.
+SHADE_FN bool brickMayBeNearer(Brick b, vec3 p, float best) {
+  PRECISE float gapX = abs(p.x - b.x) - BRICK_HALF_X;
+  PRECISE float gapY = abs(p.y - b.y) - BRICK_HALF_Y;
+  PRECISE float gapZ = abs(p.z) - BRICK_HALF_Z;
+  PRECISE float bound = max(max(gapX, gapY), gapZ);
+  return bound <= best + CULL_MARGIN;
+}
+
+// A tumbled cube's distance is at least the distance to its centre less its circumradius, compared squared.
+SHADE_FN bool debrisMayBeNearer(DebrisShape s, vec3 p, float best) {
+  PRECISE float reach = best + DEBRIS_BOUND_RADIUS + CULL_MARGIN;
+  if (reach < 0.0f) {
+    return false;  // deeper inside something than any cube reaches
+  }
+  PRECISE float dx = p.x - s.center.x;
+  PRECISE float dy = p.y - s.center.y;
+  PRECISE float dz = p.z - s.center.z;
+  PRECISE float distance2 = dx * dx + dy * dy + dz * dz;
+  return distance2 <= reach * reach;
+}
+
+// Groups (see CullBounds): bricks by their per-axis gap to the box of centres, debris by the distance to it.
+SHADE_FN bool brickGroupMayBeNearer(uint group, vec3 p, float best) {
+  CullBounds g = sceneCullBounds(group);
+  if (g.lo.w != 0.0f) {
+    return false;  // no live brick in the group
+  }
+  PRECISE float gapX = max(max(g.lo.x - p.x, p.x - g.hi.x), 0.0f) - BRICK_HALF_X;
+  PRECISE float gapY = max(max(g.lo.y - p.y, p.y - g.hi.y), 0.0f) - BRICK_HALF_Y;
+  PRECISE float gapZ = abs(p.z) - BRICK_HALF_Z;
+  PRECISE float bound = max(max(gapX, gapY), gapZ);
+  return bound <= best + CULL_MARGIN;
+}
+
+SHADE_FN bool debrisGroupMayBeNearer(uint group, vec3 p, float best) {
+  CullBounds g = sceneCullBounds(BRICK_GROUPS + group);
+  PRECISE float reach = best + DEBRIS_BOUND_RADIUS + CULL_MARGIN;
+  if (reach < 0.0f) {
+    return false;
+  }
+  PRECISE float dx = max(max(g.lo.x - p.x, p.x - g.hi.x), 0.0f);
+  PRECISE float dy = max(max(g.lo.y - p.y, p.y - g.hi.y), 0.0f);
+  PRECISE float dz = max(max(g.lo.z - p.z, p.z - g.hi.z), 0.0f);
+  PRECISE float distance2 = dx * dx + dy * dy + dz * dz;
+  return distance2 <= reach * reach;
+}
+
 // One candidate each; the nearest so far comes in and goes out, so ties keep the earlier object.
 SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
   Brick b = sceneBrick(i);
-  if (b.hits != 0u) {
+  if (b.hits != 0u && (!cullingOn() || brickMayBeNearer(b, p, h.d))) {
     float d = sdRoundBox(p - vec3(b.x, b.y, 0.0f), vec3(BRICK_HALF_X, BRICK_HALF_Y, BRICK_HALF_Z), BRICK_ROUNDING);
     if (d < h.d) {
       h = makeHit(d, MAT_BRICK, i);
@@ -94,9 +156,12 @@ SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
 }
 
 SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
-  float d = sdTumbledBox(p, sceneDebris(i));
-  if (d < h.d) {
-    h = makeHit(d, MAT_DEBRIS, i);
+  DebrisShape s = sceneDebris(i);
+  if (!cullingOn() || debrisMayBeNearer(s, p, h.d)) {
+    float d = sdTumbledBox(p, s);
+    if (d < h.d) {
+      h = makeHit(d, MAT_DEBRIS, i);
+    }
   }
   return h;
 }
@@ -123,7 +188,11 @@ SHADE_FN SceneHit mapOpaque(vec3 p) {
   if (paddle < h.d) {
     h = makeHit(paddle, MAT_PADDLE, 0u);
   }
+  bool cull = cullingOn();
   for (uint i = 0u; i < BRICK_SLOTS; i += 8u) {
+    if (cull && !brickGroupMayBeNearer(i / 8u, p, h.d)) {
+      continue;
+    }
     h = nearerBrick(h, p, i);
     h = nearerBrick(h, p, i + 1u);
     h = nearerBrick(h, p, i + 2u);
@@ -135,6 +204,9 @@ SHADE_FN SceneHit mapOpaque(vec3 p) {
   }
   uint i = 0u;
   for (; i + 8u <= f.debrisCount; i += 8u) {
+    if (cull && !debrisGroupMayBeNearer(i / 8u, p, h.d)) {
+      continue;
+    }
     h = nearerDebris(h, p, i);
     h = nearerDebris(h, p, i + 1u);
     h = nearerDebris(h, p, i + 2u);

@@ -82,6 +82,11 @@ TEST_F(Gpu, StrictIsBitExactWithTheCpuOnEveryShippedTrace) {
                                << d.stepsDiffering << " differ in march steps";
     EXPECT_EQ(replay::hashHdr(reference[0]), replay::hashHdr(frames[0]));
     EXPECT_EQ(reference[0].evals, frames[0].evals);
+    auto full = options;
+    full.savings = 0u;  // --effects all
+    const auto unsaved = render(*gpu_, t, {c.tick}, full);
+    ASSERT_EQ(unsaved.size(), 1u);
+    EXPECT_EQ(replay::hashHdr(unsaved[0]), replay::hashHdr(frames[0])) << "the savings changed the GPU's image";
   }
 }
 
@@ -163,6 +168,12 @@ TEST_P(HardCases, FiniteInBudgetInsideTheArenaAndCpuEqualsGpu) {
   const replay::FrameDiff d = replay::compareFrames(reference[0], frames[0]);
   EXPECT_TRUE(d.identical()) << d.hdrDifferingPixels << " pixels differ, max " << d.hdrMaxUlp << " ulp; "
                              << d.stepsDiffering << " differ in march steps";
+  // With every saving off (--effects all), the GPU must give the same bits again.
+  o.savings = 0u;
+  const auto full = render(*gpu_, t, {c.tick}, o);
+  ASSERT_EQ(full.size(), 1u);
+  EXPECT_EQ(replay::hashHdr(full[0]), replay::hashHdr(frames[0])) << "the savings changed the GPU's image";
+  EXPECT_EQ(full[0].display, frames[0].display);
 }
 
 INSTANTIATE_TEST_SUITE_P(Gpu, HardCases, ::testing::ValuesIn(kHardCases),

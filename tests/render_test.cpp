@@ -1,6 +1,6 @@
 // tests/render_test.cpp — the CPU reference under stress: shipped traces and purpose-built hard cases must give finite
 // HDR pixels, no floating-point exceptions at all (so no NaN, infinity or subnormal ever arises), the same bits for
-// 1, 2 and 8 threads, unit normals at every hit and marches that stay inside their budget.
+// 1, 2 and 8 threads and with every saving off, unit normals at every hit and marches that stay inside their budget.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -51,6 +51,15 @@ void expectStable(const PackedScene& scene, RenderOptions options, const std::st
   }
   for (std::uint16_t s : f.steps) ASSERT_LE(s, f.maxSteps) << "march exceeded its step budget";
   for (float d : f.depth) ASSERT_TRUE(std::isfinite(d));
+  // Every saving off (`--effects all`: no culling, every pass) must give the same bits.
+  {
+    PackedScene full = scene;
+    full.data.frame.savings = 0u;
+    const CpuFrame reference = render_cpu::renderScene(full, options);
+    EXPECT_EQ(reference.frame.hdr, f.hdr) << "the savings changed the HDR image";
+    EXPECT_EQ(reference.frame.display, f.display) << "the savings changed the display image";
+    EXPECT_EQ(reference.frame.steps, f.steps);
+  }
   for (unsigned threads : {2u, 8u}) {
     options.threads = threads;
     const CpuFrame other = render_cpu::renderScene(scene, options);

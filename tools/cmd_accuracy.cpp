@@ -26,6 +26,7 @@ struct AccuracyArgs {
   std::string knobs = "all";
   std::string mode;
   std::uint32_t repeats = 3;
+  std::uint32_t debris = 0;  // 0: the trace's own cap
   std::string backend = "gpu";
   std::string device;
   std::string output;
@@ -55,7 +56,8 @@ Result<std::vector<std::string>> splitKnobs(const std::string& list) {
     const std::string knob = list.substr(start, comma - start);
     const std::vector<std::string> known = bench::accuracyKnobs();
     if (std::find(known.begin(), known.end(), knob) == known.end()) {
-      return badInput(fmt::format("unknown knob '{}': choose all or a comma list of steps, shadow-steps, epsilon, mode, debris", knob));
+      return badInput(fmt::format("unknown knob '{}': choose all or a comma list of steps, shadow-steps, epsilon, mode, "
+                                  "debris, effects", knob));
     }
     out.push_back(knob);
     start = comma + 1;
@@ -68,6 +70,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   if (!knobs) return report(knobs.error());
   auto trace = replay::readTraceFile(a.trace);
   if (!trace) return report(trace.error());
+  if (a.debris != 0) *trace = replay::withDebrisCap(*trace, a.debris);
   auto frames = replay::parseFrames(a.frames, trace->meta.ticks);
   if (!frames) return report(frames.error());
   auto size = replay::parseSize(a.size);
@@ -130,9 +133,11 @@ Exit runAccuracy(const AccuracyArgs& a) {
                e.displayMeanLevels, e.displayMaxLevels, 100.0 * e.shareOverOneLevel,
                std::isfinite(e.psnr) ? fmt::format("{:.1f}", e.psnr) : "identical");
   }
-  fmt::print("reference (CPU, 1024 steps, strict): {:.0f} ms/frame; {:.1f} s in all{}\nwrote {}/accuracy.json and {}/accuracy.html\n",
-             result->referenceMs, result->wallSeconds, result->complete ? "" : " (INCOMPLETE: stopped early)",
-             a.output, a.output);
+  const std::string ref = result->referenceMs > 0.0
+                              ? fmt::format("reference (CPU, 1024 steps, strict): {:.0f} ms/frame", result->referenceMs)
+                              : std::string("no reference needed (effects compare with their own \"effects all\" images)");
+  fmt::print("{}; {:.1f} s in all{}\nwrote {}/accuracy.json and {}/accuracy.html\n", ref, result->wallSeconds,
+             result->complete ? "" : " (INCOMPLETE: stopped early)", a.output, a.output);
   return result->complete ? Exit::Ok : Exit::CheckFailed;
 }
 
@@ -145,8 +150,11 @@ void addAccuracyCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--trace", args->trace, "Trace file")->capture_default_str();
   cmd->add_option("--frames", args->frames, "Ticks to render: A, or A:B[:STEP]")->capture_default_str();
   cmd->add_option("--size", args->size, "WxH or a preset (480p, 720p, ...)")->capture_default_str();
-  cmd->add_option("--knobs", args->knobs, "all, or a comma list of steps, shadow-steps, epsilon, mode, debris")
+  cmd->add_option("--knobs", args->knobs, "all, or a comma list of steps, shadow-steps, epsilon, mode, debris, effects "
+                                          "(effects: the time each saving saves; the images stay identical)")
       ->capture_default_str();
+  cmd->add_option("--debris", args->debris, "Re-simulate the trace with this debris cap (8..8192; 640 for Extreme)")
+      ->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
   cmd->add_option("--mode", args->mode, "Mode of every setting but the mode knob's (default: fast on the GPU, strict on the CPU)")
       ->check(CLI::IsMember({"strict", "fast"}));
   cmd->add_option("--repeats", args->repeats, "Renders per setting; the time is their median")->capture_default_str();

@@ -41,6 +41,7 @@ struct BenchArgs {
   std::string backend = "gpu";
   std::string device;
   std::string mode = "fast";
+  std::string effects = "all";
   unsigned threads = 0;
   std::string traces = "traces";
   std::string output;
@@ -61,6 +62,7 @@ Result<bench::Settings> settingsFrom(const BenchArgs& a) {
   if (a.frameStep >= 0) s->frameStep = static_cast<std::uint32_t>(a.frameStep);
   if (a.verifyFrames >= 0) s->verifyFrames = static_cast<std::uint32_t>(a.verifyFrames);
   s->accuracy = a.mode == "strict" ? replay::Accuracy::Strict : replay::Accuracy::Fast;
+  s->savings = a.effects == "needed" ? shade::SAVE_ALL : 0u;
   if (auto st = bench::checkSettings(*s); !st) return st.error();
   return s;
 }
@@ -91,9 +93,9 @@ class ProgressLine {
 
 void printSummary(const bench::BenchResult& r, const std::string& reportPath) {
   const bench::Settings& s = r.settings;
-  fmt::print("\nRadiance benchmark — {} preset: {}x{}, {} debris, {} steps, {} run{}, {} mode{}\n", s.preset, s.width,
-             s.height, s.debris, s.steps, s.runs, s.runs == 1 ? "" : "s", replay::accuracyName(s.accuracy),
-             r.complete ? "" : "  [INCOMPLETE: stopped early]");
+  fmt::print("\nRadiance benchmark — {} preset: {}x{}, {} debris, {} steps, {} run{}, {} mode, effects {}{}\n", s.preset,
+             s.width, s.height, s.debris, s.steps, s.runs, s.runs == 1 ? "" : "s", replay::accuracyName(s.accuracy),
+             s.savings == 0 ? "all" : "needed", r.complete ? "" : "  [INCOMPLETE: stopped early]");
   fmt::print("Device: {}\n", r.environment.backend);
   fmt::print("  {:<18} {:>7} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>5} {:>8} {:>8}\n", "", "samples", "avg FPS",
              "median", "min", "max", "clean min", "clean max", "outl.", "1% low", "0.1% low");
@@ -260,6 +262,10 @@ void addBenchCommands(CLI::App& app, Runner& run) {
   cmd->add_option("--device", args->device, "GPU device: index, name or UUID (see `radiance devices`)");
   cmd->add_option("--mode", args->mode, "Accuracy of the measured frames: fast (native GPU arithmetic) or strict")
       ->check(CLI::IsMember({"strict", "fast"}))
+      ->capture_default_str();
+  cmd->add_option("--effects", args->effects, "all (the full reference workload, scored by default) or needed (the "
+                                              "engine skips work that cannot change a bit; the result says which)")
+      ->check(CLI::IsMember({"all", "needed"}))
       ->capture_default_str();
   cmd->add_option("--traces", args->traces, "Directory holding bench_warmup.rtrace and bench_1..4.rtrace")->capture_default_str();
   cmd->add_option("-o,--output", args->output, "Output directory for the JSON, CSV and HTML files (created if missing)")

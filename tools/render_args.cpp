@@ -20,6 +20,10 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
       ->check(CLI::IsMember({"strict", "fast"}))
       ->capture_default_str();
   cmd->add_option("--threads", a.threads, "CPU threads (0: every core)")->capture_default_str();
+  cmd->add_option("--effects", a.effects, "needed (skip work that cannot change a bit of the frame) or all (the full "
+                                         "reference workload); the images are identical")
+      ->check(CLI::IsMember({"needed", "all"}))
+      ->capture_default_str();
   cmd->add_option("--debris-cap", a.debrisCap,
                   "Re-simulate the trace's inputs with this debris cap (8..8192); balls and bricks play out the same")
       ->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
@@ -49,6 +53,7 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   o.hitEpsilon = a.hitEpsilon;
   o.accuracy = a.mode == "fast" ? replay::Accuracy::Fast : replay::Accuracy::Strict;
   o.threads = a.threads;
+  o.savings = a.effects == "all" ? 0u : shade::SAVE_ALL;
   if (auto s = replay::checkOptions(o); !s) return s.error();
   return job;
 }

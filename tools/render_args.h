@@ -20,6 +20,7 @@ struct RenderArgs {
   std::string mode = "strict";
   unsigned threads = 0;
   std::uint32_t debrisCap = 0;  // 0: the trace's own cap; else the trace's inputs re-simulated with this cap
+  std::string effects = "needed";  // "all": the full reference workload, no savings
   std::string backend = "cpu";
   std::string device;
 };

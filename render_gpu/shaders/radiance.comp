@@ -27,6 +27,7 @@ layout(std430, binding = 4) buffer DiagBuffer { uvec4 diag[]; };
 layout(std430, binding = 5) buffer BloomABuffer { vec4 bloomA[]; };
 layout(std430, binding = 6) buffer BloomBBuffer { vec4 bloomB[]; };
 layout(std430, binding = 7) buffer DisplayBuffer { uint display[]; };
+layout(std430, binding = 8) readonly buffer CullBuffer { CullBounds cullBounds[]; };
 
 layout(push_constant) uniform Push {
   uint width;
@@ -43,6 +44,7 @@ FrameParams sceneFrame() { return scene.frame; }
 SceneBall sceneBall(uint i) { return scene.balls[i]; }
 Brick sceneBrick(uint i) { return scene.bricks[i]; }
 DebrisShape sceneDebris(uint i) { return debris[i]; }
+CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
 
 #include "shade/exact.h"
 #if STRICT

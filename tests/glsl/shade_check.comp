@@ -14,11 +14,13 @@ layout(std430, binding = 0) readonly buffer SceneBuffer {
 layout(std430, binding = 1) readonly buffer DebrisBuffer { DebrisShape debris[]; };
 layout(std430, binding = 2) buffer ParticleBuffer { Particle particles[]; };
 layout(std430, binding = 3) buffer ImageBuffer { vec4 pixels[]; };
+layout(std430, binding = 4) readonly buffer CullBuffer { CullBounds cullBounds[]; };
 
 FrameParams sceneFrame() { return scene.frame; }
 SceneBall sceneBall(uint i) { return scene.balls[i]; }
 Brick sceneBrick(uint i) { return scene.bricks[i]; }
 DebrisShape sceneDebris(uint i) { return debris[i]; }
+CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
 vec3 postInput(int x, int y) { return pixels[y * int(scene.frame.width) + x].xyz; }
 float sdiv(float a, float b) { return a / b; }
 float ssqrt(float x) { return sqrt(x); }

@@ -97,6 +97,17 @@ std::vector<Setting> settingsFor(const std::string& knob, const replay::RenderOp
       o.accuracy = a;
       add(std::string(replay::accuracyName(a)), a == replay::Accuracy::Strict ? 0.0 : 1.0, o);
     }
+  } else if (knob == "effects") {
+    // What each saving is worth: none, each alone, all. The images must be identical (error "identical").
+    const std::pair<const char*, std::uint32_t> variants[] = {{"effects all (no savings)", 0u},
+                                                              {"cull objects only", shade::SAVE_CULL_OBJECTS},
+                                                              {"skip bloom only", shade::SAVE_SKIP_BLOOM},
+                                                              {"effects needed (all savings)", shade::SAVE_ALL}};
+    for (const auto& [label, savings] : variants) {
+      replay::RenderOptions o = base;
+      o.savings = savings;
+      add(label, savings, o);
+    }
   } else if (knob == "debris") {
     for (std::uint32_t d : {0u, 80u, 320u, 640u}) add(fmt::format("debris {}", d), d, base, d);
   }
@@ -142,7 +153,7 @@ Picture differenceOf(const std::string& title, const replay::Frame& reference, c
 
 }  // namespace
 
-std::vector<std::string> accuracyKnobs() { return {"steps", "shadow-steps", "epsilon", "mode", "debris"}; }
+std::vector<std::string> accuracyKnobs() { return {"steps", "shadow-steps", "epsilon", "mode", "debris", "effects"}; }
 
 Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const replay::Trace& trace,
                                         replay::Renderer& renderer, replay::Renderer& reference,
@@ -178,19 +189,27 @@ Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const repl
   refOptions.shadowSteps = 160;
   refOptions.accuracy = replay::Accuracy::Strict;
   std::vector<replay::Frame> refFrames;
-  auto ref = renderTimed(reference, trace, frames, refOptions, hooks, "reference (1024 steps, strict)",
-                         [&](const replay::Frame& f) { refFrames.push_back(f); });
-  if (!ref) return ref.error();
-  for (const replay::Frame& f : refFrames) report.referenceMs += f.milliseconds / static_cast<double>(refFrames.size());
-  if (!*ref) {
-    report.complete = false;
-    return report;
+  // Debris is cost only, and effects compare against their own "effects all" images: neither needs the reference.
+  const bool needsReference = std::any_of(config.knobs.begin(), config.knobs.end(),
+                                          [](const std::string& k) { return k != "debris" && k != "effects"; });
+  if (needsReference) {
+    auto ref = renderTimed(reference, trace, frames, refOptions, hooks, "reference (1024 steps, strict)",
+                           [&](const replay::Frame& f) { refFrames.push_back(f); });
+    if (!ref) return ref.error();
+    for (const replay::Frame& f : refFrames) report.referenceMs += f.milliseconds / static_cast<double>(refFrames.size());
+    if (!*ref) {
+      report.complete = false;
+      return report;
+    }
+    report.pictures.push_back(pictureOf("reference: 1024 steps, 160 shadow steps, strict (CPU)", refFrames.front()));
   }
-  report.pictures.push_back(pictureOf("reference: 1024 steps, 160 shadow steps, strict (CPU)", refFrames.front()));
 
   for (const std::string& knob : config.knobs) {
     const std::vector<Setting> settings = settingsFor(knob, base);
-    if (settings.empty()) return badInput(fmt::format("unknown knob '{}': choose steps, shadow-steps, epsilon, mode, debris", knob));
+    std::vector<replay::Frame> effectsBase;  // the effects knob: "effects all" is what every saving must equal
+    if (settings.empty()) {
+      return badInput(fmt::format("unknown knob '{}': choose steps, shadow-steps, epsilon, mode, debris, effects", knob));
+    }
     for (const Setting& setting : settings) {
       const bool costOnly = knob == "debris";
       const replay::Trace& scene = trace;
@@ -209,7 +228,10 @@ Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const repl
                                 fmt::format("{} ({}/{})", setting.label, r + 1, config.repeats), [&](const replay::Frame& f) {
                                   perFrame[i].push_back(f.milliseconds);
                                   sum += f.milliseconds;
-                                  if (o.images) {
+                                  if (o.images && knob == "effects") {
+                                    if (effectsBase.size() < frames.ticks.size()) effectsBase.push_back(f);
+                                    errors.push_back(imageError(effectsBase[i], f));
+                                  } else if (o.images) {
                                     errors.push_back(imageError(refFrames[i], f));
                                     if (i == 0 && setting.label == config.cheapLabel) {
                                       report.pictures.push_back(pictureOf(setting.label + " (" + report.backend + ")", f));
@@ -273,7 +295,7 @@ constexpr const char* kAccuracyScript = R"(
   Chart.defaults.color = '#aab2e0';
   Chart.defaults.borderColor = '#23284a';
   Chart.defaults.animation = false;
-  const colours = { 'steps': '#35c8ff', 'shadow-steps': '#ffb020', 'epsilon': '#8cff5a', 'mode': '#ff5ca8', 'debris': '#c9a0ff' };
+  const colours = { 'steps': '#35c8ff', 'shadow-steps': '#ffb020', 'epsilon': '#8cff5a', 'mode': '#ff5ca8', 'debris': '#c9a0ff', 'effects': '#ffffff' };
   const charts = [];
   document.querySelectorAll('canvas[data-knob]').forEach(canvas => {
     const knob = canvas.dataset.knob;

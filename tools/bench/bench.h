@@ -88,6 +88,9 @@ struct Settings {
   std::uint32_t verifyFrames = 2;     // strict frames per run checked against the CPU reference
   std::uint32_t verifyWidth = 256, verifyHeight = 144;  // at most this size (the run's own if smaller)
   replay::Accuracy accuracy = replay::Accuracy::Fast;
+  // The workload scored: 0 = the full reference workload (every effect evaluated, comparable with every other
+  // score); shade::SAVE_ALL (`--effects needed`) = the engine with its savings.
+  std::uint32_t savings = 0;
 };
 std::vector<std::string> presetNames();                 // default, rtx5090, extreme, quick
 Result<Settings> presetSettings(std::string_view name); // "RTX 5090" and "rtx5090" both name the 720p preset

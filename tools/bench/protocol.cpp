@@ -271,6 +271,7 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
   options.height = settings.height;
   options.steps = settings.steps;
   options.accuracy = settings.accuracy;
+  options.savings = settings.savings;
   options.images = false;
 
   // Warm-up: pipelines built, caches and clocks up; nothing recorded.

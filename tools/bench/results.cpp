@@ -17,6 +17,11 @@ using nlohmann::json;
 
 std::string hex(std::uint64_t v) { return fmt::format("{:#018x}", v); }
 
+std::string workloadName(const Settings& s) {
+  return s.savings == 0 ? "full reference workload (--effects all: every effect evaluated)"
+                        : "engine with savings (--effects needed: identical images, skipped work)";
+}
+
 json statsJson(const Stats& s) {
   return {{"run", s.run}, {"samples", s.samples}, {"outliers", s.outliers}, {"score", s.score},
           {"avg_fps", s.avgFps}, {"median_fps", s.medianFps}, {"min_fps", s.minFps}, {"max_fps", s.maxFps},
@@ -85,7 +90,7 @@ json resultObject(const BenchResult& r) {
       {"complete", r.complete},
       {"started", r.started},
       {"wall_seconds", r.wallSeconds},
-      {"workload", "full reference workload (every effect evaluated)"},
+      {"workload", workloadName(s)},
       {"settings", {{"preset", s.preset}, {"width", s.width}, {"height", s.height}, {"debris", s.debris},
                     {"steps", s.steps}, {"frame_step", s.frameStep}, {"runs", s.runs}, {"warmup_ticks", s.warmupTicks},
                     {"mode", replay::accuracyName(s.accuracy)}, {"verify_frames_per_run", s.verifyFrames},
@@ -272,7 +277,7 @@ std::string reportHtml(const BenchResult& r) {
       cfg("debris", std::to_string(s.debris)) + cfg("march steps", std::to_string(s.steps)) +
       cfg("frames", s.frameStep == 1 ? "every tick" : fmt::format("every {}th tick", s.frameStep)) +
       cfg("runs", fmt::format("{} measured + warm-up", s.runs)) + cfg("mode", std::string(replay::accuracyName(s.accuracy))) +
-      cfg("workload", "full reference (every effect)") + cfg("device", e.device) + cfg("driver", e.driver) +
+      cfg("workload", workloadName(s)) + cfg("device", e.device) + cfg("driver", e.driver) +
       cfg("Vulkan", e.vulkanVersion) + cfg("back end", e.backend) + cfg("build", e.build) + cfg("machine", e.machine) +
       cfg("started", r.started) + cfg("wall time", fmt::format("{:.1f} s", r.wallSeconds));
 
