@@ -306,7 +306,7 @@ constexpr const char* kAccuracyScript = R"(
       data: { datasets: [{ label: knob, data: xy, showLine: true, borderColor: colours[knob], backgroundColor: colours[knob], pointRadius: 4 }] },
       options: { maintainAspectRatio: false, parsing: false,
         scales: costOnly ? { x: { title: { display: true, text: 'debris' } }, y: { title: { display: true, text: 'ms per frame' } } }
-                         : { x: { type: 'logarithmic', title: { display: true, text: 'ms per frame (median)' } },
+                         : { x: { type: 'linear', title: { display: true, text: 'ms per frame (median)' } },
                              y: { type: 'logarithmic', title: { display: true, text: 'mean display error (8-bit levels)' } } },
         plugins: { legend: { display: false },
           tooltip: { callbacks: { label: ctx => {
@@ -348,8 +348,9 @@ std::string accuracyHtml(const AccuracyReport& r, std::span<const std::string> p
   }
   std::string pictures;
   for (std::size_t i = 0; i < r.pictures.size() && i < pngBase64.size(); ++i) {
-    pictures += fmt::format("<figure><img alt=\"{0}\" src=\"data:image/png;base64,{1}\" width=\"{2}\"><figcaption>{0}</figcaption></figure>\n",
-                            r.pictures[i].title, pngBase64[i], std::max(320u, r.pictures[i].width * 2));
+    // Three side by side in the page's width: small frames scale up (pixelated), large ones down.
+    pictures += fmt::format("<figure><img alt=\"{0}\" src=\"data:image/png;base64,{1}\" width=\"360\"><figcaption>{0}</figcaption></figure>\n",
+                            r.pictures[i].title, pngBase64[i]);
   }
   std::string ticks;
   for (std::uint32_t t : r.config.ticks) ticks += fmt::format("{}{}", ticks.empty() ? "" : ", ", t);
@@ -358,7 +359,7 @@ std::string accuracyHtml(const AccuracyReport& r, std::span<const std::string> p
 h1{margin:0;font-size:22px;color:#8fe9ff}h2{font-size:16px;margin:24px 0 8px;color:#b9c2ff}
 table{border-collapse:collapse;width:100%;font-variant-numeric:tabular-nums}th,td{padding:4px 8px;border-bottom:1px solid #23284a;text-align:right}
 th:first-child{text-align:left}thead th{color:#9aa3d6}.chart{background:#11142a;border:1px solid #23284a;border-radius:8px;padding:10px;height:300px}
-figure{display:inline-block;margin:8px}img{image-rendering:pixelated;border:1px solid #23284a}figcaption{color:#9aa3d6;font-size:12px}
+figure{display:inline-block;margin:8px;width:360px;vertical-align:top}img{image-rendering:pixelated;border:1px solid #23284a}figcaption{color:#9aa3d6;font-size:12px}
 #errors{white-space:pre-wrap;background:#401018;border:1px solid #ff6b6b;color:#ffb3b3;padding:8px}.meta span{color:#8088b8})";
   page += "</style></head><body><main>\n<h1>RADIANCE · what accuracy costs</h1>\n";
   page += html::kErrorBox;
