@@ -57,7 +57,7 @@ std::string fourccText(std::uint32_t v) {
 
 // ---- Encode ------------------------------------------------------------------------------------------------------
 
-nlohmann::json metadataJson(const Metadata& m) {
+nlohmann::json metadataObject(const Metadata& m) {
   return {
       {"name", m.name},
       {"seed", m.seed},
@@ -133,7 +133,7 @@ std::vector<std::uint8_t> encodeTrace(const Trace& t) {
 
   std::vector<ChunkRecord> index;
   writeChunk(w, index, kMeta, [&] {
-    const std::string text = metadataJson(t.meta).dump();
+    const std::string text = metadataObject(t.meta).dump();
     return std::vector<std::uint8_t>(text.begin(), text.end());
   }());
   writeChunk(w, index, kInputs, encodeInputs(t.inputs));
@@ -525,5 +525,7 @@ Result<sim::State> decodeKeyframe(const Keyframe& k, std::string_view name) {
   }
   return std::move(*state);
 }
+
+std::string metadataJson(const Metadata& m) { return metadataObject(m).dump(); }
 
 }  // namespace rad::replay

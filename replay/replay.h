@@ -86,6 +86,8 @@ struct Trace {
 };
 
 sim::StartOptions startOptions(const Metadata& meta);
+// The metadata as the META chunk stores it: JSON text (`trace info --json` builds on it).
+std::string metadataJson(const Metadata& meta);
 RenderSettings renderSettingsAt(const Trace& trace, std::uint32_t tick);
 
 // ---- Files -------------------------------------------------------------------------------------------------------

@@ -257,17 +257,25 @@ struct Sampler {
   }
 };
 
+// Runs `body(scene, sampler)` for every field case, with a sampler seeded per case and per test.
+template <typename Body>
+void forEachField(std::uint64_t salt, Body&& body) {
+  for (const FieldCase& c : kFieldCases) {
+    SCOPED_TRACE(c.trace);
+    const replay::Trace t = test::loadTrace(c.trace);
+    const PackedScene scene = sceneAt(t, c.tick, sized(8, 8));
+    Sampler rng{salt + c.tick};
+    body(scene, rng);
+  }
+}
+
 double distance(const std::array<float, 3>& a, const std::array<float, 3>& b) {
   const double x = double(a[0]) - b[0], y = double(a[1]) - b[1], z = double(a[2]) - b[2];
   return std::sqrt(x * x + y * y + z * z);
 }
 
 TEST(DistanceField, IsOneLipschitz) {
-  for (const FieldCase& c : kFieldCases) {
-    SCOPED_TRACE(c.trace);
-    const replay::Trace t = test::loadTrace(c.trace);
-    const PackedScene scene = sceneAt(t, c.tick, sized(8, 8));
-    Sampler rng{0x5DF0u + c.tick};
+  forEachField(0x5DF0u, [](const PackedScene& scene, Sampler& rng) {
     for (int i = 0; i < 20000; ++i) {
       const std::array<float, 3> p = rng.inArena();
       const std::array<float, 3> q = rng.inBall(p, 2.0f);
@@ -275,15 +283,11 @@ TEST(DistanceField, IsOneLipschitz) {
       ASSERT_LE(std::fabs(dp - dq), distance(p, q) * (1.0 + 1e-4) + 1e-5)
           << "at (" << p[0] << ", " << p[1] << ", " << p[2] << ") and (" << q[0] << ", " << q[1] << ", " << q[2] << ")";
     }
-  }
+  });
 }
 
 TEST(DistanceField, NeverOverestimatesTheFreeSpace) {
-  for (const FieldCase& c : kFieldCases) {
-    SCOPED_TRACE(c.trace);
-    const replay::Trace t = test::loadTrace(c.trace);
-    const PackedScene scene = sceneAt(t, c.tick, sized(8, 8));
-    Sampler rng{0xF4EEu + c.tick};
+  forEachField(0xF4EEu, [](const PackedScene& scene, Sampler& rng) {
     int outside = 0;
     for (int i = 0; i < 2000; ++i) {
       const std::array<float, 3> p = rng.inArena();
@@ -298,15 +302,11 @@ TEST(DistanceField, NeverOverestimatesTheFreeSpace) {
       }
     }
     EXPECT_GT(outside, 1000);
-  }
+  });
 }
 
 TEST(DistanceField, GradientHasUnitLengthAwayFromCreases) {
-  for (const FieldCase& c : kFieldCases) {
-    SCOPED_TRACE(c.trace);
-    const replay::Trace t = test::loadTrace(c.trace);
-    const PackedScene scene = sceneAt(t, c.tick, sized(8, 8));
-    Sampler rng{0x6EADu + c.tick};
+  forEachField(0x6EADu, [](const PackedScene& scene, Sampler& rng) {
     int tested = 0, unit = 0;
     const float h = 1e-3f;
     for (int i = 0; i < 5000; ++i) {
@@ -326,7 +326,7 @@ TEST(DistanceField, GradientHasUnitLengthAwayFromCreases) {
     }
     ASSERT_GT(tested, 1000);
     EXPECT_GE(unit, tested * 97 / 100) << unit << " of " << tested << " gradients have unit length";
-  }
+  });
 }
 
 // ---- The frame set and sizes parsers -----------------------------------------------------------------------------

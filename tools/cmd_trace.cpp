@@ -22,31 +22,15 @@ json traceInfoJson(const std::string& path, const replay::Trace& t) {
   for (const replay::RenderEvent& e : t.events) {
     events.push_back({{"tick", e.tick}, {"setting", replay::renderSettingName(e.setting)}, {"value", e.value}});
   }
-  const auto& m = t.meta;
-  return {
-      {"file", path},
-      {"name", m.name},
-      {"container_version", replay::kContainerVersion},
-      {"sim_semantics_version", sim::kSimSemanticsVersion},
-      {"seed", m.seed},
-      {"level", m.level},
-      {"debris_cap", m.debrisCap},
-      {"autoplay", m.autoplay},
-      {"tick_rate", m.tickRate},
-      {"ticks", m.ticks},
-      {"duration_s", m.ticks / double(m.tickRate)},
-      {"keyframe_interval", m.keyframeInterval},
-      {"keyframes", keyframes},
-      {"render", {{"brightness", m.render.brightness}, {"glow", m.render.glow}, {"steps", m.render.steps}}},
-      {"render_events", events},
-      {"final_hash", t.hashes.empty() ? std::string() : hex(t.hashes.back().whole)},
-      {"recorded_by",
-       {{"version", m.recordedBy.version},
-        {"compiler", m.recordedBy.compiler},
-        {"flags", m.recordedBy.flags},
-        {"build_type", m.recordedBy.buildType},
-        {"machine", m.recordedBy.machine}}},
-  };
+  json info = json::parse(replay::metadataJson(t.meta));
+  info["file"] = path;
+  info["container_version"] = replay::kContainerVersion;
+  info["sim_semantics_version"] = sim::kSimSemanticsVersion;
+  info["duration_s"] = t.meta.ticks / double(t.meta.tickRate);
+  info["keyframes"] = keyframes;
+  info["render_events"] = events;
+  info["final_hash"] = t.hashes.empty() ? std::string() : hex(t.hashes.back().whole);
+  return info;
 }
 
 Exit runInfo(const std::string& path, bool asJson) {
