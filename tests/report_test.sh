@@ -93,7 +93,7 @@ check_report "$html" quick "$quick_outliers"
 check_report "$out/known.html" known 5
 
 # ---- 4. the accuracy sweep ---------------------------------------------------------------------------------------
-"$radiance" accuracy --knobs steps,debris --repeats 1 --frames 1500 --size 32x18 -o "$out/accuracy" >"$out/accuracy.log" 2>&1 ||
+"$radiance" accuracy --trace "$(dirname "$0")/../traces/bench_2.rtrace" --knobs steps,debris --repeats 1 --frames 1500 --size 32x18 -o "$out/accuracy" >"$out/accuracy.log" 2>&1 ||
   { cat "$out/accuracy.log"; fail "accuracy"; }
 err() { grep -E "^$1 " "$out/accuracy.log" | awk '{print $5}'; }  # display mean (levels)
 awk -v a="$(err 'steps 8')" -v b="$(err 'steps 72')" 'BEGIN { exit !(a > b) }' ||

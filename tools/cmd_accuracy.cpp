@@ -68,7 +68,12 @@ Result<std::vector<std::string>> splitKnobs(const std::string& list) {
 Exit runAccuracy(const AccuracyArgs& a) {
   auto knobs = splitKnobs(a.knobs);
   if (!knobs) return report(knobs.error());
-  auto trace = replay::readTraceFile(a.trace);
+  // The default trace is found from anywhere, as `bench` finds the canonical traces.
+  std::string tracePath = a.trace;
+  if (tracePath == "traces/bench_2.rtrace" && !std::filesystem::exists(tracePath)) {
+    tracePath = std::string(RADIANCE_SOURCE_TRACES) + "/bench_2.rtrace";
+  }
+  auto trace = replay::readTraceFile(tracePath);
   if (!trace) return report(trace.error());
   if (a.debris != 0) *trace = replay::withDebrisCap(*trace, a.debris);
   auto frames = replay::parseFrames(a.frames, trace->meta.ticks);
