@@ -140,7 +140,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   }
   const std::string ref = result->referenceMs > 0.0
                               ? fmt::format("reference (CPU, 1024 steps, strict): {:.0f} ms/frame", result->referenceMs)
-                              : std::string("no reference needed (effects compare with their own \"effects all\" images)");
+                              : std::string("no reference needed for these knobs (debris is cost only; effects compare with \"effects all\")");
   fmt::print("{}; {:.1f} s in all{}\nwrote {}/accuracy.json and {}/accuracy.html\n", ref, result->wallSeconds,
              result->complete ? "" : " (INCOMPLETE: stopped early)", a.output, a.output);
   return result->complete ? Exit::Ok : Exit::CheckFailed;
