@@ -13,6 +13,7 @@ struct CpuBinding {
   const SceneData* scene = nullptr;
   const DebrisShape* debris = nullptr;
   const CullBounds* cull = nullptr;
+  const uint* grid = nullptr;
   const vec3* post = nullptr;  // input image of the current post-processing pass
   int postWidth = 0;
 };
@@ -23,6 +24,7 @@ inline SceneBall sceneBall(uint i) { return tlBinding.scene->balls[i]; }
 inline Brick sceneBrick(uint i) { return tlBinding.scene->bricks[i]; }
 inline DebrisShape sceneDebris(uint i) { return tlBinding.debris[i]; }
 inline CullBounds sceneCullBounds(uint g) { return tlBinding.cull[g]; }
+inline uint sceneGridWord(uint i) { return tlBinding.grid[i]; }
 inline vec3 postInput(int x, int y) { return tlBinding.post[y * tlBinding.postWidth + x]; }
 
 }  // namespace rad::shade

@@ -28,7 +28,7 @@ namespace {
 using replay::Accuracy;
 
 enum Kernel { kPhysics, kShapes, kRender, kBloomDown, kBlurX, kBlurY, kComposite, kKernelCount };
-constexpr int kBindings = 9;
+constexpr int kBindings = 10;
 constexpr double kBandTargetMs = 100.0;  // aim for submissions far below any driver watchdog (typically 2 s)
 constexpr std::uint64_t kFenceTimeoutNs = 120ull * 1000 * 1000 * 1000;
 constexpr std::uint64_t BRICK_LOOP_ITERATIONS = shade::BRICK_SLOTS / 8;  // mapOpaque takes eight bricks a turn
@@ -64,11 +64,11 @@ std::uint32_t groups(std::uint32_t n, std::uint32_t size) { return (n + size - 1
 
 enum Binding {
   kSceneBuffer, kShapesBuffer, kParticlesBuffer, kHdrBuffer, kDiagBuffer, kBloomABuffer, kBloomBBuffer, kDisplayBuffer,
-  kCullBuffer
+  kCullBuffer, kGridBuffer
 };
 bool perSlot(int binding) {
   return binding == kSceneBuffer || binding == kHdrBuffer || binding == kDiagBuffer || binding == kDisplayBuffer ||
-         binding == kCullBuffer;
+         binding == kCullBuffer || binding == kGridBuffer;
 }
 
 // Two frames in flight on a real GPU. A CPU device (lavapipe) gets one: its "GPU" is the cores the recording thread
@@ -167,6 +167,9 @@ class VulkanRenderer final : public GpuRenderer {
       auto cull = ctx_->createBuffer(sizeof(shade::CullBounds) * (shade::BRICK_GROUPS + shade::DEBRIS_GROUPS), Memory::Host);
       if (!cull) return cull.error();
       s.own[kCullBuffer] = *cull;
+      auto grid = ctx_->createBuffer(sizeof(std::uint32_t) * shade::GRID_WORDS, Memory::Host);
+      if (!grid) return grid.error();
+      s.own[kGridBuffer] = *grid;
     }
     // The particle and shape buffers never change size; the image buffers follow the frame size.
     auto shapes = ctx_->createBuffer(sizeof(shade::DebrisShape) * shade::MAX_DEBRIS, Memory::Device);
@@ -254,7 +257,7 @@ class VulkanRenderer final : public GpuRenderer {
     }
     vkDeviceWaitIdle(dev());
     width_ = height_ = 0;  // until every buffer exists again
-    const VkDeviceSize sizes[kBindings] = {0, 0, 0, pixels * 16, pixels * 16, half * 16, half * 16, pixels * 4, 0};
+    const VkDeviceSize sizes[kBindings] = {0, 0, 0, pixels * 16, pixels * 16, half * 16, half * 16, pixels * 4, 0, 0};
     for (int b : {kBloomABuffer, kBloomBBuffer}) {
       ctx_->destroyBuffer(shared_[b]);
       auto buffer = ctx_->createBuffer(sizes[b], Memory::Device);
@@ -398,6 +401,7 @@ class VulkanRenderer final : public GpuRenderer {
     // The slot's previous frame is complete: its host-visible inputs can be overwritten.
     std::memcpy(s.own[kSceneBuffer].mapped, &scene.data, sizeof scene.data);
     std::memcpy(s.own[kCullBuffer].mapped, scene.cull.data(), scene.cull.size() * sizeof(shade::CullBounds));
+    std::memcpy(s.own[kGridBuffer].mapped, scene.grid.data(), scene.grid.size() * sizeof(std::uint32_t));
     const std::uint32_t w = options.width, h = options.height;
     const std::uint32_t hw = shade::halfSize(w), hh = shade::halfSize(h);
     const float strength = scene.data.frame.bloomStrength;

@@ -113,6 +113,29 @@ std::vector<shade::CullBounds> cullBounds(const PackedScene& scene) {
   return out;
 }
 
+// Debris entries by cell (a counting sort: ascending index within each cell). Word 0 stays 0 (groups only) when an
+// entry's centre lies outside the grid, where the cell bound would not hold.
+std::vector<std::uint32_t> debrisGrid(const PackedScene& scene) {
+  std::vector<std::uint32_t> grid(shade::GRID_INDEX_BASE + scene.debris.size(), 0u);
+  std::vector<std::uint32_t> cellOf(scene.debris.size());
+  const float maxX = shade::GRID_MIN_X + shade::GRID_CELL * static_cast<float>(shade::GRID_W);
+  const float maxY = shade::GRID_MIN_Y + shade::GRID_CELL * static_cast<float>(shade::GRID_H);
+  for (std::size_t i = 0; i < scene.debris.size(); ++i) {
+    const glm::vec4& c = scene.debris[i].center;
+    if (!(c.x >= shade::GRID_MIN_X && c.x < maxX && c.y >= shade::GRID_MIN_Y && c.y < maxY)) return grid;
+    cellOf[i] = shade::gridCell(c.y, shade::GRID_MIN_Y, shade::GRID_H) * shade::GRID_W +
+                shade::gridCell(c.x, shade::GRID_MIN_X, shade::GRID_W);
+    ++grid[2 + cellOf[i]];  // counts, shifted one cell up
+  }
+  for (std::uint32_t c = 0; c < shade::GRID_CELLS; ++c) grid[2 + c] += grid[1 + c];  // starts of cells 1..
+  std::vector<std::uint32_t> next(grid.begin() + 1, grid.begin() + 1 + shade::GRID_CELLS);
+  for (std::size_t i = 0; i < scene.debris.size(); ++i) {
+    grid[shade::GRID_INDEX_BASE + next[cellOf[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  grid[0] = 1u;
+  return grid;
+}
+
 }  // namespace
 
 PackedScene packScene(const sim::State& state, const RenderSettings& settings, const RenderOptions& options) {
@@ -154,6 +177,7 @@ PackedScene packScene(const sim::State& state, const RenderSettings& settings, c
   }
   f.debrisCount = static_cast<std::uint32_t>(scene.debris.size());
   scene.cull = cullBounds(scene);
+  scene.grid = debrisGrid(scene);
   scene.counts = SceneCounts{bricks, balls, f.debrisCount, f.lightCount};
   return scene;
 }

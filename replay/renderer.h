@@ -127,6 +127,7 @@ struct PackedScene {
   std::vector<shade::DebrisShape> debris;
   // BRICK_GROUPS brick groups, then one group per eight debris entries (see shade::CullBounds).
   std::vector<shade::CullBounds> cull;
+  std::vector<std::uint32_t> grid;  // the debris grid (shade::GRID_*): header, cell starts, indices
   SceneCounts counts;
 };
 PackedScene packScene(const sim::State& state, const RenderSettings& settings, const RenderOptions& options);

@@ -108,6 +108,25 @@ struct CullBounds {
   vec4 hi;
 };
 
+// The debris grid: debris entries sorted into 2x2-unit cells of the field by their centre (z ignored), so that a ray
+// step near a surface visits only the cells its nearest-possible debris can lie in. Words of the grid buffer:
+// [0] 1 when the grid holds every entry (0: not built, use the groups), [1 + c] the first entry of cell c (row-major,
+// GRID_CELLS + 1 values), [GRID_INDEX_BASE + k] the debris index of the k-th entry, ascending within a cell.
+SHADE_CONST float GRID_MIN_X = -22.0f;
+SHADE_CONST float GRID_MIN_Y = -16.0f;
+SHADE_CONST float GRID_CELL = 2.0f;
+SHADE_CONST uint GRID_W = 22u;
+SHADE_CONST uint GRID_H = 17u;
+SHADE_CONST uint GRID_CELLS = GRID_W * GRID_H;
+SHADE_CONST uint GRID_INDEX_BASE = GRID_CELLS + 2u;
+SHADE_CONST uint GRID_WORDS = GRID_INDEX_BASE + MAX_DEBRIS;
+
+// The cell a coordinate falls in, clamped to the grid (the host builds the grid with the same function).
+SHADE_FN uint gridCell(float v, float origin, uint cells) {
+  PRECISE float c = floor((v - origin) * (1.0f / GRID_CELL));
+  return uint(clamp(c, 0.0f, float(cells - 1u)));
+}
+
 // Material ids, carried with the distance of the nearest object and written to the material diagnostic image.
 SHADE_CONST uint MAT_NONE = 0u;
 SHADE_CONST uint MAT_FLOOR = 1u;

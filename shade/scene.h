@@ -143,6 +143,37 @@ SHADE_FN bool debrisGroupMayBeNearer(uint group, vec3 p, float best) {
   return distance2 <= reach * reach;
 }
 
+// The cells a step must visit: every debris whose centre lies outside the square of half side `reach` around p is
+// farther than the nearest object so far. Used only when it visits no more entries (plus rows) than the group loop
+// has iterations, so that no pixel ever runs more loop iterations than without the grid (lavapipe's loop budget).
+struct GridQuery {
+  bool usable;
+  uint cx0;
+  uint cx1;
+  uint cy0;
+  uint rows;
+};
+
+SHADE_FN GridQuery queryDebrisGrid(vec3 p, float best, uint debrisCount) {
+  GridQuery q = GridQuery(false, 0u, 0u, 0u, 0u);
+  PRECISE float reach = best + DEBRIS_BOUND_RADIUS + 2.0f * CULL_MARGIN;
+  if (sceneGridWord(0u) == 0u || reach < 0.0f || reach > 4.0f * GRID_CELL) {
+    return q;
+  }
+  q.cx0 = gridCell(p.x - reach, GRID_MIN_X, GRID_W);
+  q.cx1 = gridCell(p.x + reach, GRID_MIN_X, GRID_W);
+  q.cy0 = gridCell(p.y - reach, GRID_MIN_Y, GRID_H);
+  uint cy1 = gridCell(p.y + reach, GRID_MIN_Y, GRID_H);
+  q.rows = cy1 - q.cy0 + 1u;
+  uint entries = 0u;
+  for (uint r = 0u; r < q.rows; r++) {
+    uint row = (q.cy0 + r) * GRID_W;
+    entries += sceneGridWord(1u + row + q.cx1 + 1u) - sceneGridWord(1u + row + q.cx0);
+  }
+  q.usable = 2u * q.rows + entries <= debrisCount / 8u;
+  return q;
+}
+
 // One candidate each; the nearest so far comes in and goes out, so ties keep the earlier object.
 SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
   Brick b = sceneBrick(i);
@@ -160,6 +191,18 @@ SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
   if (!cullingOn() || debrisMayBeNearer(s, p, h.d)) {
     float d = sdTumbledBox(p, s);
     if (d < h.d) {
+      h = makeHit(d, MAT_DEBRIS, i);
+    }
+  }
+  return h;
+}
+
+// The grid visits debris out of index order: a tie goes to the lower index, as the in-order loop would have it.
+SHADE_FN SceneHit nearerDebrisAnyOrder(SceneHit h, vec3 p, uint i) {
+  DebrisShape s = sceneDebris(i);
+  if (debrisMayBeNearer(s, p, h.d)) {
+    float d = sdTumbledBox(p, s);
+    if (d < h.d || (d == h.d && h.material == MAT_DEBRIS && i < h.index)) {
       h = makeHit(d, MAT_DEBRIS, i);
     }
   }
@@ -201,6 +244,19 @@ SHADE_FN SceneHit mapOpaque(vec3 p) {
     h = nearerBrick(h, p, i + 5u);
     h = nearerBrick(h, p, i + 6u);
     h = nearerBrick(h, p, i + 7u);
+  }
+  if (cull) {
+    GridQuery q = queryDebrisGrid(p, h.d, f.debrisCount);
+    if (q.usable) {
+      for (uint r = 0u; r < q.rows; r++) {
+        uint row = (q.cy0 + r) * GRID_W;
+        uint last = sceneGridWord(1u + row + q.cx1 + 1u);
+        for (uint k = sceneGridWord(1u + row + q.cx0); k < last; k++) {
+          h = nearerDebrisAnyOrder(h, p, sceneGridWord(GRID_INDEX_BASE + k));
+        }
+      }
+      return h;
+    }
   }
   uint i = 0u;
   for (; i + 8u <= f.debrisCount; i += 8u) {

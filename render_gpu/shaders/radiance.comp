@@ -28,6 +28,7 @@ layout(std430, binding = 5) buffer BloomABuffer { vec4 bloomA[]; };
 layout(std430, binding = 6) buffer BloomBBuffer { vec4 bloomB[]; };
 layout(std430, binding = 7) buffer DisplayBuffer { uint display[]; };
 layout(std430, binding = 8) readonly buffer CullBuffer { CullBounds cullBounds[]; };
+layout(std430, binding = 9) readonly buffer GridBuffer { uint grid[]; };
 
 layout(push_constant) uniform Push {
   uint width;
@@ -45,6 +46,7 @@ SceneBall sceneBall(uint i) { return scene.balls[i]; }
 Brick sceneBrick(uint i) { return scene.bricks[i]; }
 DebrisShape sceneDebris(uint i) { return debris[i]; }
 CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
+uint sceneGridWord(uint i) { return grid[i]; }
 
 #include "shade/exact.h"
 #if STRICT

@@ -15,12 +15,14 @@ layout(std430, binding = 1) readonly buffer DebrisBuffer { DebrisShape debris[];
 layout(std430, binding = 2) buffer ParticleBuffer { Particle particles[]; };
 layout(std430, binding = 3) buffer ImageBuffer { vec4 pixels[]; };
 layout(std430, binding = 4) readonly buffer CullBuffer { CullBounds cullBounds[]; };
+layout(std430, binding = 5) readonly buffer GridBuffer { uint grid[]; };
 
 FrameParams sceneFrame() { return scene.frame; }
 SceneBall sceneBall(uint i) { return scene.balls[i]; }
 Brick sceneBrick(uint i) { return scene.bricks[i]; }
 DebrisShape sceneDebris(uint i) { return debris[i]; }
 CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
+uint sceneGridWord(uint i) { return grid[i]; }
 vec3 postInput(int x, int y) { return pixels[y * int(scene.frame.width) + x].xyz; }
 float sdiv(float a, float b) { return a / b; }
 float ssqrt(float x) { return sqrt(x); }
