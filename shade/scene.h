@@ -155,7 +155,12 @@ struct GridQuery {
 };
 
 SHADE_FN GridQuery queryDebrisGrid(vec3 p, float best, uint debrisCount) {
-  GridQuery q = GridQuery(false, 0u, 0u, 0u, 0u);
+  GridQuery q;  // field by field: the common subset has no struct constructor both languages accept
+  q.usable = false;
+  q.cx0 = 0u;
+  q.cx1 = 0u;
+  q.cy0 = 0u;
+  q.rows = 0u;
   PRECISE float reach = best + DEBRIS_BOUND_RADIUS + 2.0f * CULL_MARGIN;
   if (sceneGridWord(0u) == 0u || reach < 0.0f || reach > 4.0f * GRID_CELL) {
     return q;
