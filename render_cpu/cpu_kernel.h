@@ -25,6 +25,7 @@ inline Brick sceneBrick(uint i) { return tlBinding.scene->bricks[i]; }
 inline DebrisShape sceneDebris(uint i) { return tlBinding.debris[i]; }
 inline CullBounds sceneCullBounds(uint g) { return tlBinding.cull[g]; }
 inline uint sceneGridWord(uint i) { return tlBinding.grid[i]; }
+inline bool sceneCulling() { return (tlBinding.scene->frame.savings & SAVE_CULL_OBJECTS) != 0u; }
 inline vec3 postInput(int x, int y) { return tlBinding.post[y * tlBinding.postWidth + x]; }
 
 }  // namespace rad::shade

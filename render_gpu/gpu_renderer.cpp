@@ -222,12 +222,14 @@ class VulkanRenderer final : public GpuRenderer {
       si.pCode = spv.words;
       VkShaderModule module = VK_NULL_HANDLE;
       VK_CHECK(vkCreateShaderModule(dev(), &si, nullptr, &module));
-      // The composite kernel has two variants: with bloom (specialization constant 0 = true) and without.
-      const int variants = k == kComposite ? 2 : 1;
+      // Two kernels have a second variant: composite without bloom (specialization constant 0) and render without
+      // culling (constant 1); variant 0 is the one with the effect or saving.
+      const int variants = k == kComposite || k == kRender ? 2 : 1;
       for (int v = 0; v < variants; ++v) {
-        const VkBool32 bloom = v == 0 ? VK_TRUE : VK_FALSE;
-        VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
-        VkSpecializationInfo spec{1, &entry, sizeof bloom, &bloom};
+        const VkBool32 constants[2] = {k == kComposite && v == 1 ? VK_FALSE : VK_TRUE,
+                                       k == kRender && v == 1 ? VK_FALSE : VK_TRUE};
+        const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}};
+        VkSpecializationInfo spec{2, entries, sizeof constants, constants};
         VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
         ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
         ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -235,7 +237,7 @@ class VulkanRenderer final : public GpuRenderer {
         ci.stage.pName = "main";
         ci.stage.pSpecializationInfo = &spec;
         ci.layout = pipelineLayout_;
-        VkPipeline& target = v == 0 ? pipelines_[m][k] : compositeNoBloom_[m];
+        VkPipeline& target = v == 0 ? pipelines_[m][k] : (k == kComposite ? compositeNoBloom_[m] : renderNoCull_[m]);
         const VkResult r = vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &ci, nullptr, &target);
         if (r != VK_SUCCESS) {
           vkDestroyShaderModule(dev(), module, nullptr);
@@ -421,12 +423,14 @@ class VulkanRenderer final : public GpuRenderer {
     if (auto e = endCommands(s, *c); !e) return e;
 
     // The render kernel in bands of whole 8-row tiles.
+    const bool cull = (scene.data.frame.savings & shade::SAVE_CULL_OBJECTS) != 0u;
     p.firstBand = s.used;
     for (std::uint32_t row = 0; row < h; row += bandRows_) {
       auto band = beginCommands(s);
       if (!band) return band.error();
       push.rowOffset = row;
-      dispatch(*band, s, pipelines_[mode_][kRender], push, groups(w, 8), groups(std::min(bandRows_, h - row), 8));
+      dispatch(*band, s, cull ? pipelines_[mode_][kRender] : renderNoCull_[mode_], push, groups(w, 8),
+               groups(std::min(bandRows_, h - row), 8));
       if (auto e = endCommands(s, *band); !e) return e;
       ++p.bands;
     }
@@ -574,6 +578,7 @@ class VulkanRenderer final : public GpuRenderer {
       for (VkPipeline p : modePipelines) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
     }
     for (VkPipeline p : compositeNoBloom_) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
+    for (VkPipeline p : renderNoCull_) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
     for (Buffer& b : shared_) ctx_->destroyBuffer(b);
     for (Slot& s : slots_) {
       for (Buffer& b : s.own) ctx_->destroyBuffer(b);
@@ -595,6 +600,7 @@ class VulkanRenderer final : public GpuRenderer {
   VkCommandPool commandPool_ = VK_NULL_HANDLE;
   VkPipeline pipelines_[2][kKernelCount] = {};
   VkPipeline compositeNoBloom_[2] = {};
+  VkPipeline renderNoCull_[2] = {};
   std::array<Buffer, kBindings> shared_{};  // the shared bindings (shapes, particles, bloom)
   std::array<Slot, kFramesInFlight> slots_{};
   std::uint32_t width_ = 0, height_ = 0;

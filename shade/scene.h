@@ -91,8 +91,10 @@ SHADE_FN SceneHit mapArena(vec3 p) {
 SHADE_CONST float CULL_MARGIN = 0.015625f;
 SHADE_CONST float DEBRIS_BOUND_RADIUS = 0.5197f;  // > DEBRIS_HALF_SIZE * sqrt(3): the tumbled cube's circumsphere
 
+// Whether this frame culls (SAVE_CULL_OBJECTS): each side defines sceneCulling(), the CPU from the frame, the GPU as
+// a specialization constant, so that the full-workload variant compiles without any culling code.
 SHADE_FN bool cullingOn() {
-  return (sceneFrame().savings & SAVE_CULL_OBJECTS) != 0u;
+  return sceneCulling();
 }
 
 // A box's distance is at least its largest per-axis gap; rounding only shrinks the box inside that.

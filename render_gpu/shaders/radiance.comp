@@ -12,8 +12,10 @@ layout(local_size_x = 64) in;
 layout(local_size_x = 8, local_size_y = 8) in;
 #endif
 
-// Effect variant: the composite pass adds bloom only where the frame asks for it.
+// Effect variants: the composite pass adds bloom only where the frame asks for it; the render pass culls objects
+// only in its savings variant (the full-workload variant carries no culling code at all).
 layout(constant_id = 0) const bool BLOOM_ENABLED = true;
+layout(constant_id = 1) const bool CULL_OBJECTS = true;
 
 layout(std430, binding = 0) readonly buffer SceneBuffer {
   FrameParams frame;
@@ -47,6 +49,7 @@ Brick sceneBrick(uint i) { return scene.bricks[i]; }
 DebrisShape sceneDebris(uint i) { return debris[i]; }
 CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
 uint sceneGridWord(uint i) { return grid[i]; }
+bool sceneCulling() { return CULL_OBJECTS; }
 
 #include "shade/exact.h"
 #if STRICT

@@ -23,6 +23,7 @@ Brick sceneBrick(uint i) { return scene.bricks[i]; }
 DebrisShape sceneDebris(uint i) { return debris[i]; }
 CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
 uint sceneGridWord(uint i) { return grid[i]; }
+bool sceneCulling() { return (scene.frame.savings & SAVE_CULL_OBJECTS) != 0u; }
 vec3 postInput(int x, int y) { return pixels[y * int(scene.frame.width) + x].xyz; }
 float sdiv(float a, float b) { return a / b; }
 float ssqrt(float x) { return sqrt(x); }
