@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <atomic>
 #include <functional>
 #include <string>
 
@@ -24,6 +25,22 @@ void addAccuracyCommand(CLI::App& app, Runner& run);
 
 // Prints "radiance: <message>" on stderr and returns the error's exit status.
 Exit report(const Error& error);
+
+// Creates `dir` (and its parents) for a command's output; exit status 2 when it cannot.
+Status makeOutputDirectory(const std::string& dir);
+// Writes text atomically (temporary file, then rename): nothing half-written.
+Status writeTextFile(const std::string& path, const std::string& text);
+
+// Ctrl-C while one lives: the first SIGINT sets stop() (the command finishes its frame and keeps what it has), a
+// second ends the process.
+class InterruptWatch {
+ public:
+  InterruptWatch();
+  ~InterruptWatch();
+  InterruptWatch(const InterruptWatch&) = delete;
+  InterruptWatch& operator=(const InterruptWatch&) = delete;
+  const std::atomic<bool>* stop() const;
+};
 
 // The build that is running, recorded into every trace.
 replay::BuildInfo currentBuild();

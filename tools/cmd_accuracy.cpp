@@ -1,7 +1,6 @@
 // tools/cmd_accuracy.cpp — `radiance accuracy`: what accuracy costs in time. Sweeps one knob at a time (march steps,
 // shadow steps, hit epsilon, strict/fast, debris for cost) over frames of a trace and writes accuracy.json and
 // accuracy.html (error against time, the reference beside a cheap setting and their difference).
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 
@@ -12,12 +11,6 @@
 
 namespace rad::cli {
 namespace {
-
-std::atomic<bool> gStopAccuracy{false};
-extern "C" void onAccuracyInterrupt(int) {
-  gStopAccuracy.store(true);
-  std::signal(SIGINT, SIG_DFL);
-}
 
 struct AccuracyArgs {
   std::string trace = "traces/bench_2.rtrace";
@@ -85,11 +78,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   if (!renderer) return report(renderer.error());
   auto reference = makeRenderer("cpu", "");
   if (!reference) return report(reference.error());
-  std::error_code ec;
-  std::filesystem::create_directories(a.output, ec);
-  if (ec || !std::filesystem::is_directory(a.output)) {
-    return report(badInput(fmt::format("{}: cannot create output directory", a.output)));
-  }
+  if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
 
   bench::AccuracyConfig config;
   config.width = size->width;
@@ -101,17 +90,16 @@ Exit runAccuracy(const AccuracyArgs& a) {
   const std::string mode = a.mode.empty() ? (a.backend == "cpu" ? "strict" : "fast") : a.mode;
   config.baseMode = mode == "strict" ? replay::Accuracy::Strict : replay::Accuracy::Fast;
 
-  gStopAccuracy.store(false);
-  std::signal(SIGINT, onAccuracyInterrupt);
+  auto interrupt = std::make_unique<InterruptWatch>();
   std::string lastPhase;
   bench::RunHooks hooks{[&](const bench::Progress& p) {
                           if (p.phase == lastPhase) return;
                           lastPhase = p.phase;
                           std::fprintf(stderr, "accuracy: %s\n", p.phase.c_str());
                         },
-                        &gStopAccuracy};
+                        interrupt->stop()};
   auto result = bench::runAccuracySweep(config, *trace, **renderer, **reference, hooks);
-  std::signal(SIGINT, SIG_DFL);
+  interrupt.reset();
   if (!result) return report(result.error());
 
   std::vector<std::string> encoded;
@@ -120,11 +108,8 @@ Exit runAccuracy(const AccuracyArgs& a) {
     if (!png) return report(png.error());
     encoded.push_back(base64(*png));
   }
-  const auto write = [&](const std::string& name, const std::string& text) {
-    return replay::writeFileAtomically(a.output + "/" + name, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
-  };
-  if (auto s = write("accuracy.json", bench::accuracyJson(*result)); !s) return report(s.error());
-  if (auto s = write("accuracy.html", bench::accuracyHtml(*result, encoded)); !s) return report(s.error());
+  if (auto s = writeTextFile(a.output + "/accuracy.json", bench::accuracyJson(*result)); !s) return report(s.error());
+  if (auto s = writeTextFile(a.output + "/accuracy.html", bench::accuracyHtml(*result, encoded)); !s) return report(s.error());
 
   fmt::print("{:<22} {:>10} {:>12} {:>10} {:>8} {:>9} {:>9}\n", "setting", "ms/frame", "HDR mean|e|", "disp mean",
              "disp max", "> 1 lvl", "PSNR dB");

@@ -9,7 +9,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,15 +21,6 @@
 
 namespace rad::cli {
 namespace {
-
-// ---- Ctrl-C ------------------------------------------------------------------------------------------------------
-
-std::atomic<bool> gStop{false};
-
-extern "C" void onInterrupt(int) {
-  gStop.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process
-}
 
 // ---- bench -------------------------------------------------------------------------------------------------------
 
@@ -129,26 +119,18 @@ void printSummary(const bench::BenchResult& r, const std::string& reportPath) {
   fmt::print("Report: {}\n", reportPath);
 }
 
-Status writeText(const std::string& path, const std::string& text) {
-  return replay::writeFileAtomically(path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
-}
-
 Status writeResults(const bench::BenchResult& r, const std::string& dir, std::string& reportPath) {
   const std::string base = dir + "/" + bench::resultBaseName(r);
-  if (auto s = writeText(base + ".json", bench::resultJson(r)); !s) return s;
-  if (auto s = writeText(base + ".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)); !s) return s;
+  if (auto s = writeTextFile(base + ".json", bench::resultJson(r)); !s) return s;
+  if (auto s = writeTextFile(base + ".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)); !s) return s;
   reportPath = base + ".html";
-  return writeText(reportPath, bench::reportHtml(r));
+  return writeTextFile(reportPath, bench::reportHtml(r));
 }
 
 Exit runBench(const BenchArgs& a) {
   auto settings = settingsFrom(a);
   if (!settings) return report(settings.error());
-  std::error_code ec;
-  std::filesystem::create_directories(a.output, ec);
-  if (ec || !std::filesystem::is_directory(a.output)) {
-    return report(badInput(fmt::format("{}: cannot create output directory", a.output)));
-  }
+  if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
   bench::Environment env;
   const replay::BuildInfo build = currentBuild();
   env.build = fmt::format("radiance {} ({}, {})", build.version, build.compiler, build.buildType);
@@ -170,14 +152,13 @@ Exit runBench(const BenchArgs& a) {
   }
   std::unique_ptr<replay::Renderer> reference = render_cpu::makeCpuRenderer();
 
-  gStop.store(false);
-  std::signal(SIGINT, onInterrupt);
   ProgressLine progress;
-  bench::RunHooks hooks{[&](const bench::Progress& p) { progress(p); }, &gStop};
+  auto interrupt = std::make_unique<InterruptWatch>();
+  bench::RunHooks hooks{[&](const bench::Progress& p) { progress(p); }, interrupt->stop()};
   std::string traces = a.traces;
   if (traces == "traces" && !std::filesystem::exists("traces/bench_1.rtrace")) traces = RADIANCE_SOURCE_TRACES;
   auto result = bench::runBenchmark(*settings, traces, *renderer, *reference, hooks);
-  std::signal(SIGINT, SIG_DFL);
+  interrupt.reset();
   progress.finish();
   if (!result) return report(result.error());
   result->environment.device = env.device;
@@ -228,7 +209,7 @@ Exit runScore(const ScoreArgs& a) {
   r.settings.runs = static_cast<std::uint32_t>(r.scored.runs.size());
   r.environment.backend = "(from the telemetry file)";
   if (!a.html.empty()) {
-    if (auto s = writeText(a.html, bench::reportHtml(r)); !s) return report(s.error());
+    if (auto s = writeTextFile(a.html, bench::reportHtml(r)); !s) return report(s.error());
   }
   if (a.json) {
     fmt::print("{}", bench::resultJson(r));

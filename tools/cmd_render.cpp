@@ -83,11 +83,7 @@ Exit runRender(const RenderCommandArgs& a) {
   job->options.diagnostics = a.diagnostics;
   auto renderer = makeRenderer(a.render.backend, a.render.device);
   if (!renderer) return report(renderer.error());
-  std::error_code ec;
-  std::filesystem::create_directories(a.output, ec);
-  if (ec || !std::filesystem::is_directory(a.output)) {
-    return report(badInput(fmt::format("{}: cannot create output directory", a.output)));
-  }
+  if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t total = job->frames.ticks.size();
@@ -131,7 +127,7 @@ Exit runRender(const RenderCommandArgs& a) {
       {"build", {{"version", RADIANCE_VERSION}, {"type", RADIANCE_BUILD_TYPE}}},
   };
   const std::string text = summary.dump(2) + "\n";
-  if (auto s = replay::writeFileAtomically(a.output + "/render.json", {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}); !s) {
+  if (auto s = writeTextFile(a.output + "/render.json", text); !s) {
     return report(s.error());
   }
   fmt::print("rendered {} frames of {} at {}x{} on {} in {:.1f} s ({:.0f} ms/frame); wrote {}/render.json\n", total,

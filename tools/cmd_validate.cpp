@@ -112,7 +112,7 @@ Exit runValidate(const ValidateArgs& a) {
                                          {"max_mean_levels", kFastMaxMeanLevels}}}};
   if (!a.jsonPath.empty()) {
     const std::string text = summary.dump(2) + "\n";
-    if (auto s = replay::writeFileAtomically(a.jsonPath, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}); !s) {
+    if (auto s = writeTextFile(a.jsonPath, text); !s) {
       return report(s.error());
     }
   }

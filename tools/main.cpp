@@ -1,6 +1,8 @@
 // tools/main.cpp — `radiance <command> [options]`. Exit status: 0 ok, 1 check failed, 2 bad usage or input,
 // 3 environment (SPEC §7).
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -14,6 +16,32 @@ Exit report(const Error& error) {
   std::fprintf(stderr, "radiance: %s\n", error.message.c_str());
   return error.exit;
 }
+
+Status makeOutputDirectory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) return badInput(fmt::format("{}: cannot create output directory", dir));
+  return success();
+}
+
+Status writeTextFile(const std::string& path, const std::string& text) {
+  return replay::writeFileAtomically(path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+}
+
+namespace {
+std::atomic<bool> gStopRequested{false};
+extern "C" void onInterrupt(int) {
+  gStopRequested.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process
+}
+}  // namespace
+
+InterruptWatch::InterruptWatch() {
+  gStopRequested.store(false);
+  std::signal(SIGINT, onInterrupt);
+}
+InterruptWatch::~InterruptWatch() { std::signal(SIGINT, SIG_DFL); }
+const std::atomic<bool>* InterruptWatch::stop() const { return &gStopRequested; }
 
 namespace {
 

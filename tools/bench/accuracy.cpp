@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <limits>
 
 #include <fmt/format.h>
@@ -166,14 +165,7 @@ Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const repl
   report.traceName = trace.meta.name;
   report.backend = renderer.name();
   report.reference = reference.name();
-  {
-    const std::time_t now = std::time(nullptr);
-    std::tm tm{};
-    localtime_r(&now, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", &tm);
-    report.started = buf;
-  }
+  report.started = localTime("%Y-%m-%d %H:%M:%S");
   const replay::FrameSet frames{config.ticks};
 
   replay::RenderOptions base;

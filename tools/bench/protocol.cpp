@@ -137,6 +137,15 @@ replay::Trace traceWithDebris(const replay::Trace& trace, std::uint32_t debris) 
   return replay::record(trace.meta, script);
 }
 
+std::string localTime(const char* format) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, format, &tm);
+  return buf;
+}
+
 Result<bool> renderTimed(replay::Renderer& renderer, const replay::Trace& trace, const replay::FrameSet& frames,
                          const replay::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
                          const std::function<void(const replay::Frame&)>& onFrame) {
@@ -236,14 +245,6 @@ Result<bool> verifyRun(const Settings& s, std::uint32_t run, const replay::Trace
   });
 }
 
-std::string localTime(const char* format) {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char buf[64];
-  std::strftime(buf, sizeof buf, format, &tm);
-  return buf;
-}
 
 }  // namespace
 

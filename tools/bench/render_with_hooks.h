@@ -1,5 +1,5 @@
-// tools/bench/render_with_hooks.h — internal to the bench component: one Renderer::render call with the progress
-// display and the stop flag (Ctrl-C) of RunHooks, shared by the benchmark and the accuracy sweep.
+// tools/bench/render_with_hooks.h — internal to the bench component, shared by the benchmark and the accuracy sweep:
+// one Renderer::render call with the progress display and the stop flag (Ctrl-C) of RunHooks, and the start time.
 #pragma once
 #include <functional>
 #include <string>
@@ -12,5 +12,8 @@ namespace rad::bench {
 Result<bool> renderTimed(replay::Renderer& renderer, const replay::Trace& trace, const replay::FrameSet& frames,
                          const replay::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
                          const std::function<void(const replay::Frame&)>& onFrame);
+
+// Local time now, strftime-formatted ("%Y-%m-%d %H:%M:%S").
+std::string localTime(const char* format);
 
 }  // namespace rad::bench
