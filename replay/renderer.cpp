@@ -2,6 +2,7 @@
 #include "renderer.h"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 
 #include <fmt/format.h>
@@ -113,6 +114,42 @@ std::vector<shade::CullBounds> cullBounds(const PackedScene& scene) {
   return out;
 }
 
+// Each cell's debris floor (shade::GRID_FLOOR_BASE): the distance from the cell's column to the nearest debris
+// circumsphere. Debris more than kReach cells away along x or y are at least kReach cells off, which is where every
+// floor starts, so each entry need only lower the floors of the (2 kReach + 1)^2 cells around its own. Border cells
+// extend to infinity outward, so that every point, in the grid or beyond it, lies in the column of its clamped cell.
+// The floor's own rounding (a few ULPs) is far inside the shader's CULL_MARGIN.
+std::vector<float> debrisFloors(const PackedScene& scene) {
+  constexpr int kReach = 3;
+  constexpr float kFar = 1e30f;
+  const int w = static_cast<int>(shade::GRID_W), h = static_cast<int>(shade::GRID_H);
+  const auto edge = [](int cell, int cells, float origin, bool upper) {
+    if (upper ? cell == cells - 1 : cell == 0) return upper ? kFar : -kFar;
+    return origin + shade::GRID_CELL * static_cast<float>(upper ? cell + 1 : cell);
+  };
+  std::vector<float> nearest2(shade::GRID_CELLS, kFar);
+  for (const shade::DebrisShape& s : scene.debris) {
+    const int cx = static_cast<int>(shade::gridCell(s.center.x, shade::GRID_MIN_X, shade::GRID_W));
+    const int cy = static_cast<int>(shade::gridCell(s.center.y, shade::GRID_MIN_Y, shade::GRID_H));
+    for (int y = std::max(cy - kReach, 0); y <= std::min(cy + kReach, h - 1); ++y) {
+      const float dy = std::max(std::max(edge(y, h, shade::GRID_MIN_Y, false) - s.center.y,
+                                         s.center.y - edge(y, h, shade::GRID_MIN_Y, true)), 0.0f);
+      for (int x = std::max(cx - kReach, 0); x <= std::min(cx + kReach, w - 1); ++x) {
+        const float dx = std::max(std::max(edge(x, w, shade::GRID_MIN_X, false) - s.center.x,
+                                           s.center.x - edge(x, w, shade::GRID_MIN_X, true)), 0.0f);
+        float& n2 = nearest2[static_cast<std::size_t>(y * w + x)];
+        n2 = std::min(n2, dx * dx + dy * dy);
+      }
+    }
+  }
+  const float beyondReach = static_cast<float>(kReach) * shade::GRID_CELL;
+  std::vector<float> floors(shade::GRID_CELLS);
+  for (std::uint32_t c = 0; c < shade::GRID_CELLS; ++c) {
+    floors[c] = std::min(std::sqrt(nearest2[c]), beyondReach) - shade::DEBRIS_BOUND_RADIUS;
+  }
+  return floors;
+}
+
 // Debris entries by cell (a counting sort: ascending index within each cell). Word 0 stays 0 (groups only) when an
 // entry's centre lies outside the grid, where the cell bound would not hold.
 std::vector<std::uint32_t> debrisGrid(const PackedScene& scene) {
@@ -132,6 +169,8 @@ std::vector<std::uint32_t> debrisGrid(const PackedScene& scene) {
   for (std::size_t i = 0; i < scene.debris.size(); ++i) {
     grid[shade::GRID_INDEX_BASE + next[cellOf[i]]++] = static_cast<std::uint32_t>(i);
   }
+  const std::vector<float> floors = debrisFloors(scene);
+  std::memcpy(&grid[shade::GRID_FLOOR_BASE], floors.data(), sizeof(float) * shade::GRID_CELLS);
   grid[0] = 1u;
   return grid;
 }

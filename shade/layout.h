@@ -92,6 +92,7 @@ SHADE_CONST float PADDLE_HALF_WIDTH = 2.5f;
 SHADE_CONST float PADDLE_HALF_HEIGHT = 0.4f;
 SHADE_CONST float PADDLE_HALF_DEPTH = 0.8f;
 SHADE_CONST float DEBRIS_HALF_SIZE = 0.3f;
+SHADE_CONST float DEBRIS_BOUND_RADIUS = 0.5197f;  // > DEBRIS_HALF_SIZE * sqrt(3): the tumbled cube's circumsphere
 
 SHADE_CONST uint MAX_BALLS = 12u;
 SHADE_CONST uint BRICK_SLOTS = 80u;
@@ -111,14 +112,18 @@ struct CullBounds {
 // The debris grid: debris entries sorted into 2x2-unit cells of the field by their centre (z ignored), so that a ray
 // step near a surface visits only the cells its nearest-possible debris can lie in. Words of the grid buffer:
 // [0] 1 when the grid holds every entry (0: not built, use the groups), [1 + c] the first entry of cell c (row-major,
-// GRID_CELLS + 1 values), [GRID_INDEX_BASE + k] the debris index of the k-th entry, ascending within a cell.
+// GRID_CELLS + 1 values), [GRID_FLOOR_BASE + c] the float bits of cell c's debris floor: no debris surface lies nearer
+// than it to any point of the cell's column (border cells reach out to infinity, z is ignored), so a step whose
+// nearest object so far is nearer than the floor skips every debris with one read. [GRID_INDEX_BASE + k] the debris
+// index of the k-th entry, ascending within a cell.
 SHADE_CONST float GRID_MIN_X = -22.0f;
 SHADE_CONST float GRID_MIN_Y = -16.0f;
 SHADE_CONST float GRID_CELL = 2.0f;
 SHADE_CONST uint GRID_W = 22u;
 SHADE_CONST uint GRID_H = 17u;
 SHADE_CONST uint GRID_CELLS = GRID_W * GRID_H;
-SHADE_CONST uint GRID_INDEX_BASE = GRID_CELLS + 2u;
+SHADE_CONST uint GRID_FLOOR_BASE = GRID_CELLS + 2u;
+SHADE_CONST uint GRID_INDEX_BASE = GRID_FLOOR_BASE + GRID_CELLS;
 SHADE_CONST uint GRID_WORDS = GRID_INDEX_BASE + MAX_DEBRIS;
 
 // The cell a coordinate falls in, clamped to the grid (the host builds the grid with the same function).

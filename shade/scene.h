@@ -89,7 +89,6 @@ SHADE_FN SceneHit mapArena(vec3 p) {
 // square root (the full distances each take one, which strict mode computes in integer arithmetic). CULL_MARGIN
 // covers the bounds' own rounding (a few ULPs at these magnitudes) many times over.
 SHADE_CONST float CULL_MARGIN = 0.015625f;
-SHADE_CONST float DEBRIS_BOUND_RADIUS = 0.5197f;  // > DEBRIS_HALF_SIZE * sqrt(3): the tumbled cube's circumsphere
 
 // Whether this frame culls (SAVE_CULL_OBJECTS): each side defines sceneCulling(), the CPU from the frame, the GPU as
 // a specialization constant, so that the full-workload variant compiles without any culling code.
@@ -143,6 +142,17 @@ SHADE_FN bool debrisGroupMayBeNearer(uint group, vec3 p, float best) {
   PRECISE float dz = max(max(g.lo.z - p.z, p.z - g.hi.z), 0.0f);
   PRECISE float distance2 = dx * dx + dy * dy + dz * dz;
   return distance2 <= reach * reach;
+}
+
+// One read decides that no debris can be nearer than the nearest object so far (see GRID_FLOOR_BASE): the common
+// case for a step in open air or near the bricks, walls and floor away from the piles.
+SHADE_FN bool allDebrisFarther(vec3 p, float best) {
+  if (sceneGridWord(0u) == 0u) {
+    return false;
+  }
+  uint cell = gridCell(p.y, GRID_MIN_Y, GRID_H) * GRID_W + gridCell(p.x, GRID_MIN_X, GRID_W);
+  PRECISE float floorDistance = uintBitsToFloat(sceneGridWord(GRID_FLOOR_BASE + cell));
+  return floorDistance > best + CULL_MARGIN;
 }
 
 // The cells a step must visit: every debris whose centre lies outside the square of half side `reach` around p is
@@ -253,6 +263,9 @@ SHADE_FN SceneHit mapOpaque(vec3 p) {
     h = nearerBrick(h, p, i + 7u);
   }
   if (cull) {
+    if (allDebrisFarther(p, h.d)) {
+      return h;
+    }
     GridQuery q = queryDebrisGrid(p, h.d, f.debrisCount);
     if (q.usable) {
       for (uint r = 0u; r < q.rows; r++) {
