@@ -59,6 +59,15 @@ struct ShadowResult {
   uint steps;
 };
 
+// The distance below which a shadow step's result depends on the scene distance h: the step is min(h, 0.5) and
+// the shadow term min(res, K h / t). Past the cap, h changes neither: the step is 0.5 and K h / t exceeds res by
+// 0.1 %, far beyond the few ULPs any conformant division is off by. So a capped evaluation (culling everything
+// farther) gives the same bits as the full one.
+SHADE_FN float shadowCap(float res, float t) {
+  PRECISE float cap = max(SHADOW_MAX_STEP, res * t * (1.0f / SHADOW_K) * 1.001f);
+  return cap;
+}
+
 // Soft shadow toward a light at distance maxDist: the closest miss along the ray, scaled by k, darkens the point.
 // `noise` in [0, 1) jitters the start per pixel so that banding becomes fine noise.
 SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, uint maxSteps) {
@@ -69,7 +78,7 @@ SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, u
   for (uint i = 0u; i < maxSteps; i++) {
     r.steps = r.steps + 1u;
     PRECISE vec3 p = ro + rd * t;
-    float h = mapOpaque(p).d;
+    float h = mapOpaque(p, shadowCap(res, t)).d;
     res = min(res, sdiv(SHADOW_K * h, t));
     t = t + min(max(h, SHADOW_MIN_STEP), SHADOW_MAX_STEP);
     if (res < 0.001f || t > maxDist) {

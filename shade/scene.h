@@ -237,10 +237,15 @@ SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
 
 // Everything that blocks light: the arena, the paddle, the bricks and the debris, in that order.
 //
+// `cap`: with culling on, the caller needs the distance only below cap and gets min(distance, cap) (material
+// MAT_NONE when cap is the nearer), so everything farther than cap is culled. NO_CAP asks for the distance itself.
+//
 // The object loops take eight objects per iteration. Same objects, same order, same result; but Mesa's lavapipe
 // stops every loop of a shader invocation once their iterations add up to 65535, so fewer, fatter iterations let
 // far longer marches run to completion there.
-SHADE_FN SceneHit mapOpaque(vec3 p) {
+SHADE_CONST float NO_CAP = 3.0e38f;
+
+SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
   FrameParams f = sceneFrame();
   SceneHit h = mapArena(p);
   PRECISE vec3 paddleP = p - vec3(f.paddle.x, f.paddle.y, 0.0f);
@@ -249,6 +254,9 @@ SHADE_FN SceneHit mapOpaque(vec3 p) {
     h = makeHit(paddle, MAT_PADDLE, 0u);
   }
   bool cull = cullingOn();
+  if (cull && cap < h.d) {
+    h = makeHit(cap, MAT_NONE, 0u);
+  }
   for (uint i = 0u; i < BRICK_SLOTS; i += 8u) {
     if (cull && !brickGroupMayBeNearer(i / 8u, p, h.d)) {
       continue;
@@ -301,7 +309,7 @@ SHADE_FN SceneHit mapOpaque(vec3 p) {
 // The whole scene: opaque objects plus the emissive balls, four per loop iteration.
 SHADE_FN SceneHit mapScene(vec3 p) {
   FrameParams f = sceneFrame();
-  SceneHit h = mapOpaque(p);
+  SceneHit h = mapOpaque(p, NO_CAP);
   for (uint i = 0u; i < MAX_BALLS; i += 4u) {
     if (i < f.ballCount) {
       h = nearerBall(h, p, i);
