@@ -184,7 +184,6 @@ class VulkanRenderer final : public GpuRenderer {
   Status render(const replay::Trace& trace, const replay::FrameSet& frames, const replay::RenderOptions& options,
                 const replay::FrameSink& sink) override {
     if (auto s = replay::checkOptions(options); !s) return s;
-    if (auto s = ensurePipelines(options.accuracy); !s) return s;
     mode_ = options.accuracy == Accuracy::Strict ? 0 : 1;
     if (auto s = ensureImages(options.width, options.height); !s) return s;
     if (frames.ticks.empty()) return success();
@@ -212,41 +211,36 @@ class VulkanRenderer final : public GpuRenderer {
 
   // ---- Kernels -----------------------------------------------------------------------------------------------------
 
-  Status ensurePipelines(Accuracy a) {
-    const int m = a == Accuracy::Strict ? 0 : 1;
-    if (pipelines_[m][0] != VK_NULL_HANDLE) return success();
-    for (int k = 0; k < kKernelCount; ++k) {
-      const SpirvModule spv = spirvFor(static_cast<Kernel>(k), a);
-      VkShaderModuleCreateInfo si{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-      si.codeSize = spv.bytes;
-      si.pCode = spv.words;
-      VkShaderModule module = VK_NULL_HANDLE;
-      VK_CHECK(vkCreateShaderModule(dev(), &si, nullptr, &module));
-      // Two kernels have a second variant: composite without bloom (specialization constant 0) and render without
-      // culling (constant 1); variant 0 is the one with the effect or saving.
-      const int variants = k == kComposite || k == kRender ? 2 : 1;
-      for (int v = 0; v < variants; ++v) {
-        const VkBool32 constants[2] = {k == kComposite && v == 1 ? VK_FALSE : VK_TRUE,
-                                       k == kRender && v == 1 ? VK_FALSE : VK_TRUE};
-        const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}};
-        VkSpecializationInfo spec{2, entries, sizeof constants, constants};
-        VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-        ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-        ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-        ci.stage.module = module;
-        ci.stage.pName = "main";
-        ci.stage.pSpecializationInfo = &spec;
-        ci.layout = pipelineLayout_;
-        VkPipeline& target = v == 0 ? pipelines_[m][k] : (k == kComposite ? compositeNoBloom_[m] : renderNoCull_[m]);
-        const VkResult r = vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &ci, nullptr, &target);
-        if (r != VK_SUCCESS) {
-          vkDestroyShaderModule(dev(), module, nullptr);
-          return vkError(r, "vkCreateComputePipelines");
-        }
-      }
-      vkDestroyShaderModule(dev(), module, nullptr);
+  // Pipelines are built on first use: lavapipe compiles each one with LLVM (seconds for the render kernel) and a run
+  // needs one variant of each. Render and composite have a second variant without their saving or effect:
+  // render without culling (specialization constant 1), composite without bloom (constant 0).
+  Result<VkPipeline> pipeline(Kernel k, bool withEffect = true) {
+    VkPipeline& target = pipelines_[mode_][k][withEffect ? 0 : 1];
+    if (target != VK_NULL_HANDLE) return target;
+    const SpirvModule spv = spirvFor(k, mode_ == 0 ? Accuracy::Strict : Accuracy::Fast);
+    VkShaderModuleCreateInfo si{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    si.codeSize = spv.bytes;
+    si.pCode = spv.words;
+    VkShaderModule module = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateShaderModule(dev(), &si, nullptr, &module));
+    const VkBool32 constants[2] = {k == kComposite && !withEffect ? VK_FALSE : VK_TRUE,
+                                   k == kRender && !withEffect ? VK_FALSE : VK_TRUE};
+    const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}};
+    VkSpecializationInfo spec{2, entries, sizeof constants, constants};
+    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    ci.stage.module = module;
+    ci.stage.pName = "main";
+    ci.stage.pSpecializationInfo = &spec;
+    ci.layout = pipelineLayout_;
+    const VkResult r = vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &ci, nullptr, &target);
+    vkDestroyShaderModule(dev(), module, nullptr);
+    if (r != VK_SUCCESS) {
+      target = VK_NULL_HANDLE;
+      return vkError(r, "vkCreateComputePipelines");
     }
-    return success();
+    return target;
   }
 
   Status ensureImages(std::uint32_t w, std::uint32_t h) {
@@ -307,12 +301,15 @@ class VulkanRenderer final : public GpuRenderer {
     vkCmdPipelineBarrier(c, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
   }
 
-  void dispatch(VkCommandBuffer c, const Slot& s, VkPipeline pipeline, const Push& push, std::uint32_t gx,
-                std::uint32_t gy) {
-    vkCmdBindPipeline(c, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+  Status dispatch(VkCommandBuffer c, const Slot& s, Kernel k, bool withEffect, const Push& push, std::uint32_t gx,
+                  std::uint32_t gy) {
+    auto pipe = pipeline(k, withEffect);
+    if (!pipe) return pipe.error();
+    vkCmdBindPipeline(c, VK_PIPELINE_BIND_POINT_COMPUTE, *pipe);
     vkCmdBindDescriptorSets(c, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_, 0, 1, &s.set, 0, nullptr);
     vkCmdPushConstants(c, pipelineLayout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatch(c, gx, gy, 1);
+    return success();
   }
 
   // The slot's next command buffer, begun, after a barrier and a start timestamp. Timestamps are written at the
@@ -389,7 +386,7 @@ class VulkanRenderer final : public GpuRenderer {
       if (report.debrisKept > 0) {
         barrier(*c);
         Push push{0, 0, 0, 0, 0, report.debrisKept, report.debrisPaddleX, 0.0f};
-        dispatch(*c, s, pipelines_[mode_][kPhysics], push, groups(report.debrisKept, 64), 1);
+        if (auto e = dispatch(*c, s, kPhysics, true, push, groups(report.debrisKept, 64), 1); !e) return e;
       }
       if (state.debris.size() > report.debrisKept) {
         barrier(*c);
@@ -413,7 +410,9 @@ class VulkanRenderer final : public GpuRenderer {
     // Debris shapes from the GPU's own particles (the physics kernel's output), and a copy of those particles for
     // the check against the CPU sim.
     barrier(*c);
-    if (particles > 0) dispatch(*c, s, pipelines_[mode_][kShapes], push, groups(particles, 64), 1);
+    if (particles > 0) {
+      if (auto e = dispatch(*c, s, kShapes, true, push, groups(particles, 64), 1); !e) return e;
+    }
     p.checkPhysics = options_.verifyPhysics && particles > 0;
     if (p.checkPhysics) {
       const VkBufferCopy region{0, layout.debris, particles * kParticleBytes};
@@ -429,8 +428,9 @@ class VulkanRenderer final : public GpuRenderer {
       auto band = beginCommands(s);
       if (!band) return band.error();
       push.rowOffset = row;
-      dispatch(*band, s, cull ? pipelines_[mode_][kRender] : renderNoCull_[mode_], push, groups(w, 8),
-               groups(std::min(bandRows_, h - row), 8));
+      if (auto e = dispatch(*band, s, kRender, cull, push, groups(w, 8), groups(std::min(bandRows_, h - row), 8)); !e) {
+        return e;
+      }
       if (auto e = endCommands(s, *band); !e) return e;
       ++p.bands;
     }
@@ -440,14 +440,12 @@ class VulkanRenderer final : public GpuRenderer {
     push.rowOffset = 0;
     const bool bloom = shade::bloomPassesNeeded(scene.data.frame);
     if (bloom) {
-      dispatch(*post, s, pipelines_[mode_][kBloomDown], push, groups(hw, 8), groups(hh, 8));
-      barrier(*post);
-      dispatch(*post, s, pipelines_[mode_][kBlurX], push, groups(hw, 8), groups(hh, 8));
-      barrier(*post);
-      dispatch(*post, s, pipelines_[mode_][kBlurY], push, groups(hw, 8), groups(hh, 8));
-      barrier(*post);
+      for (Kernel k : {kBloomDown, kBlurX, kBlurY}) {
+        if (auto e = dispatch(*post, s, k, true, push, groups(hw, 8), groups(hh, 8)); !e) return e;
+        barrier(*post);
+      }
     }
-    dispatch(*post, s, bloom ? pipelines_[mode_][kComposite] : compositeNoBloom_[mode_], push, groups(w, 8), groups(h, 8));
+    if (auto e = dispatch(*post, s, kComposite, bloom, push, groups(w, 8), groups(h, 8)); !e) return e;
     p.images = options.images;
     p.diagnostics = options.diagnostics;
     if (p.images) {
@@ -574,11 +572,11 @@ class VulkanRenderer final : public GpuRenderer {
   void destroy() {
     if (ctx_ == nullptr || dev() == VK_NULL_HANDLE) return;
     vkDeviceWaitIdle(dev());
-    for (auto& modePipelines : pipelines_) {
-      for (VkPipeline p : modePipelines) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
+    for (auto& mode : pipelines_) {
+      for (auto& variants : mode) {
+        for (VkPipeline p : variants) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
+      }
     }
-    for (VkPipeline p : compositeNoBloom_) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
-    for (VkPipeline p : renderNoCull_) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
     for (Buffer& b : shared_) ctx_->destroyBuffer(b);
     for (Slot& s : slots_) {
       for (Buffer& b : s.own) ctx_->destroyBuffer(b);
@@ -598,9 +596,7 @@ class VulkanRenderer final : public GpuRenderer {
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   VkCommandPool commandPool_ = VK_NULL_HANDLE;
-  VkPipeline pipelines_[2][kKernelCount] = {};
-  VkPipeline compositeNoBloom_[2] = {};
-  VkPipeline renderNoCull_[2] = {};
+  VkPipeline pipelines_[2][kKernelCount][2] = {};  // [strict, fast][kernel][with its effect, without]
   std::array<Buffer, kBindings> shared_{};  // the shared bindings (shapes, particles, bloom)
   std::array<Slot, kFramesInFlight> slots_{};
   std::uint32_t width_ = 0, height_ = 0;

@@ -1,6 +1,7 @@
 // tools/cmd_accuracy.cpp — `radiance accuracy`: what accuracy costs in time. Sweeps one knob at a time (march steps,
 // shadow steps, hit epsilon, strict/fast, debris for cost) over frames of a trace and writes accuracy.json and
 // accuracy.html (error against time, the reference beside a cheap setting and their difference).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -56,6 +57,18 @@ Result<std::vector<std::string>> splitKnobs(const std::string& list) {
     start = comma + 1;
   }
   return out;
+}
+
+// The effects knob's bottom line: what each saving saves against the full workload, alone and all together.
+void printSavings(const std::vector<bench::AccuracyPoint>& points) {
+  const auto full = std::find_if(points.begin(), points.end(),
+                                 [](const bench::AccuracyPoint& p) { return p.knob == "effects" && p.value == 0.0; });
+  if (full == points.end() || full->msPerFrame <= 0.0) return;
+  for (const bench::AccuracyPoint& p : points) {
+    if (p.knob != "effects" || &p == &*full || p.msPerFrame <= 0.0) continue;
+    fmt::print("{:<28} saves {:>9.2f} ms/frame of {:.2f}: {:.1f}x faster\n", p.label, full->msPerFrame - p.msPerFrame,
+               full->msPerFrame, full->msPerFrame / p.msPerFrame);
+  }
 }
 
 Exit runAccuracy(const AccuracyArgs& a) {
@@ -123,6 +136,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
                e.displayMeanLevels, e.displayMaxLevels, 100.0 * e.shareOverOneLevel,
                std::isfinite(e.psnr) ? fmt::format("{:.1f}", e.psnr) : "identical");
   }
+  printSavings(result->points);
   const std::string ref = result->referenceMs > 0.0
                               ? fmt::format("reference (CPU, 1024 steps, strict): {:.0f} ms/frame", result->referenceMs)
                               : std::string("no reference needed for these knobs (debris is cost only; effects compare with \"effects all\")");

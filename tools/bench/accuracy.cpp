@@ -287,11 +287,20 @@ constexpr const char* kAccuracyScript = R"(
   Chart.defaults.color = '#aab2e0';
   Chart.defaults.borderColor = '#23284a';
   Chart.defaults.animation = false;
-  const colours = { 'steps': '#35c8ff', 'shadow-steps': '#ffb020', 'epsilon': '#8cff5a', 'mode': '#ff5ca8', 'debris': '#c9a0ff', 'effects': '#ffffff' };
+  const colours = { 'steps': '#35c8ff', 'shadow-steps': '#ffb020', 'epsilon': '#8cff5a', 'mode': '#ff5ca8', 'debris': '#c9a0ff', 'effects': '#7fe0c0' };
   const charts = [];
   document.querySelectorAll('canvas[data-knob]').forEach(canvas => {
     const knob = canvas.dataset.knob;
     const points = data.points.filter(p => p.knob === knob);
+    if (knob === 'effects') {  // the images are identical by contract: only the time differs, one bar per setting
+      const chart = new Chart(canvas, { type: 'bar',
+        data: { labels: points.map(p => p.setting), datasets: [{ label: 'ms per frame', data: points.map(p => p.ms_per_frame), backgroundColor: colours[knob] }] },
+        options: { maintainAspectRatio: false, indexAxis: 'y', plugins: { legend: { display: false } },
+          scales: { x: { title: { display: true, text: 'ms per frame (median)' } } } } });
+      canvas.dataset.rendered = chart.width > 0 && chart.height > 0 ? 'yes' : 'no';
+      charts.push(chart);
+      return;
+    }
     const costOnly = points.length > 0 && points[0].cost_only;
     const xy = points.map(p => costOnly ? { x: p.value, y: p.ms_per_frame, p: p } : { x: p.ms_per_frame, y: Math.max(p.error.display_mean_levels, 1e-4), p: p });
     const chart = new Chart(canvas, { type: 'scatter',
@@ -336,7 +345,10 @@ std::string accuracyHtml(const AccuracyReport& r, std::span<const std::string> p
   std::string charts;
   for (const std::string& knob : r.config.knobs) {
     charts += fmt::format("<h2>{}</h2>\n<div class=\"chart\"><canvas data-knob=\"{}\"></canvas></div>\n",
-                          knob == "debris" ? "debris (cost only)" : knob + ": error against time", knob);
+                          knob == "debris"    ? "debris (cost only)"
+                          : knob == "effects" ? "effects: time per frame (images identical to effects all)"
+                                              : knob + ": error against time",
+                          knob);
   }
   std::string pictures;
   for (std::size_t i = 0; i < r.pictures.size() && i < pngBase64.size(); ++i) {
