@@ -2,6 +2,7 @@
 // shadow steps, hit epsilon, strict/fast, debris for cost) over frames of a trace and writes accuracy.json and
 // accuracy.html (error against time, the reference beside a cheap setting and their difference).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -66,8 +67,9 @@ void printSavings(const std::vector<bench::AccuracyPoint>& points) {
   if (full == points.end() || full->msPerFrame <= 0.0) return;
   for (const bench::AccuracyPoint& p : points) {
     if (p.knob != "effects" || &p == &*full || p.msPerFrame <= 0.0) continue;
-    fmt::print("{:<28} saves {:>9.2f} ms/frame of {:.2f}: {:.1f}x faster\n", p.label, full->msPerFrame - p.msPerFrame,
-               full->msPerFrame, full->msPerFrame / p.msPerFrame);
+    const double saved = full->msPerFrame - p.msPerFrame;
+    fmt::print("{:<28} {} {:>9.2f} ms/frame of {:.2f}: {:.2f}x the speed\n", p.label, saved >= 0.0 ? "saves" : "costs",
+               std::abs(saved), full->msPerFrame, full->msPerFrame / p.msPerFrame);
   }
 }
 
