@@ -196,6 +196,18 @@ Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const repl
     report.pictures.push_back(pictureOf("reference: 1024 steps, 160 shadow steps, strict (CPU)", refFrames.front()));
   }
 
+  // One untimed pass first, so that the first setting timed does not also pay for a cold device (clocks, caches).
+  {
+    replay::RenderOptions warm = base;
+    warm.images = false;
+    auto done = renderTimed(renderer, trace, frames, warm, hooks, "warm-up (untimed)", [](const replay::Frame&) {});
+    if (!done) return done.error();
+    if (!*done) {
+      report.complete = false;
+      return report;
+    }
+  }
+
   for (const std::string& knob : config.knobs) {
     const std::vector<Setting> settings = settingsFor(knob, base);
     std::vector<replay::Frame> effectsBase;  // the effects knob: "effects all" is what every saving must equal
