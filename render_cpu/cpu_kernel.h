@@ -19,13 +19,19 @@ struct CpuBinding {
 };
 inline thread_local CpuBinding tlBinding;
 
+// What the scene passes read: the packed frame. What a post-processing pass reads: one image of `width` columns.
+inline CpuBinding sceneBinding(const replay::PackedScene& scene) {
+  return {&scene.data, scene.debris.data(), scene.cull.data(), scene.grid.data(), nullptr, 0};
+}
+inline CpuBinding postBinding(const vec3* image, int width) { return {nullptr, nullptr, nullptr, nullptr, image, width}; }
+
 inline FrameParams sceneFrame() { return tlBinding.scene->frame; }
 inline SceneBall sceneBall(uint i) { return tlBinding.scene->balls[i]; }
 inline Brick sceneBrick(uint i) { return tlBinding.scene->bricks[i]; }
 inline DebrisShape sceneDebris(uint i) { return tlBinding.debris[i]; }
 inline CullBounds sceneCullBounds(uint g) { return tlBinding.cull[g]; }
 inline uint sceneGridWord(uint i) { return tlBinding.grid[i]; }
-inline bool sceneCulling() { return (tlBinding.scene->frame.savings & SAVE_CULL_OBJECTS) != 0u; }
+inline bool sceneCulling() { return cullingAllowed(tlBinding.scene->frame); }
 inline vec3 postInput(int x, int y) { return tlBinding.post[y * tlBinding.postWidth + x]; }
 
 }  // namespace rad::shade

@@ -85,7 +85,7 @@ CpuFrame renderInArena(const replay::PackedScene& scene, const replay::RenderOpt
   std::vector<vec3> hdr(n);
   std::atomic<unsigned> flags{0};
   std::atomic<std::uint64_t> rays{0}, evals{0};
-  shade::CpuBinding binding{&scene.data, scene.debris.data(), scene.cull.data(), scene.grid.data(), nullptr, 0};
+  const shade::CpuBinding binding = shade::sceneBinding(scene);
 
   // Pass 1: shade. Counts are summed per pixel into atomics: integer sums, so the order cannot matter.
   forEachPixel(w, h, binding, flags, [&](int x, int y) {
@@ -108,13 +108,13 @@ CpuFrame renderInArena(const replay::PackedScene& scene, const replay::RenderOpt
     const int hh = static_cast<int>(shade::halfSize(static_cast<shade::uint>(h)));
     std::vector<vec3> down(static_cast<std::size_t>(hw * hh)), blurX(down.size()), blurY(down.size());
     auto at = [](int x, int y, int width) { return static_cast<std::size_t>(y * width + x); };
-    forEachPixel(hw, hh, {nullptr, nullptr, nullptr, nullptr, hdr.data(), w}, flags,
+    forEachPixel(hw, hh, shade::postBinding(hdr.data(), w), flags,
                  [&](int x, int y) { down[at(x, y, hw)] = shade::bloomDownsample(x, y, w, h); });
-    forEachPixel(hw, hh, {nullptr, nullptr, nullptr, nullptr, down.data(), hw}, flags,
+    forEachPixel(hw, hh, shade::postBinding(down.data(), hw), flags,
                  [&](int x, int y) { blurX[at(x, y, hw)] = shade::bloomBlur(x, y, hw, hh, 1, 0); });
-    forEachPixel(hw, hh, {nullptr, nullptr, nullptr, nullptr, blurX.data(), hw}, flags,
+    forEachPixel(hw, hh, shade::postBinding(blurX.data(), hw), flags,
                  [&](int x, int y) { blurY[at(x, y, hw)] = shade::bloomBlur(x, y, hw, hh, 0, 1); });
-    forEachPixel(w, h, {nullptr, nullptr, nullptr, nullptr, blurY.data(), hw}, flags, [&](int x, int y) {
+    forEachPixel(w, h, shade::postBinding(blurY.data(), hw), flags, [&](int x, int y) {
       vec3& c = hdr[at(x, y, w)];
       c = shade::bloomComposite(c, shade::bloomUpsample(x, y, hw, hh), strength);
     });
@@ -174,7 +174,7 @@ CpuFrame renderScene(const replay::PackedScene& scene, const replay::RenderOptio
 std::unique_ptr<replay::Renderer> makeCpuRenderer() { return std::make_unique<CpuRenderer>(); }
 
 PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps) {
-  shade::tlBinding = {&scene.data, scene.debris.data(), scene.cull.data(), scene.grid.data(), nullptr, 0};
+  shade::tlBinding = shade::sceneBinding(scene);
   const vec3 ro(origin[0], origin[1], origin[2]);
   const vec3 rd(direction[0], direction[1], direction[2]);
   const shade::MarchResult m = shade::march(ro, rd, maxSteps, scene.data.frame.hitEpsilon);
@@ -193,12 +193,12 @@ PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], con
 }
 
 float sceneDistance(const replay::PackedScene& scene, const float point[3]) {
-  shade::tlBinding = {&scene.data, scene.debris.data(), scene.cull.data(), scene.grid.data(), nullptr, 0};
+  shade::tlBinding = shade::sceneBinding(scene);
   return shade::mapScene(vec3(point[0], point[1], point[2])).d;
 }
 
 PixelProbe probePixel(const replay::PackedScene& scene, unsigned x, unsigned y) {
-  shade::tlBinding = {&scene.data, scene.debris.data(), scene.cull.data(), scene.grid.data(), nullptr, 0};
+  shade::tlBinding = shade::sceneBinding(scene);
   const vec3 rd = shade::cameraRay(shade::pixelUv(x, y, scene.data.frame));
   const float origin[3] = {0.0f, 0.0f, shade::CAMERA_Z};
   const float direction[3] = {rd.x, rd.y, rd.z};

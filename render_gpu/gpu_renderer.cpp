@@ -422,7 +422,7 @@ class VulkanRenderer final : public GpuRenderer {
     if (auto e = endCommands(s, *c); !e) return e;
 
     // The render kernel in bands of whole 8-row tiles.
-    const bool cull = (scene.data.frame.savings & shade::SAVE_CULL_OBJECTS) != 0u;
+    const bool cull = shade::cullingAllowed(scene.data.frame);
     p.firstBand = s.used;
     for (std::uint32_t row = 0; row < h; row += bandRows_) {
       auto band = beginCommands(s);

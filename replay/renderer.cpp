@@ -23,6 +23,8 @@ bool parseU32(std::string_view s, std::uint32_t& out) {
 }  // namespace
 
 std::string_view accuracyName(Accuracy a) { return a == Accuracy::Strict ? "strict" : "fast"; }
+std::uint32_t savingsOf(std::string_view effects) { return effects == "all" ? 0u : shade::SAVE_ALL; }
+std::string_view effectsName(std::uint32_t savings) { return savings == 0u ? "all" : "needed"; }
 
 Status checkOptions(const RenderOptions& o) {
   if (o.width < 1 || o.height < 1 || o.width > kMaxWidth || o.height > kMaxHeight) {
@@ -114,12 +116,12 @@ std::vector<shade::CullBounds> cullBounds(const PackedScene& scene) {
   return out;
 }
 
-// Each cell's debris floor (shade::GRID_FLOOR_BASE): the distance from the cell's column to the nearest debris
-// circumsphere. Debris more than kReach cells away along x or y are at least kReach cells off, which is where every
+// Each cell's debris floor (shade::GRID_FLOOR_BASE), given each entry's cell: the distance from the cell's column to
+// the nearest debris circumsphere. Debris more than kReach cells away along x or y are at least kReach cells off, which is where every
 // floor starts, so each entry need only lower the floors of the (2 kReach + 1)^2 cells around its own. Border cells
 // extend to infinity outward, so that every point, in the grid or beyond it, lies in the column of its clamped cell.
 // The floor's own rounding (a few ULPs) is far inside the shader's CULL_MARGIN.
-std::vector<float> debrisFloors(const PackedScene& scene) {
+std::vector<float> debrisFloors(const PackedScene& scene, const std::vector<std::uint32_t>& cellOf) {
   constexpr int kReach = 3;
   constexpr float kFar = 1e30f;
   const int w = static_cast<int>(shade::GRID_W), h = static_cast<int>(shade::GRID_H);
@@ -128,9 +130,9 @@ std::vector<float> debrisFloors(const PackedScene& scene) {
     return origin + shade::GRID_CELL * static_cast<float>(upper ? cell + 1 : cell);
   };
   std::vector<float> nearest2(shade::GRID_CELLS, kFar);
-  for (const shade::DebrisShape& s : scene.debris) {
-    const int cx = static_cast<int>(shade::gridCell(s.center.x, shade::GRID_MIN_X, shade::GRID_W));
-    const int cy = static_cast<int>(shade::gridCell(s.center.y, shade::GRID_MIN_Y, shade::GRID_H));
+  for (std::size_t i = 0; i < scene.debris.size(); ++i) {
+    const shade::DebrisShape& s = scene.debris[i];
+    const int cx = static_cast<int>(cellOf[i] % shade::GRID_W), cy = static_cast<int>(cellOf[i] / shade::GRID_W);
     for (int y = std::max(cy - kReach, 0); y <= std::min(cy + kReach, h - 1); ++y) {
       const float dy = std::max(std::max(edge(y, h, shade::GRID_MIN_Y, false) - s.center.y,
                                          s.center.y - edge(y, h, shade::GRID_MIN_Y, true)), 0.0f);
@@ -169,7 +171,7 @@ std::vector<std::uint32_t> debrisGrid(const PackedScene& scene) {
   for (std::size_t i = 0; i < scene.debris.size(); ++i) {
     grid[shade::GRID_INDEX_BASE + next[cellOf[i]]++] = static_cast<std::uint32_t>(i);
   }
-  const std::vector<float> floors = debrisFloors(scene);
+  const std::vector<float> floors = debrisFloors(scene, cellOf);
   std::memcpy(&grid[shade::GRID_FLOOR_BASE], floors.data(), sizeof(float) * shade::GRID_CELLS);
   grid[0] = 1u;
   return grid;

@@ -24,6 +24,10 @@ namespace rad::replay {
 enum class Accuracy { Strict, Fast };
 std::string_view accuracyName(Accuracy a);
 
+// `--effects`: "needed" = every saving (shade::SAVE_ALL), "all" = none (the full reference workload), and back.
+std::uint32_t savingsOf(std::string_view effects);
+std::string_view effectsName(std::uint32_t savings);
+
 inline constexpr std::uint32_t kMaxWidth = 3840;
 inline constexpr std::uint32_t kMaxHeight = 2160;
 

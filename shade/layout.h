@@ -73,6 +73,11 @@ SHADE_FN bool bloomPassesNeeded(FrameParams f) {
   return f.bloomStrength > 0.0f || (f.savings & SAVE_SKIP_BLOOM) == 0u;
 }
 
+// Whether the frame may cull objects (SAVE_CULL_OBJECTS): the CPU's switch, and the GPU's choice of render variant.
+SHADE_FN bool cullingAllowed(FrameParams f) {
+  return (f.savings & SAVE_CULL_OBJECTS) != 0u;
+}
+
 // Bloom works at half resolution, rounding up: a w x h frame has a halfSize(w) x halfSize(h) bloom image.
 SHADE_FN uint halfSize(uint n) {
   return (n + 1u) / 2u;

@@ -90,11 +90,8 @@ SHADE_FN SceneHit mapArena(vec3 p) {
 // covers the bounds' own rounding (a few ULPs at these magnitudes) many times over.
 SHADE_CONST float CULL_MARGIN = 0.015625f;
 
-// Whether this frame culls (SAVE_CULL_OBJECTS): each side defines sceneCulling(), the CPU from the frame, the GPU as
-// a specialization constant, so that the full-workload variant compiles without any culling code.
-SHADE_FN bool cullingOn() {
-  return sceneCulling();
-}
+// Whether this frame culls is sceneCulling(), which each side defines: the CPU from the frame (cullingAllowed), the
+// GPU as a specialization constant, so that the full-workload variant compiles without any culling code.
 
 // A box's distance is at least its largest per-axis gap; rounding only shrinks the box inside that.
 SHADE_FN bool brickMayBeNearer(Brick b, vec3 p, float best) {
@@ -145,11 +142,8 @@ SHADE_FN bool debrisGroupMayBeNearer(uint group, vec3 p, float best) {
 }
 
 // One read decides that no debris can be nearer than the nearest object so far (see GRID_FLOOR_BASE): the common
-// case for a step in open air or near the bricks, walls and floor away from the piles.
+// case for a step in open air or near the bricks, walls and floor away from the piles. The grid must exist.
 SHADE_FN bool allDebrisFarther(vec3 p, float best) {
-  if (sceneGridWord(0u) == 0u) {
-    return false;
-  }
   uint cell = gridCell(p.y, GRID_MIN_Y, GRID_H) * GRID_W + gridCell(p.x, GRID_MIN_X, GRID_W);
   PRECISE float floorDistance = uintBitsToFloat(sceneGridWord(GRID_FLOOR_BASE + cell));
   return floorDistance > best + CULL_MARGIN;
@@ -158,6 +152,7 @@ SHADE_FN bool allDebrisFarther(vec3 p, float best) {
 // The cells a step must visit: every debris whose centre lies outside the square of half side `reach` around p is
 // farther than the nearest object so far. Used only when it visits no more entries (plus rows) than the group loop
 // has iterations, so that no pixel ever runs more loop iterations than without the grid (lavapipe's loop budget).
+// The grid must exist.
 struct GridQuery {
   bool usable;
   uint cx0;
@@ -174,7 +169,7 @@ SHADE_FN GridQuery queryDebrisGrid(vec3 p, float best, uint debrisCount) {
   q.cy0 = 0u;
   q.rows = 0u;
   PRECISE float reach = best + DEBRIS_BOUND_RADIUS + 2.0f * CULL_MARGIN;
-  if (sceneGridWord(0u) == 0u || reach < 0.0f || reach > 4.0f * GRID_CELL) {
+  if (reach < 0.0f || reach > 4.0f * GRID_CELL) {
     return q;
   }
   q.cx0 = gridCell(p.x - reach, GRID_MIN_X, GRID_W);
@@ -194,7 +189,7 @@ SHADE_FN GridQuery queryDebrisGrid(vec3 p, float best, uint debrisCount) {
 // One candidate each; the nearest so far comes in and goes out, so ties keep the earlier object.
 SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
   Brick b = sceneBrick(i);
-  if (b.hits != 0u && (!cullingOn() || brickMayBeNearer(b, p, h.d))) {
+  if (b.hits != 0u && (!sceneCulling() || brickMayBeNearer(b, p, h.d))) {
     float d = sdRoundBox(p - vec3(b.x, b.y, 0.0f), vec3(BRICK_HALF_X, BRICK_HALF_Y, BRICK_HALF_Z), BRICK_ROUNDING);
     if (d < h.d) {
       h = makeHit(d, MAT_BRICK, i);
@@ -205,7 +200,7 @@ SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
 
 SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
   DebrisShape s = sceneDebris(i);
-  if (!cullingOn() || debrisMayBeNearer(s, p, h.d)) {
+  if (!sceneCulling() || debrisMayBeNearer(s, p, h.d)) {
     float d = sdTumbledBox(p, s);
     if (d < h.d) {
       h = makeHit(d, MAT_DEBRIS, i);
@@ -235,6 +230,8 @@ SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
   return h;
 }
 
+SHADE_CONST float NO_CAP = 3.0e38f;  // mapOpaque's cap for callers that need the exact distance
+
 // Everything that blocks light: the arena, the paddle, the bricks and the debris, in that order.
 //
 // `cap`: with culling on, the caller needs the distance only below cap and gets min(distance, cap) (material
@@ -243,8 +240,6 @@ SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
 // The object loops take eight objects per iteration. Same objects, same order, same result; but Mesa's lavapipe
 // stops every loop of a shader invocation once their iterations add up to 65535, so fewer, fatter iterations let
 // far longer marches run to completion there.
-SHADE_CONST float NO_CAP = 3.0e38f;
-
 SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
   FrameParams f = sceneFrame();
   SceneHit h = mapArena(p);
@@ -253,7 +248,7 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
   if (paddle < h.d) {
     h = makeHit(paddle, MAT_PADDLE, 0u);
   }
-  bool cull = cullingOn();
+  bool cull = sceneCulling();
   if (cull && cap < h.d) {
     h = makeHit(cap, MAT_NONE, 0u);
   }
@@ -270,7 +265,7 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
     h = nearerBrick(h, p, i + 6u);
     h = nearerBrick(h, p, i + 7u);
   }
-  if (cull) {
+  if (cull && sceneGridWord(0u) != 0u) {  // the grid and its floors exist (every centre inside the field)
     if (allDebrisFarther(p, h.d)) {
       return h;
     }

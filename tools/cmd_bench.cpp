@@ -52,7 +52,7 @@ Result<bench::Settings> settingsFrom(const BenchArgs& a) {
   if (a.frameStep >= 0) s->frameStep = static_cast<std::uint32_t>(a.frameStep);
   if (a.verifyFrames >= 0) s->verifyFrames = static_cast<std::uint32_t>(a.verifyFrames);
   s->accuracy = a.mode == "strict" ? replay::Accuracy::Strict : replay::Accuracy::Fast;
-  s->savings = a.effects == "needed" ? shade::SAVE_ALL : 0u;
+  s->savings = replay::savingsOf(a.effects);
   if (auto st = bench::checkSettings(*s); !st) return st.error();
   return s;
 }
@@ -85,7 +85,7 @@ void printSummary(const bench::BenchResult& r, const std::string& reportPath) {
   const bench::Settings& s = r.settings;
   fmt::print("\nRadiance benchmark — {} preset: {}x{}, {} debris, {} steps, {} run{}, {} mode, effects {}{}\n", s.preset,
              s.width, s.height, s.debris, s.steps, s.runs, s.runs == 1 ? "" : "s", replay::accuracyName(s.accuracy),
-             s.savings == 0 ? "all" : "needed", r.complete ? "" : "  [INCOMPLETE: stopped early]");
+             replay::effectsName(s.savings), r.complete ? "" : "  [INCOMPLETE: stopped early]");
   fmt::print("Device: {}\n", r.environment.backend);
   fmt::print("  {:<18} {:>7} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>5} {:>8} {:>8}\n", "", "samples", "avg FPS",
              "median", "min", "max", "clean min", "clean max", "outl.", "1% low", "0.1% low");

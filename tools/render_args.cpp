@@ -53,7 +53,7 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   o.hitEpsilon = a.hitEpsilon;
   o.accuracy = a.mode == "fast" ? replay::Accuracy::Fast : replay::Accuracy::Strict;
   o.threads = a.threads;
-  o.savings = a.effects == "all" ? 0u : shade::SAVE_ALL;
+  o.savings = replay::savingsOf(a.effects);
   if (auto s = replay::checkOptions(o); !s) return s.error();
   return job;
 }
