@@ -7,8 +7,10 @@ RADIANCE_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev libopenexr-dev libpng-dev
   libvulkan-dev mesa-vulkan-drivers glslang-tools glslang-dev spirv-tools
+  libglfw3-dev libimgui-dev
 )
-RADIANCE_TEST_PACKAGES=(clang libclang-rt-14-dev vulkan-validationlayers chromium fonts-dejavu-core)
+RADIANCE_TEST_PACKAGES=(clang libclang-rt-14-dev vulkan-validationlayers chromium fonts-dejavu-core
+  xvfb xauth xdotool x11-apps imagemagick)
 
 radiance_install() {
   local missing=()

@@ -9,6 +9,7 @@
 #include <sys/utsname.h>
 
 #include "cli.h"
+#include "play/play.h"
 
 namespace rad::cli {
 
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
   cli::addDevicesCommand(app, run);
   cli::addBenchCommands(app, run);
   cli::addAccuracyCommand(app, run);
+  cli::addPlayCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

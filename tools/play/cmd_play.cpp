@@ -1,0 +1,165 @@
+// tools/play/cmd_play.cpp — `radiance play`: options, their checks (bad input: exit 2 before anything opens or is
+// written; no display: exit 3), then the session.
+#include <chrono>
+#include <cstdlib>
+
+#include "play.h"
+#include "presenter.h"
+#include "session.h"
+
+namespace rad::cli {
+namespace {
+
+struct PlayArgs {
+  std::string size = "480p";
+  std::string window;
+  std::uint32_t debris = sim::kDefaultDebrisCap;
+  std::uint32_t level = 0;
+  std::optional<std::uint64_t> seed;
+  bool autoplay = false;
+  std::string vsync = "off";
+  std::string mode = "fast";
+  std::string effects = "needed";
+  std::string device;
+  std::string record;
+  std::string trace;
+  bool headless = false;
+  std::string presenter = "auto";
+  bool noHud = false;
+  std::string script;
+  std::optional<std::uint32_t> quitAfterTicks;
+  std::vector<std::string> screenshots;
+};
+
+Result<play::SessionOptions> prepare(const PlayArgs& a) {
+  play::SessionOptions o;
+  auto vsync = play::parseVsync(a.vsync);
+  if (!vsync) return vsync.error();
+  o.vsync = *vsync;
+  auto size = frame::parseSize(a.size);
+  if (!size) return size.error();
+  o.render.width = size->width;
+  o.render.height = size->height;
+  if (a.mode != "fast" && a.mode != "strict") return badInput(fmt::format("--mode: '{}' is neither fast nor strict", a.mode));
+  o.render.accuracy = a.mode == "strict" ? frame::Accuracy::Strict : frame::Accuracy::Fast;
+  if (a.effects != "needed" && a.effects != "all") return badInput(fmt::format("--effects: '{}' is neither needed nor all", a.effects));
+  o.render.savings = frame::savingsOf(a.effects);
+  o.render.images = true;
+  o.render.displayOnly = true;
+  o.windowWidth = o.render.width;
+  o.windowHeight = o.render.height;
+  if (!a.window.empty()) {
+    auto w = frame::parseSize(a.window);
+    if (!w) return badInput(fmt::format("--window: {}", w.error().message));
+    o.windowWidth = w->width;
+    o.windowHeight = w->height;
+  }
+  if (a.presenter == "auto") {
+    o.presenter = !a.headless ? play::PresenterKind::Window
+                  : play::headlessSurfaceAvailable() ? play::PresenterKind::HeadlessSurface
+                                                     : play::PresenterKind::Ring;
+  } else if (a.presenter == "window") {
+    o.presenter = play::PresenterKind::Window;
+  } else if (a.presenter == "headless-surface") {
+    o.presenter = play::PresenterKind::HeadlessSurface;
+  } else if (a.presenter == "ring") {
+    o.presenter = play::PresenterKind::Ring;
+  } else {
+    return badInput(fmt::format("--presenter: unknown '{}' (auto, window, headless-surface or ring)", a.presenter));
+  }
+  if (a.headless && o.presenter == play::PresenterKind::Window) {
+    return badInput("--headless and --presenter window exclude each other");
+  }
+  o.device = a.device;
+  o.hud = !a.noHud;
+  o.quitAfterTicks = a.quitAfterTicks;
+  for (const std::string& spec : a.screenshots) {
+    const std::size_t colon = spec.find(':');
+    std::uint32_t tick = 0;
+    bool ok = colon != std::string::npos && colon > 0 && colon + 1 < spec.size();
+    if (ok) {
+      try {
+        std::size_t used = 0;
+        const unsigned long v = std::stoul(spec.substr(0, colon), &used);
+        ok = used == colon && v <= replay::kMaxTicks;
+        tick = static_cast<std::uint32_t>(v);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) return badInput(fmt::format("--screenshot: '{}' is not TICK:FILE.png", spec));
+    if (a.quitAfterTicks && tick > *a.quitAfterTicks) {
+      return badInput(fmt::format("--screenshot: tick {} is after --quit-after-ticks {}", tick, *a.quitAfterTicks));
+    }
+    o.screenshots[tick] = spec.substr(colon + 1);
+  }
+  if (!a.trace.empty()) {
+    if (!a.record.empty()) return badInput("--trace (watch a trace) and --record exclude each other");
+    if (!a.script.empty()) return badInput("--trace (watch a trace) and --script exclude each other");
+    auto t = replay::readTraceFile(a.trace);
+    if (!t) return t.error();
+    o.watch = std::move(*t);
+    o.watchPath = a.trace;
+    return o;
+  }
+  o.start.seed = a.seed ? *a.seed
+                        : static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  o.start.level = a.level;
+  o.start.debrisCap = a.debris;
+  o.start.autoplay = a.autoplay;
+  o.recordPath = a.record;
+  if (!a.script.empty()) {
+    auto s = replay::readScriptFile(a.script, a.quitAfterTicks ? *a.quitAfterTicks : replay::kMaxTicks);
+    if (!s) return s.error();
+    o.script = std::move(*s);
+  }
+  return o;
+}
+
+Exit runPlay(const PlayArgs& a) {
+  auto o = prepare(a);
+  if (!o) return report(o.error());
+  if (o->presenter == play::PresenterKind::Window && !play::displayAvailable()) {
+    return report(environmentError("play: no display (DISPLAY and WAYLAND_DISPLAY are unset); run it where there is "
+                                   "one, or use --headless"));
+  }
+  if (o->presenter == play::PresenterKind::HeadlessSurface && !play::headlessSurfaceAvailable()) {
+    return report(environmentError("play: the Vulkan loader offers no VK_EXT_headless_surface; use --presenter ring"));
+  }
+  return play::runSession(*o);
+}
+
+}  // namespace
+
+void addPlayCommand(CLI::App& app, Runner& run) {
+  auto a = std::make_shared<PlayArgs>();
+  CLI::App* cmd = app.add_subcommand("play", "Play the game in a window (the live Vulkan render), or watch a trace; "
+                                             "every session is written as a trace");
+  cmd->add_option("--size", a->size, "Render resolution: 480p, 720p, 1080p, 2.5k, 4k or WxH (default 480p)");
+  cmd->add_option("--window", a->window, "Window (or offscreen target) size, WxH or a preset (default: the render size); "
+                                         "the frame is scaled to it, letterboxed");
+  cmd->add_option("--debris", a->debris, "Debris particle cap")->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
+  cmd->add_option("--level", a->level, "Starting level")->check(CLI::Range(0, sim::kLevelCount - 1));
+  cmd->add_option("--seed", a->seed, "RNG seed (default: from the clock; the trace keeps it)");
+  cmd->add_flag("--autoplay", a->autoplay, "Start with autoplay on");
+  cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE, default), on (FIFO) or triple (MAILBOX); F2 cycles");
+  cmd->add_option("--mode", a->mode, "fast (default) or strict (bit-identical to the CPU reference)");
+  cmd->add_option("--effects", a->effects, "needed (default: skip work that cannot change a bit) or all");
+  cmd->add_option("--device", a->device, "Vulkan device: index, UUID or part of the name (see `radiance devices`)");
+  cmd->add_option("--record", a->record, "Where the session's trace goes (default: radiance_<date>_<time>.rtrace here)");
+  cmd->add_option("--trace", a->trace, "Watch this trace instead of playing (pause, step, seek, speed)");
+  cmd->add_flag("--headless", a->headless, "No display: a VK_EXT_headless_surface swapchain where offered, else an "
+                                           "offscreen ring of images");
+  cmd->add_option("--presenter", a->presenter, "auto (default), window, headless-surface or ring");
+  cmd->add_flag("--no-hud", a->noHud, "No HUD: the window shows the rendered frame only");
+  cmd->add_option("--script", a->script, "Input script applied on top of the keyboard ('TICK ACTION [ARG]' lines, as "
+                                         "for record)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--quit-after-ticks", a->quitAfterTicks, "End the session after this many ticks")
+      ->check(CLI::Range(0u, replay::kMaxTicks));
+  cmd->add_option("--screenshot", a->screenshots, "TICK:FILE.png: the presented frame at that tick, as the window "
+                                                  "shows it (repeatable; that tick is always rendered)");
+  cmd->callback([&run, a] { run = [a] { return runPlay(*a); }; });
+}
+
+}  // namespace rad::cli

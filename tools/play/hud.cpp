@@ -1,0 +1,107 @@
+// tools/play/hud.cpp — the HUD's two ImGui windows: statistics (top left) and the key map (F1).
+#include "hud.h"
+
+#include <fmt/format.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace rad::play {
+namespace {
+constexpr double kGraphSeconds = 5.0;
+constexpr double kFpsSeconds = 1.0;
+}  // namespace
+
+void Hud::addFrame(double gpuMs) {
+  const auto now = std::chrono::steady_clock::now();
+  samples_.push_back({now, gpuMs});
+  while (!samples_.empty() && std::chrono::duration<double>(now - samples_.front().at).count() > kGraphSeconds) {
+    samples_.pop_front();
+  }
+}
+
+double Hud::fps() const {
+  if (samples_.size() < 2) return 0.0;
+  const auto last = samples_.back().at;
+  std::size_t n = 0;
+  auto first = last;
+  for (auto it = samples_.rbegin(); it != samples_.rend(); ++it) {
+    if (std::chrono::duration<double>(last - it->at).count() > kFpsSeconds) break;
+    first = it->at;
+    ++n;
+  }
+  const double span = std::chrono::duration<double>(last - first).count();
+  if (n < 2 || span <= 0.0) {
+    // Slower than one frame a second: the last interval.
+    const double gap = std::chrono::duration<double>(last - samples_[samples_.size() - 2].at).count();
+    return gap > 0.0 ? 1.0 / gap : 0.0;
+  }
+  return static_cast<double>(n - 1) / span;
+}
+
+void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys) const {
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  if (ImGui::Begin("Radiance", nullptr, flags)) {
+    ImGui::Text("%.1f FPS   GPU %.2f ms", fps(), gpuMs());
+    std::vector<float> ms;
+    ms.reserve(samples_.size());
+    for (const Sample& s : samples_) ms.push_back(static_cast<float>(s.gpuMs));
+    const float top = ms.empty() ? 1.0f : std::max(1.0f, *std::max_element(ms.begin(), ms.end()) * 1.2f);
+    const std::string overlay = fmt::format("GPU ms, last {:.0f} s (max {:.1f})", kGraphSeconds, top / 1.2f);
+    ImGui::PlotLines("##gpu", ms.data(), static_cast<int>(ms.size()), 0, overlay.c_str(), 0.0f, top, ImVec2(220, 40));
+    if (in.paused) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.2f, 1.0f), "PAUSED");
+    ImGui::Text("tick %u (%.1f s)", in.tick, in.tick / 60.0);
+    if (in.watching) {
+      ImGui::Text("watching: %u / %u ticks, %gx", in.tick, in.lastTick, in.speed);
+      ImGui::Text("final hash %s", in.finalHash.c_str());
+      if (in.desyncTick) {
+        ImGui::TextColored(ImVec4(1.0f, 0.25f, 0.25f, 1.0f), "DESYNC at tick %u: the replay differs from the recording",
+                           *in.desyncTick);
+      } else {
+        ImGui::TextColored(ImVec4(0.4f, 1.0f, 0.4f, 1.0f), "in sync with the recording");
+      }
+    }
+    ImGui::Text("bricks %u  balls %u  debris %u/%u%s", in.bricks, in.balls, in.debris, in.debrisCap,
+                in.debrisOn ? "" : " (off)");
+    ImGui::Text("level %u  autoplay %s", in.level + 1, in.autoplay ? "on" : "off");
+    ImGui::Text("brightness %.1f  glow %.1f  steps %u", in.settings.brightness, in.settings.glow, in.settings.steps);
+    ImGui::Text("render %ux%u %s, effects %s", in.renderWidth, in.renderHeight, in.mode.c_str(), in.effects.c_str());
+    ImGui::Text("vsync %s", std::string(vsyncName(in.present.actual)).c_str());
+    if (!in.present.note.empty()) {
+      const bool fallback = in.present.actual != in.present.requested;
+      ImGui::TextColored(fallback ? ImVec4(1.0f, 0.6f, 0.2f, 1.0f) : ImVec4(0.7f, 0.7f, 0.7f, 1.0f), "  %s%s",
+                         fallback ? fmt::format("asked {}: ", vsyncName(in.present.requested)).c_str() : "",
+                         in.present.note.c_str());
+    }
+    ImGui::Text("%s", in.device.c_str());
+    if (!in.traceFile.empty()) ImGui::Text("trace %s", in.traceFile.c_str());
+    ImGui::TextDisabled("F1: keys");
+  }
+  ImGui::End();
+  if (!showKeys) return;
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(size.x - 8, 8), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  if (ImGui::Begin("Keys", nullptr, flags)) {
+    ImGui::TextUnformatted(in.watching ? "Watching a trace" : "Keys");
+    ImGui::Separator();
+    if (ImGui::BeginTable("keys", 2)) {
+      for (const Binding& b : keys) {
+        ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(0);
+        ImGui::TextUnformatted(b.keys);
+        ImGui::TableSetColumnIndex(1);
+        ImGui::TextUnformatted(b.what);
+      }
+      ImGui::EndTable();
+    }
+  }
+  ImGui::End();
+}
+
+}  // namespace rad::play

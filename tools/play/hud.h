@@ -1,0 +1,51 @@
+// tools/play/hud.h — the heads-up display (Dear ImGui): FPS, GPU frame time with a graph of the last seconds, the
+// game's counts, VSync mode and fallback, render size and mode, tick and trace; in watch mode the trace's position,
+// speed, final hash and any desync; the F1 key map, drawn from the action table.
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "actions.h"
+#include "presenter.h"
+
+namespace rad::play {
+
+struct HudInfo {
+  std::uint32_t tick = 0;
+  std::uint32_t bricks = 0, balls = 0, debris = 0, debrisCap = 0, level = 0;
+  bool autoplay = false, debrisOn = true;
+  replay::RenderSettings settings;
+  std::uint32_t renderWidth = 0, renderHeight = 0;
+  std::string mode, effects, device, traceFile;
+  PresentState present;
+  bool paused = false;
+  // Watch mode.
+  bool watching = false;
+  std::uint32_t lastTick = 0;
+  double speed = 1.0;
+  std::string finalHash;
+  std::optional<std::uint32_t> desyncTick;
+};
+
+class Hud {
+ public:
+  // One presented frame: its GPU time (timestamps).
+  void addFrame(double gpuMs);
+  double fps() const;
+  double gpuMs() const { return samples_.empty() ? 0.0 : samples_.back().gpuMs; }
+  // Between ImGui::NewFrame and ImGui::Render.
+  void draw(const HudInfo& info, std::span<const Binding> keys, bool showKeys) const;
+
+ private:
+  struct Sample {
+    std::chrono::steady_clock::time_point at;
+    double gpuMs;
+  };
+  std::deque<Sample> samples_;  // the last few seconds
+};
+
+}  // namespace rad::play

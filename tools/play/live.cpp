@@ -1,0 +1,79 @@
+// tools/play/live.cpp — the live game as a frame source: per tick, the keyboard's held keys and queued presses
+// (one press of a button per tick) plus the --script's input become exactly the button masks `record` writes; the
+// sim steps; the GPU sees every tick through onTick. Render-setting keys become timed events at the current tick.
+#include <algorithm>
+
+#include "session.h"
+
+namespace rad::play {
+
+LiveSource::LiveSource(Presenter& presenter, const SessionOptions& options, const std::atomic<bool>* interrupted)
+    : PlaySource(presenter, options, interrupted) {
+  state_ = sim::makeInitialState(options.start);
+  if (presenter.window() != nullptr) keyboard_ = std::make_unique<Keyboard>(presenter.window(), liveBindings(), options.hud);
+}
+
+void LiveSource::changeSetting(replay::RenderSetting setting, float value, std::uint32_t tick) {
+  setSetting(settings_, setting, value);
+  const replay::RenderEvent e{tick, setting, value};
+  // Ordered by tick (stable), as the trace requires.
+  auto at = std::upper_bound(events_.begin(), events_.end(), e,
+                             [](const replay::RenderEvent& x, const replay::RenderEvent& y) { return x.tick < y.tick; });
+  events_.insert(at, e);
+}
+
+Result<frame::Advance> LiveSource::advance(const frame::TickHook& onTick) {
+  if (jumpPending_) {
+    jumpPending_ = false;
+    return frame::Advance::Jump;
+  }
+  std::vector<Action> presses;
+  if (!poll(presses) || restart_) return frame::Advance::End;
+  if (atQuitTick()) return frame::Advance::End;
+  const std::span<const Binding> table = liveBindings();
+  for (Action a : presses) {
+    const Binding* b = bindingFor(table, a);
+    if (b == nullptr) continue;
+    if (b->kind == Kind::PressButton) pressed_.push_back(b->button);
+    if (b->kind == Kind::Setting) {
+      const float now = settingValue(settings_, b->setting);
+      const float next = stepSetting(b->setting, now, b->delta);
+      if (next != now) changeSetting(b->setting, next, state_.game.tick);
+    }
+  }
+  const std::uint32_t n = limitTicks(ticksDue(sim::kTicksPerSecond));
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t tick = state_.game.tick;
+    sim::Input in;
+    if (options_.script && tick < options_.script->inputs.size()) in = options_.script->inputs[tick];
+    if (keyboard_) {
+      if (keyboard_->heldForTick(Action::Left)) in.buttons |= sim::kLeft;
+      if (keyboard_->heldForTick(Action::Right)) in.buttons |= sim::kRight;
+    }
+    // Queued presses: each button at most once per tick; a repeat waits for the next tick.
+    std::uint16_t taken = 0;
+    for (auto it = pressed_.begin(); it != pressed_.end();) {
+      if ((taken & *it) == 0) {
+        taken |= *it;
+        it = pressed_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    in.buttons |= taken;
+    inputs_.push_back(in);
+    const sim::TickReport report = sim::step(state_, in);
+    if (auto s = onTick(state_, report); !s) return s.error();
+    // Script render events take effect from their tick on.
+    if (options_.script) {
+      const auto& ev = options_.script->events;
+      while (nextScriptEvent_ < ev.size() && ev[nextScriptEvent_].tick <= state_.game.tick) {
+        changeSetting(ev[nextScriptEvent_].setting, ev[nextScriptEvent_].value, ev[nextScriptEvent_].tick);
+        ++nextScriptEvent_;
+      }
+    }
+  }
+  return frame::Advance::Continue;
+}
+
+}  // namespace rad::play

@@ -1,0 +1,286 @@
+// tools/play/session.cpp — the play loop: renderer -> presenter, the HUD's data, screenshots, the native-resolution
+// restart, and at the end the session's trace (rebuilt by replay::record from the inputs and events, so hashes and
+// keyframes come from the same code as `record`, then checked against the live state and written atomically).
+#include "session.h"
+
+#include <GLFW/glfw3.h>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "../cli.h"
+#include "../images.h"
+#include "render_gpu/render_gpu.h"
+
+namespace rad::play {
+
+// ---- PlaySource ----------------------------------------------------------------------------------------------------
+
+PlaySource::PlaySource(Presenter& presenter, const SessionOptions& options, const std::atomic<bool>* interrupted)
+    : presenter_(presenter), options_(options), interrupted_(interrupted), quitAt_(options.quitAfterTicks) {}
+
+bool PlaySource::poll(std::vector<Action>& rest) {
+  if (GLFWwindow* w = presenter_.window()) {
+    glfwPollEvents();
+    if (glfwWindowShouldClose(w)) return false;
+  }
+  if (interrupted_ != nullptr && interrupted_->load()) return false;
+  if (keyboard_) {
+    for (Action a : keyboard_->takePresses()) {
+      switch (a) {
+        case Action::Quit: return false;
+        case Action::Pause:
+          paused_ = !paused_;
+          break;
+        case Action::KeyMap: showKeys_ = !showKeys_; break;
+        case Action::CycleVsync: {
+          const Vsync now = presenter_.state().requested;
+          presenter_.setVsync(now == Vsync::Off ? Vsync::On : now == Vsync::On ? Vsync::Triple : Vsync::Off);
+          break;
+        }
+        case Action::NativeResolution:
+          native_ = !native_;
+          restart_ = true;
+          break;
+        default: rest.push_back(a);
+      }
+    }
+  }
+  return true;
+}
+
+std::uint32_t PlaySource::ticksDue(double rate) {
+  const auto now = std::chrono::steady_clock::now();
+  const double dt = std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  if (paused_) return 0;
+  accumulator_ += dt * rate;
+  auto n = static_cast<std::uint32_t>(accumulator_);
+  accumulator_ -= n;
+  if (n > kMaxCatchUpTicks) n = kMaxCatchUpTicks;  // a stall's remaining time is dropped
+  return n;
+}
+
+std::uint32_t PlaySource::limitTicks(std::uint32_t n) const {
+  const std::uint32_t tick = state_.game.tick;
+  std::uint32_t end = tick + n;
+  auto shot = options_.screenshots.upper_bound(tick);
+  if (shot != options_.screenshots.end() && shot->first < end) end = shot->first;
+  if (quitAt_ && *quitAt_ > tick && *quitAt_ < end) end = *quitAt_;
+  if (quitAt_ && *quitAt_ <= tick) end = tick;
+  return end - tick;
+}
+
+// ---- The session ---------------------------------------------------------------------------------------------------
+
+namespace {
+
+// What the HUD shows of the game at a frame, kept from the advance that produced it (a GPU renders up to two
+// frames ahead of the one being presented).
+struct GameSnapshot {
+  std::uint32_t tick, level, debrisCap;
+  bool autoplay, debrisOn, paused;
+  replay::RenderSettings settings;
+};
+
+GameSnapshot snapshot(const PlaySource& s) {
+  const sim::State& st = s.state();
+  return {st.game.tick, st.game.level, st.game.debrisCap, st.game.autoplay != 0, st.game.debrisEnabled != 0, s.paused(),
+          s.settings()};
+}
+
+std::string defaultTraceName() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "radiance_%Y-%m-%d_%H%M%S.rtrace", &tm);
+  return buf;
+}
+
+}  // namespace
+
+Exit runSession(SessionOptions& o) {
+  const bool watching = o.watch.has_value();
+  if (!watching && o.recordPath.empty()) o.recordPath = defaultTraceName();
+
+  cli::InterruptWatch interrupt;
+  auto renderer = render_gpu::makeGpuRenderer(render_gpu::GpuOptions{o.device});
+  if (!renderer) return cli::report(renderer.error());
+  PresenterOptions po;
+  po.kind = o.presenter;
+  po.width = o.windowWidth;
+  po.height = o.windowHeight;
+  po.vsync = o.vsync;
+  po.rendererUuid = (*renderer)->device().uuid;
+  po.hud = o.hud;
+  po.title = watching ? fmt::format("Radiance — watching {}", o.watchPath) : "Radiance";
+  auto presenter = makePresenter(po);
+  if (!presenter) return cli::report(presenter.error());
+  Presenter& p = **presenter;
+  std::fprintf(stderr, "radiance: play: rendering on %s; presenting through %s; vsync %s%s%s\n",
+               (*renderer)->name().c_str(), p.describe().c_str(), std::string(vsyncName(p.state().actual)).c_str(),
+               p.state().note.empty() ? "" : " — ", p.state().note.c_str());
+
+  std::unique_ptr<PlaySource> source;
+  LiveSource* live = nullptr;
+  WatchSource* watch = nullptr;
+  if (watching) {
+    auto w = std::make_unique<WatchSource>(p, o, interrupt.stop());
+    watch = w.get();
+    source = std::move(w);
+  } else {
+    auto l = std::make_unique<LiveSource>(p, o, interrupt.stop());
+    live = l.get();
+    source = std::move(l);
+  }
+
+  Hud hud;
+  std::deque<GameSnapshot> snapshots;
+  std::map<std::uint32_t, std::string> shotsLeft = o.screenshots;
+  frame::RenderOptions options = o.render;
+  std::uint64_t frames = 0;
+  double uploadMs = 0.0, recordMs = 0.0, waitMs = 0.0;
+  std::chrono::steady_clock::time_point firstFrame{}, lastFrame{};
+  const std::string device = (*renderer)->device().name;
+
+  struct Recorder final : frame::FrameSource {
+    PlaySource& s;
+    std::deque<GameSnapshot>& snaps;
+    Recorder(PlaySource& src, std::deque<GameSnapshot>& q) : s(src), snaps(q) {}
+    Result<frame::Advance> advance(const frame::TickHook& onTick) override {
+      auto a = s.advance(onTick);
+      if (a && *a != frame::Advance::End) snaps.push_back(snapshot(s));
+      return a;
+    }
+    const sim::State& state() const override { return s.state(); }
+    replay::RenderSettings settings() const override { return s.settings(); }
+  } recorder(*source, snapshots);
+
+  auto sink = [&](const frame::Frame& f) -> Status {
+    GameSnapshot g = snapshots.empty() ? snapshot(*source) : snapshots.front();
+    if (!snapshots.empty()) snapshots.pop_front();
+    hud.addFrame(f.milliseconds);
+    HudInfo info;
+    info.tick = f.tick;
+    info.bricks = f.counts.bricks;
+    info.balls = f.counts.balls;
+    info.debris = f.counts.debris;
+    info.debrisCap = g.debrisCap;
+    info.level = g.level;
+    info.autoplay = g.autoplay;
+    info.debrisOn = g.debrisOn;
+    info.settings = g.settings;
+    info.paused = g.paused;
+    info.renderWidth = f.width;
+    info.renderHeight = f.height;
+    info.mode = std::string(frame::accuracyName(options.accuracy));
+    info.effects = std::string(frame::effectsName(options.savings));
+    info.device = device;
+    info.present = p.state();
+    if (watching) {
+      info.watching = true;
+      info.traceFile = o.watchPath;
+      info.lastTick = o.watch->meta.ticks;
+      info.speed = watch->speed();
+      info.finalHash = o.watch->hashes.empty() ? "(no ticks)" : cli::hex(o.watch->hashes.back().whole);
+      info.desyncTick = watch->desync();
+    } else {
+      info.traceFile = o.recordPath;
+    }
+    const bool showKeys = source->showKeys();
+    auto drawHud = [&] { hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys); };
+    std::vector<std::uint8_t> shot;
+    std::uint32_t sw = 0, sh = 0;
+    auto wanted = shotsLeft.find(f.tick);
+    const bool take = wanted != shotsLeft.end();
+    if (auto s = p.present(f.display.data(), f.width, f.height, drawHud, take ? &shot : nullptr, &sw, &sh); !s) return s;
+    if (take) {
+      if (auto s = images::writePng(wanted->second, sw, sh, 3, shot); !s) return s;
+      std::fprintf(stderr, "radiance: play: screenshot of tick %u (%ux%u) written to %s\n", f.tick, sw, sh,
+                   wanted->second.c_str());
+      shotsLeft.erase(wanted);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (frames == 0) firstFrame = now;
+    lastFrame = now;
+    ++frames;
+    const PresentTimes t = p.lastTimes();
+    uploadMs += t.uploadMs;
+    recordMs += t.recordMs;
+    waitMs += t.waitMs;
+    return success();
+  };
+
+  const auto start = std::chrono::steady_clock::now();
+  Status rendered = success();
+  for (;;) {
+    rendered = (*renderer)->renderFrames(recorder, options, sink);
+    if (!rendered || !source->restartRequested()) break;
+    // P: the window's native resolution, or back to the requested size.
+    std::uint32_t w = o.render.width, h = o.render.height;
+    if (source->nativeResolution()) {
+      p.nativeSize(w, h);
+      w = std::min(w, frame::kMaxWidth);
+      h = std::min(h, frame::kMaxHeight);
+    }
+    options.width = w;
+    options.height = h;
+    snapshots.clear();
+    std::fprintf(stderr, "radiance: play: render size %ux%u\n", w, h);
+    source->restart();
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double steady = std::chrono::duration<double>(lastFrame - firstFrame).count();
+  const double fps = frames > 1 && steady > 0.0 ? static_cast<double>(frames - 1) / steady : 0.0;
+  const std::uint32_t ticks = source->state().game.tick;
+  fmt::print(stderr,
+             "radiance: play: {} frames in {:.1f} s, {:.2f} FPS after the first frame; presenting cost per frame: "
+             "upload {:.2f} ms, record+submit {:.2f} ms, waiting for an image {:.2f} ms; validation messages: {}\n",
+             frames, seconds, fps, frames ? uploadMs / static_cast<double>(frames) : 0.0,
+             frames ? recordMs / static_cast<double>(frames) : 0.0, frames ? waitMs / static_cast<double>(frames) : 0.0, p.validationMessages() + (*renderer)->validationMessages());
+  for (const auto& [tick, path] : shotsLeft) {
+    std::fprintf(stderr, "radiance: play: no screenshot of tick %u (%s): the session ended before it\n", tick, path.c_str());
+  }
+
+  Exit exit = rendered ? Exit::Ok : rendered.error().exit;
+  if (!rendered) cli::report(rendered.error());
+  if (!shotsLeft.empty() && exit == Exit::Ok) exit = Exit::CheckFailed;
+  if (watching) {
+    const auto d = watch->desync();
+    fmt::print("watched {}: ticks 0..{} of {}; {}\n", o.watchPath, ticks, o.watch->meta.ticks,
+               d ? fmt::format("DESYNC at tick {}", *d) : std::string("in sync with the recording"));
+    if (d && exit == Exit::Ok) exit = Exit::CheckFailed;
+    return exit;
+  }
+
+  // The session's trace, whatever ended it.
+  if (live->inputs().empty()) {
+    fmt::print("played 0 ticks; no trace written\n");
+    return exit;
+  }
+  replay::Metadata meta;
+  meta.name = std::filesystem::path(o.recordPath).stem().string();
+  meta.seed = o.start.seed;
+  meta.level = o.start.level;
+  meta.debrisCap = o.start.debrisCap;
+  meta.autoplay = o.start.autoplay;
+  meta.ticks = static_cast<std::uint32_t>(live->inputs().size());
+  meta.render = live->initialSettings();
+  meta.recordedBy = cli::currentBuild();
+  const replay::Trace trace = replay::record(meta, replay::Script{live->inputs(), live->events()});
+  const std::uint64_t liveHash = sim::hashState(source->state()).whole;
+  if (trace.hashes.back().whole != liveHash) {
+    std::fprintf(stderr, "radiance: play: internal error: the recorded inputs re-simulate to %s, the live game ended at %s\n",
+                 cli::hex(trace.hashes.back().whole).c_str(), cli::hex(liveHash).c_str());
+    exit = Exit::CheckFailed;
+  }
+  if (auto s = replay::writeTraceFile(o.recordPath, trace); !s) return cli::report(s.error());
+  fmt::print("played {} ticks ({:.1f} s of game time), {} render events; trace written to {} (final hash {})\n", meta.ticks,
+             meta.ticks / double(sim::kTicksPerSecond), trace.events.size(), o.recordPath,
+             cli::hex(trace.hashes.back().whole));
+  return exit;
+}
+
+}  // namespace rad::play

@@ -1,0 +1,122 @@
+// tools/play/session.h — the play loop (internal to tools/play/): what a session is given, the frame sources it
+// renders (the live game, or a trace being watched), and the loop that hands frames from the renderer to the
+// presenter and, at the end, writes the session's trace.
+//
+// The sim steps on a 60 ticks/s wall-clock accumulator (at most kMaxCatchUpTicks per frame, the rest of a long
+// stall is dropped: time, never determinism); every rendered frame shows the latest state; a tick that a
+// screenshot or --quit-after-ticks names is always rendered (stepping stops there for that frame).
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "actions.h"
+#include "frame/frame.h"
+#include "hud.h"
+#include "presenter.h"
+
+namespace rad::play {
+
+inline constexpr std::uint32_t kMaxCatchUpTicks = 4;
+
+struct SessionOptions {
+  frame::RenderOptions render;           // size, mode, effects; displayOnly
+  std::uint32_t windowWidth = 0, windowHeight = 0;
+  sim::StartOptions start;
+  Vsync vsync = Vsync::Off;
+  PresenterKind presenter = PresenterKind::Window;
+  std::string device;
+  bool hud = true;
+  std::string recordPath;                // live play: where the trace goes
+  std::optional<replay::Script> script;  // live play: applied on top of the keyboard
+  std::optional<std::uint32_t> quitAfterTicks;
+  std::map<std::uint32_t, std::string> screenshots;  // tick -> PNG path
+  std::optional<replay::Trace> watch;    // watch mode
+  std::string watchPath;
+};
+
+// Runs a session; the exit status of the `play` command.
+Exit runSession(SessionOptions& options);
+
+// The clock and the window plumbing that both sources share.
+class PlaySource : public frame::FrameSource {
+ public:
+  PlaySource(Presenter& presenter, const SessionOptions& options, const std::atomic<bool>* interrupted);
+  const sim::State& state() const override { return state_; }
+  // After an End: was it for a restart (new render size) rather than the end of the session?
+  bool restartRequested() const { return restart_; }
+  void restart() {
+    restart_ = false;
+    jumpPending_ = true;
+  }
+  bool paused() const { return paused_; }
+  bool showKeys() const { return showKeys_; }
+  bool nativeResolution() const { return native_; }
+
+ protected:
+  // Polls the window; false when the session ends (Q, window closed, Ctrl-C). Window actions are handled here,
+  // the rest returned.
+  bool poll(std::vector<Action>& rest);
+  // Ticks due on the clock at `rate` ticks per second of wall time (0 while paused), at most kMaxCatchUpTicks.
+  std::uint32_t ticksDue(double rate);
+  // `n` ticks from the current tick, cut so that a screenshot tick or the quit tick is rendered.
+  std::uint32_t limitTicks(std::uint32_t n) const;
+  bool atQuitTick() const { return quitAt_ && state_.game.tick >= *quitAt_; }
+
+  Presenter& presenter_;
+  const SessionOptions& options_;
+  const std::atomic<bool>* interrupted_;
+  std::unique_ptr<Keyboard> keyboard_;
+  sim::State state_{};
+  bool jumpPending_ = true;
+  bool restart_ = false;
+  bool paused_ = false;
+  bool showKeys_ = false;
+  bool native_ = false;
+  std::optional<std::uint32_t> quitAt_;
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double accumulator_ = 0.0;
+};
+
+// The live game: keyboard (and --script) in, every tick's input and every render-setting change kept.
+class LiveSource final : public PlaySource {
+ public:
+  LiveSource(Presenter& presenter, const SessionOptions& options, const std::atomic<bool>* interrupted);
+  Result<frame::Advance> advance(const frame::TickHook& onTick) override;
+  replay::RenderSettings settings() const override { return settings_; }
+  const std::vector<sim::Input>& inputs() const { return inputs_; }
+  const std::vector<replay::RenderEvent>& events() const { return events_; }
+  const replay::RenderSettings& initialSettings() const { return initial_; }
+
+ private:
+  void changeSetting(replay::RenderSetting setting, float value, std::uint32_t tick);
+  std::vector<sim::Input> inputs_;
+  std::vector<replay::RenderEvent> events_;
+  replay::RenderSettings initial_, settings_;
+  std::deque<std::uint16_t> pressed_;  // button presses waiting for their tick, oldest first
+  std::size_t nextScriptEvent_ = 0;
+};
+
+// A trace being watched: transport keys, seeking through keyframes, the recorded hashes checked every tick.
+class WatchSource final : public PlaySource {
+ public:
+  WatchSource(Presenter& presenter, const SessionOptions& options, const std::atomic<bool>* interrupted);
+  Result<frame::Advance> advance(const frame::TickHook& onTick) override;
+  replay::RenderSettings settings() const override;
+  double speed() const { return speed_; }
+  std::optional<std::uint32_t> desync() const { return desync_; }
+
+ private:
+  Status seek(std::int64_t tick);
+  const replay::Trace& trace_;
+  double speed_ = 1.0;
+  std::optional<std::uint32_t> desync_;
+};
+
+}  // namespace rad::play
