@@ -1,5 +1,4 @@
 # The CPU reference raymarcher (oneTBB).
 find_package(TBB REQUIRED)
-add_library(radiance_render_cpu STATIC render_cpu.cpp)
-target_include_directories(radiance_render_cpu PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(radiance_render_cpu PUBLIC radiance_replay PRIVATE radiance_flags TBB::tbb fmt::fmt)
+radiance_component(NAME render_cpu FOLDER render_cpu PUBLIC_HEADERS render_cpu.h SOURCES render_cpu.cpp
+  DEPENDS base shade frame PRIVATE_LIBS TBB::tbb fmt::fmt)

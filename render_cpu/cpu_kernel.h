@@ -4,8 +4,8 @@
 // thread-local binding that each rendering task sets before it evaluates pixels, so several frames could render at
 // once without sharing mutable state.
 #pragma once
-#include "replay/renderer.h"
-#include "shade/layout.h"
+#include "frame/frame.h"
+#include "shade/contract.h"
 
 namespace rad::shade {
 
@@ -20,7 +20,7 @@ struct CpuBinding {
 inline thread_local CpuBinding tlBinding;
 
 // What the scene passes read: the packed frame. What a post-processing pass reads: one image of `width` columns.
-inline CpuBinding sceneBinding(const replay::PackedScene& scene) {
+inline CpuBinding sceneBinding(const frame::PackedScene& scene) {
   return {&scene.data, scene.debris.data(), scene.cull.data(), scene.grid.data(), nullptr, 0};
 }
 inline CpuBinding postBinding(const vec3* image, int width) { return {nullptr, nullptr, nullptr, nullptr, image, width}; }

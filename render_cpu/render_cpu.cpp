@@ -65,13 +65,13 @@ void forEachPixel(int w, int h, const shade::CpuBinding& binding, std::atomic<un
   });
 }
 
-CpuFrame renderInArena(const replay::PackedScene& scene, const replay::RenderOptions& options) {
+CpuFrame renderInArena(const frame::PackedScene& scene, const frame::RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const int w = static_cast<int>(scene.data.frame.width);
   const int h = static_cast<int>(scene.data.frame.height);
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   CpuFrame out;
-  replay::Frame& f = out.frame;
+  frame::Frame& f = out.frame;
   f.tick = scene.data.frame.frameIndex;
   f.width = scene.data.frame.width;
   f.height = scene.data.frame.height;
@@ -143,26 +143,36 @@ CpuFrame renderInArena(const replay::PackedScene& scene, const replay::RenderOpt
   return out;
 }
 
-class CpuRenderer final : public replay::Renderer {
+int threadCount(const frame::RenderOptions& options) {
+  return options.threads == 0 ? tbb::info::default_concurrency() : static_cast<int>(options.threads);
+}
+
+class CpuRenderer final : public frame::Renderer {
  public:
-  std::string name() const override {
-    return fmt::format("cpu reference (oneTBB, {} threads)", tbb::info::default_concurrency());
+  // The thread count of the latest render (every core until one ran), so that result files name what ran.
+  std::string name() const override { return fmt::format("cpu reference (oneTBB, {} threads)", threads_); }
+
+  Status renderFrames(frame::FrameSource& frames, const frame::RenderOptions& options,
+                      const frame::FrameSink& sink) override {
+    if (auto s = frame::checkOptions(options); !s) return s;
+    threads_ = threadCount(options);
+    for (;;) {
+      auto advanced = frames.advance(nullptr);
+      if (!advanced) return advanced.error();
+      if (*advanced == frame::Advance::End) return success();
+      const frame::PackedScene scene = frame::packScene(frames.state(), frames.settings(), options);
+      if (auto s = sink(renderScene(scene, options).frame); !s) return s;
+    }
   }
 
-  Status render(const replay::Trace& trace, const replay::FrameSet& frames, const replay::RenderOptions& options,
-                const replay::FrameSink& sink) override {
-    if (auto s = replay::checkOptions(options); !s) return s;
-    return replay::forEachFrameState(trace, frames, [&](const sim::State& state, const replay::RenderSettings& settings) {
-      const replay::PackedScene scene = replay::packScene(state, settings, options);
-      return sink(renderScene(scene, options).frame);
-    });
-  }
+ private:
+  int threads_ = tbb::info::default_concurrency();
 };
 
 }  // namespace
 
-CpuFrame renderScene(const replay::PackedScene& scene, const replay::RenderOptions& options) {
-  const int threads = options.threads == 0 ? tbb::info::default_concurrency() : static_cast<int>(options.threads);
+CpuFrame renderScene(const frame::PackedScene& scene, const frame::RenderOptions& options) {
+  const int threads = threadCount(options);
   // More threads than cores is allowed (the determinism tests ask for 8 on 2-core machines): lift TBB's worker limit
   // for the duration, or the arena would silently run with fewer.
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism,
@@ -171,9 +181,9 @@ CpuFrame renderScene(const replay::PackedScene& scene, const replay::RenderOptio
   return arena.execute([&] { return renderInArena(scene, options); });
 }
 
-std::unique_ptr<replay::Renderer> makeCpuRenderer() { return std::make_unique<CpuRenderer>(); }
+std::unique_ptr<frame::Renderer> makeCpuRenderer() { return std::make_unique<CpuRenderer>(); }
 
-PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps) {
+PixelProbe probeRay(const frame::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps) {
   shade::tlBinding = shade::sceneBinding(scene);
   const vec3 ro(origin[0], origin[1], origin[2]);
   const vec3 rd(direction[0], direction[1], direction[2]);
@@ -192,12 +202,12 @@ PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], con
   return p;
 }
 
-float sceneDistance(const replay::PackedScene& scene, const float point[3]) {
+float sceneDistance(const frame::PackedScene& scene, const float point[3]) {
   shade::tlBinding = shade::sceneBinding(scene);
   return shade::mapScene(vec3(point[0], point[1], point[2])).d;
 }
 
-PixelProbe probePixel(const replay::PackedScene& scene, unsigned x, unsigned y) {
+PixelProbe probePixel(const frame::PackedScene& scene, unsigned x, unsigned y) {
   shade::tlBinding = shade::sceneBinding(scene);
   const vec3 rd = shade::cameraRay(shade::pixelUv(x, y, scene.data.frame));
   const float origin[3] = {0.0f, 0.0f, shade::CAMERA_Z};

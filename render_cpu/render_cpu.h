@@ -3,7 +3,7 @@
 #pragma once
 #include <memory>
 
-#include "replay/renderer.h"
+#include "frame/frame.h"
 
 namespace rad::render_cpu {
 
@@ -18,14 +18,14 @@ enum FloatFlags : unsigned {
 };
 
 struct CpuFrame {
-  replay::Frame frame;
+  frame::Frame frame;
   unsigned floatFlags = 0;
 };
 
 // Renders one packed scene. `options.threads` = 0 uses every core.
-CpuFrame renderScene(const replay::PackedScene& scene, const replay::RenderOptions& options);
+CpuFrame renderScene(const frame::PackedScene& scene, const frame::RenderOptions& options);
 
-std::unique_ptr<replay::Renderer> makeCpuRenderer();
+std::unique_ptr<frame::Renderer> makeCpuRenderer();
 
 // What the primary ray of one pixel finds: for tests of the march and of surface normals.
 struct PixelProbe {
@@ -35,12 +35,12 @@ struct PixelProbe {
   unsigned material = 0;
   float normal[3] = {0.0f, 0.0f, 0.0f};  // unit surface normal at the hit (zero on a miss)
 };
-PixelProbe probePixel(const replay::PackedScene& scene, unsigned x, unsigned y);
+PixelProbe probePixel(const frame::PackedScene& scene, unsigned x, unsigned y);
 
 // The scene SDF (balls included) at a point, as the march sees it: for property tests of the distance field.
-float sceneDistance(const replay::PackedScene& scene, const float point[3]);
+float sceneDistance(const frame::PackedScene& scene, const float point[3]);
 
 // March one arbitrary ray through the scene (budget `maxSteps`), for rays no camera pixel takes.
-PixelProbe probeRay(const replay::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps);
+PixelProbe probeRay(const frame::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps);
 
 }  // namespace rad::render_cpu

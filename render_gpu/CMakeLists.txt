@@ -36,7 +36,7 @@ foreach(kernel PHYSICS SHAPES RENDER BLOOM_DOWN BLOOM_BLUR_X BLOOM_BLUR_Y COMPOS
     add_custom_command(
       OUTPUT ${header} ${header}.spv
       COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -DKERNEL_${kernel}=1 -DSTRICT=${strict}
-              -I${PROJECT_SOURCE_DIR} --depfile ${raw}.d ${shader_source} -o ${raw} --quiet
+              -I${CMAKE_BINARY_DIR}/include/shade --depfile ${raw}.d ${shader_source} -o ${raw} --quiet
       COMMAND spirv_tool ${pass} ${raw} ${header} kSpv${camel}${mode}
       DEPENDS ${shader_source} spirv_tool
       DEPFILE ${raw}.d
@@ -50,7 +50,7 @@ file(GENERATE OUTPUT ${shader_dir}/kernels.h CONTENT "${kernels_h}")
 add_custom_target(radiance_kernels DEPENDS ${kernel_headers})
 set(RADIANCE_KERNEL_SPV "${kernel_headers}" PARENT_SCOPE)
 
-add_library(radiance_render_gpu STATIC gpu_context.cpp gpu_renderer.cpp)
+radiance_component(NAME render_gpu FOLDER render_gpu PUBLIC_HEADERS render_gpu.h vk_check.h SOURCES gpu_context.cpp gpu_renderer.cpp
+  DEPENDS base shade frame PRIVATE_LIBS Vulkan::Vulkan fmt::fmt)
 add_dependencies(radiance_render_gpu radiance_kernels)
-target_include_directories(radiance_render_gpu PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(radiance_render_gpu PUBLIC radiance_replay PRIVATE radiance_flags Vulkan::Vulkan fmt::fmt)
+target_include_directories(radiance_render_gpu PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,4 +1,4 @@
-// render_gpu/gpu_renderer.cpp — the Vulkan implementation of replay::Renderer.
+// render_gpu/gpu_renderer.cpp — the Vulkan implementation of frame::Renderer.
 //
 //   Kernels .......... the embedded SPIR-V (strict and fast variants of each kernel), pipelines, descriptors
 //   Frame slots ...... frames in flight: each slot owns its scene buffer, output images, readback buffer, command
@@ -18,26 +18,35 @@
 #include <cstdio>
 #include <cstring>
 
+#include "base/check.h"
 #include "gpu_context.h"
 #include "shaders/kernels.h"
-#include "shade/layout.h"
+#include "shade/contract.h"
 
 namespace rad::render_gpu {
 namespace {
 
-using replay::Accuracy;
+using frame::Accuracy;
 
 enum Kernel { kPhysics, kShapes, kRender, kBloomDown, kBlurX, kBlurY, kComposite, kKernelCount };
-constexpr int kBindings = 10;
+// A kernel's pipeline variants (specialization constants): render without culling (the full reference workload),
+// composite without bloom (strength 0 and the saving allowed).
+enum class Variant { Default, NoCulling, NoBloom };
+constexpr int kVariantCount = 3;
+constexpr int kBindings = static_cast<int>(shade::BINDING_COUNT);
 constexpr double kBandTargetMs = 100.0;  // aim for submissions far below any driver watchdog (typically 2 s)
 constexpr std::uint64_t kFenceTimeoutNs = 120ull * 1000 * 1000 * 1000;
 constexpr std::uint64_t BRICK_LOOP_ITERATIONS = shade::BRICK_SLOTS / 8;  // mapOpaque takes eight bricks a turn
 
-struct Push {
-  std::uint32_t width, height, halfWidth, halfHeight, rowOffset, count;
-  float paddleX, strength;
+using Push = shade::KernelPush;
+Push physicsPush(std::uint32_t particles, float paddleX) { return {0, particles, paddleX, 0}; }
+Push shapesPush(std::uint32_t particles) { return {0, particles, 0.0f, 0}; }
+Push bandPush(std::uint32_t rowOffset) { return {rowOffset, 0, 0.0f, 0}; }
+
+struct FrameSize {
+  std::uint32_t width, height;
+  VkDeviceSize pixels() const { return VkDeviceSize{width} * height; }
 };
-static_assert(sizeof(Push) == 32);
 
 struct SpirvModule {
   const std::uint32_t* words;
@@ -62,9 +71,18 @@ std::uint32_t groups(std::uint32_t n, std::uint32_t size) { return (n + size - 1
 
 // ---- Frame slots ---------------------------------------------------------------------------------------------------
 
-enum Binding {
-  kSceneBuffer, kShapesBuffer, kParticlesBuffer, kHdrBuffer, kDiagBuffer, kBloomABuffer, kBloomBBuffer, kDisplayBuffer,
-  kCullBuffer, kGridBuffer
+// The bindings of shade/contract.h, as indices of a slot's and the shared buffer arrays.
+enum Binding : int {
+  kSceneBuffer = shade::BINDING_SCENE,
+  kShapesBuffer = shade::BINDING_SHAPES,
+  kParticlesBuffer = shade::BINDING_PARTICLES,
+  kHdrBuffer = shade::BINDING_HDR,
+  kDiagBuffer = shade::BINDING_DIAG,
+  kBloomABuffer = shade::BINDING_BLOOM_A,
+  kBloomBBuffer = shade::BINDING_BLOOM_B,
+  kDisplayBuffer = shade::BINDING_DISPLAY,
+  kCullBuffer = shade::BINDING_CULL,
+  kGridBuffer = shade::BINDING_GRID,
 };
 bool perSlot(int binding) {
   return binding == kSceneBuffer || binding == kHdrBuffer || binding == kDiagBuffer || binding == kDisplayBuffer ||
@@ -74,7 +92,7 @@ bool perSlot(int binding) {
 // Two frames in flight on a real GPU. A CPU device (lavapipe) gets one: its "GPU" is the cores the recording thread
 // runs on, and a second frame in flight only adds contention (measured on 2 cores: 478 ms a frame against 319).
 constexpr std::uint32_t kFramesInFlight = 2;
-constexpr std::uint32_t kMaxCommandBuffers = 2 + (replay::kMaxHeight + 7) / 8;  // physics+shapes, bands, post
+constexpr std::uint32_t kMaxCommandBuffers = 2 + (frame::kMaxHeight + 7) / 8;  // physics+shapes, bands, post
 constexpr std::uint32_t kMaxQueries = 2 * kMaxCommandBuffers;                    // a start and an end each
 constexpr VkDeviceSize kParticleBytes = sizeof(sim::Particle);
 constexpr VkDeviceSize kMaxUpdateBytes = 65536 / kParticleBytes * kParticleBytes;  // vkCmdUpdateBuffer's limit
@@ -89,12 +107,12 @@ struct ReadbackLayout {
 
 // What a submitted frame will be once its fence signals.
 struct PendingFrame {
-  replay::Frame frame;                 // tick, size, counts and budget; images filled at completion
+  frame::Frame frame;                 // tick, size, counts and budget; images filled at completion
   std::uint32_t debris = 0;            // particles after the frame's ticks
   std::uint64_t expectedDebrisHash = 0;
   std::uint32_t ticks = 0;             // ticks the GPU physics stepped for this frame
   std::uint32_t firstBand = 0, bands = 0;  // command buffers holding render bands
-  bool images = false, diagnostics = false, checkPhysics = false;
+  bool images = false, displayOnly = false, diagnostics = false, checkPhysics = false;
 };
 
 struct Slot {
@@ -181,27 +199,30 @@ class VulkanRenderer final : public GpuRenderer {
     return success();
   }
 
-  Status render(const replay::Trace& trace, const replay::FrameSet& frames, const replay::RenderOptions& options,
-                const replay::FrameSink& sink) override {
-    if (auto s = replay::checkOptions(options); !s) return s;
+  Status renderFrames(frame::FrameSource& frames, const frame::RenderOptions& options,
+                      const frame::FrameSink& sink) override {
+    if (auto s = frame::checkOptions(options); !s) return s;
     mode_ = options.accuracy == Accuracy::Strict ? 0 : 1;
     if (auto s = ensureImages(options.width, options.height); !s) return s;
-    if (frames.ticks.empty()) return success();
-    auto start = replay::stateAt(trace, frames.ticks.front());
-    if (!start) return start.error();
-    sim::State state = std::move(*start);
-    const std::size_t n = frames.ticks.size();
     const std::uint32_t inFlight = ctx_->info.type == "cpu" ? 1 : kFramesInFlight;
     // Frame i uses slot i % inFlight; the slot's previous frame (i - inFlight) completes first, so the sink sees
-    // frames in tick order.
-    for (std::size_t i = 0; i < n + inFlight; ++i) {
+    // frames in order.
+    std::uint64_t i = 0;
+    for (;; ++i) {
       Slot& slot = slots_[i % inFlight];
       if (slot.pending) {
         if (auto s = complete(slot, sink); !s) return drain(s);
       }
-      if (i >= n) continue;
-      if (auto s = recordFrame(slot, state, trace, frames.ticks[i], options, i == 0); !s) return drain(s);
+      auto recorded = recordFrame(slot, frames, options);
+      if (!recorded) return drain(recorded.error());
+      if (!*recorded) break;
       if (auto s = submit(slot); !s) return drain(s);
+    }
+    for (std::uint32_t k = 1; k < inFlight; ++k) {
+      Slot& slot = slots_[(i + k) % inFlight];
+      if (slot.pending) {
+        if (auto s = complete(slot, sink); !s) return drain(s);
+      }
     }
     return success();
   }
@@ -212,10 +233,9 @@ class VulkanRenderer final : public GpuRenderer {
   // ---- Kernels -----------------------------------------------------------------------------------------------------
 
   // Pipelines are built on first use: lavapipe compiles each one with LLVM (seconds for the render kernel) and a run
-  // needs one variant of each. Render and composite have a second variant without their saving or effect:
-  // render without culling (specialization constant 1), composite without bloom (constant 0).
-  Result<VkPipeline> pipeline(Kernel k, bool withEffect = true) {
-    VkPipeline& target = pipelines_[mode_][k][withEffect ? 0 : 1];
+  // needs one variant of each.
+  Result<VkPipeline> pipeline(Kernel k, Variant variant) {
+    VkPipeline& target = pipelines_[mode_][k][static_cast<int>(variant)];
     if (target != VK_NULL_HANDLE) return target;
     const SpirvModule spv = spirvFor(k, mode_ == 0 ? Accuracy::Strict : Accuracy::Fast);
     VkShaderModuleCreateInfo si{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
@@ -223,8 +243,9 @@ class VulkanRenderer final : public GpuRenderer {
     si.pCode = spv.words;
     VkShaderModule module = VK_NULL_HANDLE;
     VK_CHECK(vkCreateShaderModule(dev(), &si, nullptr, &module));
-    const VkBool32 constants[2] = {k == kComposite && !withEffect ? VK_FALSE : VK_TRUE,
-                                   k == kRender && !withEffect ? VK_FALSE : VK_TRUE};
+    // constant_id 0: BLOOM_ENABLED, 1: CULL_OBJECTS (radiance.comp)
+    const VkBool32 constants[2] = {variant == Variant::NoBloom ? VK_FALSE : VK_TRUE,
+                                   variant == Variant::NoCulling ? VK_FALSE : VK_TRUE};
     const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}};
     VkSpecializationInfo spec{2, entries, sizeof constants, constants};
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
@@ -253,7 +274,10 @@ class VulkanRenderer final : public GpuRenderer {
     }
     vkDeviceWaitIdle(dev());
     width_ = height_ = 0;  // until every buffer exists again
-    const VkDeviceSize sizes[kBindings] = {0, 0, 0, pixels * 16, pixels * 16, half * 16, half * 16, pixels * 4, 0, 0};
+    VkDeviceSize sizes[kBindings] = {};
+    sizes[kHdrBuffer] = sizes[kDiagBuffer] = pixels * 16;
+    sizes[kBloomABuffer] = sizes[kBloomBBuffer] = half * 16;
+    sizes[kDisplayBuffer] = pixels * 4;
     for (int b : {kBloomABuffer, kBloomBBuffer}) {
       ctx_->destroyBuffer(shared_[b]);
       auto buffer = ctx_->createBuffer(sizes[b], Memory::Device);
@@ -301,9 +325,9 @@ class VulkanRenderer final : public GpuRenderer {
     vkCmdPipelineBarrier(c, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
   }
 
-  Status dispatch(VkCommandBuffer c, const Slot& s, Kernel k, bool withEffect, const Push& push, std::uint32_t gx,
+  Status dispatch(VkCommandBuffer c, const Slot& s, Kernel k, Variant variant, const Push& push, std::uint32_t gx,
                   std::uint32_t gy) {
-    auto pipe = pipeline(k, withEffect);
+    auto pipe = pipeline(k, variant);
     if (!pipe) return pipe.error();
     vkCmdBindPipeline(c, VK_PIPELINE_BIND_POINT_COMPUTE, *pipe);
     vkCmdBindDescriptorSets(c, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_, 0, 1, &s.set, 0, nullptr);
@@ -316,7 +340,8 @@ class VulkanRenderer final : public GpuRenderer {
   // bottom of the pipe: the start one once everything before it has finished, so a command buffer's two stamps
   // bracket its own work only.
   Result<VkCommandBuffer> beginCommands(Slot& s) {
-    if (s.used == kMaxCommandBuffers) return badInput("a frame needs more command buffers than the renderer keeps");
+    // Bands are whole 8-row tiles, so even a 4K frame in 8-row bands fits.
+    CHECK(s.used < kMaxCommandBuffers, "a frame needs more command buffers than the renderer keeps");
     if (s.used == s.cmds.size()) {
       VkCommandBufferAllocateInfo ca{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
       ca.commandPool = commandPool_;
@@ -371,90 +396,134 @@ class VulkanRenderer final : public GpuRenderer {
                  static_cast<unsigned long long>(worst), f.maxSteps, f.shadowSteps, f.debrisCount);
   }
 
-  // One frame into `s`: the ticks up to `tick` (CPU and GPU physics), shapes, the render bands, bloom, composite
-  // and the copies the host will read.
-  Status recordFrame(Slot& s, sim::State& state, const replay::Trace& trace, std::uint32_t tick,
-                     const replay::RenderOptions& options, bool first) {
+  // One frame into `s`: the ticks since the previous frame (CPU and GPU physics), shapes, the render bands, bloom,
+  // composite and the copies the host will read. False when the source has no more frames (nothing recorded).
+  Result<bool> recordFrame(Slot& s, frame::FrameSource& frames, const frame::RenderOptions& options) {
     s.used = 0;
     PendingFrame& p = s.what;
     p = PendingFrame{};
     auto c = beginCommands(s);
     if (!c) return c.error();
-    if (first) appendParticles(*c, state.debris, 0);
-    while (state.game.tick < tick) {
-      const sim::TickReport report = sim::step(state, trace.inputs[state.game.tick]);
-      if (report.debrisKept > 0) {
-        barrier(*c);
-        Push push{0, 0, 0, 0, 0, report.debrisKept, report.debrisPaddleX, 0.0f};
-        if (auto e = dispatch(*c, s, kPhysics, true, push, groups(report.debrisKept, 64), 1); !e) return e;
-      }
-      if (state.debris.size() > report.debrisKept) {
-        barrier(*c);
-        appendParticles(*c, state.debris, report.debrisKept);
-      }
-      ++p.ticks;
+    auto advanced = recordTicks(s, *c, frames);
+    if (!advanced) return advanced.error();
+    if (*advanced == frame::Advance::End) {
+      VK_CHECK(vkEndCommandBuffer(*c));
+      s.used = 0;
+      return false;
     }
-    const auto particles = static_cast<std::uint32_t>(state.debris.size());
-    const replay::PackedScene scene = replay::packScene(state, replay::renderSettingsAt(trace, tick), options);
+    const sim::State& state = frames.state();
+    const frame::PackedScene scene = frame::packScene(state, frames.settings(), options);
     warnAboutLoopCap(scene.data.frame);
-    // The slot's previous frame is complete: its host-visible inputs can be overwritten.
+    uploadScene(s, scene);
+    const FrameSize size{options.width, options.height};
+    if (auto e = recordShapes(s, *c, state, size); !e) return e.error();
+    if (auto e = endCommands(s, *c); !e) return e.error();
+    if (auto e = recordBands(s, scene.data.frame, size); !e) return e.error();
+    if (auto e = recordPost(s, scene.data.frame, size, options); !e) return e.error();
+
+    frame::Frame& f = p.frame;
+    f.tick = state.game.tick;
+    f.width = size.width;
+    f.height = size.height;
+    f.counts = scene.counts;
+    f.maxSteps = scene.data.frame.maxSteps;
+    return true;
+  }
+
+  // Advances the source: each tick it steps, the physics kernel steps the same surviving particles on the GPU and
+  // the tick's new particles are appended. After a jump the GPU's particles are replaced by the state's.
+  Result<frame::Advance> recordTicks(Slot& s, VkCommandBuffer c, frame::FrameSource& frames) {
+    auto advanced = frames.advance([&](const sim::State& after, const sim::TickReport& report) -> Status {
+      if (report.debrisKept > 0) {
+        barrier(c);
+        const Push push = physicsPush(report.debrisKept, report.debrisPaddleX);
+        if (auto e = dispatch(c, s, kPhysics, Variant::Default, push, groups(report.debrisKept, 64), 1); !e) return e;
+      }
+      if (after.debris.size() > report.debrisKept) {
+        barrier(c);
+        appendParticles(c, after.debris, report.debrisKept);
+      }
+      ++s.what.ticks;
+      return success();
+    });
+    if (advanced && *advanced == frame::Advance::Jump) {
+      barrier(c);
+      appendParticles(c, frames.state().debris, 0);
+    }
+    return advanced;
+  }
+
+  // The slot's previous frame is complete: its host-visible inputs can be overwritten.
+  static void uploadScene(Slot& s, const frame::PackedScene& scene) {
     std::memcpy(s.own[kSceneBuffer].mapped, &scene.data, sizeof scene.data);
     std::memcpy(s.own[kCullBuffer].mapped, scene.cull.data(), scene.cull.size() * sizeof(shade::CullBounds));
     std::memcpy(s.own[kGridBuffer].mapped, scene.grid.data(), scene.grid.size() * sizeof(std::uint32_t));
-    const std::uint32_t w = options.width, h = options.height;
-    const std::uint32_t hw = shade::halfSize(w), hh = shade::halfSize(h);
-    const float strength = scene.data.frame.bloomStrength;
-    Push push{w, h, hw, hh, 0, particles, 0.0f, strength};
-    const ReadbackLayout layout(VkDeviceSize{w} * h);
+  }
 
-    // Debris shapes from the GPU's own particles (the physics kernel's output), and a copy of those particles for
-    // the check against the CPU sim.
-    barrier(*c);
-    if (particles > 0) {
-      if (auto e = dispatch(*c, s, kShapes, true, push, groups(particles, 64), 1); !e) return e;
-    }
-    p.checkPhysics = options_.verifyPhysics && particles > 0;
-    if (p.checkPhysics) {
-      const VkBufferCopy region{0, layout.debris, particles * kParticleBytes};
-      vkCmdCopyBuffer(*c, shared_[kParticlesBuffer].buffer, s.readback.buffer, 1, &region);
-      p.expectedDebrisHash = sim::hashDebris(state.debris);
-    }
-    if (auto e = endCommands(s, *c); !e) return e;
+  // Debris shapes from the GPU's own particles (the physics kernel's output), and a copy of those particles for the
+  // check against the CPU sim.
+  Status recordShapes(Slot& s, VkCommandBuffer c, const sim::State& state, FrameSize size) {
+    PendingFrame& p = s.what;
+    const auto particles = static_cast<std::uint32_t>(state.debris.size());
+    p.debris = particles;
+    barrier(c);
+    if (particles == 0) return success();
+    if (auto e = dispatch(c, s, kShapes, Variant::Default, shapesPush(particles), groups(particles, 64), 1); !e) return e;
+    p.checkPhysics = true;
+    const VkBufferCopy region{0, ReadbackLayout(size.pixels()).debris, particles * kParticleBytes};
+    vkCmdCopyBuffer(c, shared_[kParticlesBuffer].buffer, s.readback.buffer, 1, &region);
+    p.expectedDebrisHash = sim::hashDebris(state.debris);
+    return success();
+  }
 
-    // The render kernel in bands of whole 8-row tiles.
-    const bool cull = shade::cullingAllowed(scene.data.frame);
-    p.firstBand = s.used;
-    for (std::uint32_t row = 0; row < h; row += bandRows_) {
+  // The render kernel in bands of whole 8-row tiles, one command buffer each.
+  Status recordBands(Slot& s, const shade::FrameParams& f, FrameSize size) {
+    const Variant variant = shade::cullingAllowed(f) ? Variant::Default : Variant::NoCulling;
+    s.what.firstBand = s.used;
+    for (std::uint32_t row = 0; row < size.height; row += bandRows_) {
       auto band = beginCommands(s);
       if (!band) return band.error();
-      push.rowOffset = row;
-      if (auto e = dispatch(*band, s, kRender, cull, push, groups(w, 8), groups(std::min(bandRows_, h - row), 8)); !e) {
+      const std::uint32_t rows = std::min(bandRows_, size.height - row);
+      if (auto e = dispatch(*band, s, kRender, variant, bandPush(row), groups(size.width, 8), groups(rows, 8)); !e) {
         return e;
       }
       if (auto e = endCommands(s, *band); !e) return e;
-      ++p.bands;
+      ++s.what.bands;
     }
+    return success();
+  }
 
+  // Bloom (when the frame needs it), composite, and the copies of the images the host reads.
+  Status recordPost(Slot& s, const shade::FrameParams& f, FrameSize size, const frame::RenderOptions& options) {
     auto post = beginCommands(s);
     if (!post) return post.error();
-    push.rowOffset = 0;
-    const bool bloom = shade::bloomPassesNeeded(scene.data.frame);
+    const std::uint32_t hw = shade::halfSize(size.width), hh = shade::halfSize(size.height);
+    const bool bloom = shade::bloomPassesNeeded(f);
     if (bloom) {
       for (Kernel k : {kBloomDown, kBlurX, kBlurY}) {
-        if (auto e = dispatch(*post, s, k, true, push, groups(hw, 8), groups(hh, 8)); !e) return e;
+        if (auto e = dispatch(*post, s, k, Variant::Default, bandPush(0), groups(hw, 8), groups(hh, 8)); !e) return e;
         barrier(*post);
       }
     }
-    if (auto e = dispatch(*post, s, kComposite, bloom, push, groups(w, 8), groups(h, 8)); !e) return e;
+    const Variant composite = bloom ? Variant::Default : Variant::NoBloom;
+    if (auto e = dispatch(*post, s, kComposite, composite, bandPush(0), groups(size.width, 8), groups(size.height, 8));
+        !e) {
+      return e;
+    }
+    PendingFrame& p = s.what;
     p.images = options.images;
-    p.diagnostics = options.diagnostics;
+    p.displayOnly = options.displayOnly;
+    p.diagnostics = options.diagnostics && !options.displayOnly;
     if (p.images) {
       barrier(*post);
-      const VkDeviceSize pixels = VkDeviceSize{w} * h;
+      const ReadbackLayout layout(size.pixels());
+      const VkDeviceSize pixels = size.pixels();
       const VkBufferCopy hdr{0, layout.hdr, pixels * 16}, diag{0, layout.diag, pixels * 16},
           display{0, layout.display, pixels * 4};
-      vkCmdCopyBuffer(*post, s.own[kHdrBuffer].buffer, s.readback.buffer, 1, &hdr);
-      vkCmdCopyBuffer(*post, s.own[kDiagBuffer].buffer, s.readback.buffer, 1, &diag);
+      if (!p.displayOnly) {
+        vkCmdCopyBuffer(*post, s.own[kHdrBuffer].buffer, s.readback.buffer, 1, &hdr);
+        vkCmdCopyBuffer(*post, s.own[kDiagBuffer].buffer, s.readback.buffer, 1, &diag);
+      }
       vkCmdCopyBuffer(*post, s.own[kDisplayBuffer].buffer, s.readback.buffer, 1, &display);
     }
     VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -462,16 +531,7 @@ class VulkanRenderer final : public GpuRenderer {
     toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
     vkCmdPipelineBarrier(*post, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                          VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0, nullptr, 0, nullptr);
-    if (auto e = endCommands(s, *post); !e) return e;
-
-    p.debris = particles;
-    replay::Frame& f = p.frame;
-    f.tick = tick;
-    f.width = w;
-    f.height = h;
-    f.counts = scene.counts;
-    f.maxSteps = scene.data.frame.maxSteps;
-    return success();
+    return endCommands(s, *post);
   }
 
   // Each command buffer is its own submission (a watchdog judges submissions); the fence follows the last.
@@ -497,7 +557,7 @@ class VulkanRenderer final : public GpuRenderer {
     return success();
   }
 
-  Status complete(Slot& s, const replay::FrameSink& sink) {
+  Status complete(Slot& s, const frame::FrameSink& sink) {
     if (auto w = waitFor(s); !w) return w;
     PendingFrame& p = s.what;
     std::array<std::uint64_t, kMaxQueries> stamps{};
@@ -523,7 +583,7 @@ class VulkanRenderer final : public GpuRenderer {
                                        "{:#018x} on the CPU", p.frame.tick, gpuHash, ctx_->info.name, p.expectedDebrisHash));
       }
     }
-    if (options_.verifyPhysics) physicsTicks_ += p.ticks;
+    physicsTicks_ += p.ticks;
     p.frame.milliseconds = total;
     const double period = ctx_->info.timestampPeriodNs / 1.0e6;
     p.frame.startedMs = static_cast<double>(stamps[0]) * period;
@@ -533,30 +593,31 @@ class VulkanRenderer final : public GpuRenderer {
   }
 
   void readBack(const std::uint8_t* bytes, const ReadbackLayout& layout, PendingFrame& p) {
-    replay::Frame& f = p.frame;
+    frame::Frame& f = p.frame;
     const std::size_t n = std::size_t{f.width} * f.height;
-    f.hdr.resize(n * 3);
-    f.display.resize(n * 3);
-    const auto* hdr = reinterpret_cast<const float*>(bytes + layout.hdr);
-    const auto* diag = reinterpret_cast<const std::uint32_t*>(bytes + layout.diag);
     const auto* display = reinterpret_cast<const std::uint32_t*>(bytes + layout.display);
+    f.display.resize(n * 3);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t c = 0; c < 3; ++c) f.display[3 * i + c] = static_cast<std::uint8_t>(shade::channelOf(display[i], c));
+    }
+    if (p.displayOnly) return;
+    const auto* hdr = reinterpret_cast<const float*>(bytes + layout.hdr);
+    const auto* diag = reinterpret_cast<const shade::uvec4*>(bytes + layout.diag);
+    f.hdr.resize(n * 3);
     if (p.diagnostics) {
       f.depth.resize(n);
       f.material.resize(n);
       f.steps.resize(n);
     }
     for (std::size_t i = 0; i < n; ++i) {
-      for (int c = 0; c < 3; ++c) {
-        f.hdr[3 * i + c] = hdr[4 * i + c];
-        f.display[3 * i + c] = static_cast<std::uint8_t>(display[i] >> (8 * c));
-      }
-      const std::uint32_t* d = diag + 4 * i;
-      f.rays += d[1] >> 8u;
-      f.evals += d[3];
+      for (int c = 0; c < 3; ++c) f.hdr[3 * i + c] = hdr[4 * i + c];
+      const shade::uvec4 d = diag[i];
+      f.rays += shade::diagRays(d);
+      f.evals += d.w;
       if (p.diagnostics) {
-        std::memcpy(&f.depth[i], &d[0], sizeof(float));
-        f.material[i] = static_cast<std::uint8_t>(d[1] & 0xffu);
-        f.steps[i] = static_cast<std::uint16_t>(d[2]);
+        f.depth[i] = shade::uintBitsToFloat(d.x);
+        f.material[i] = static_cast<std::uint8_t>(shade::diagMaterial(d));
+        f.steps[i] = static_cast<std::uint16_t>(d.z);
       }
     }
   }
@@ -596,7 +657,7 @@ class VulkanRenderer final : public GpuRenderer {
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   VkCommandPool commandPool_ = VK_NULL_HANDLE;
-  VkPipeline pipelines_[2][kKernelCount][2] = {};  // [strict, fast][kernel][with its effect, without]
+  VkPipeline pipelines_[2][kKernelCount][kVariantCount] = {};  // [strict, fast][kernel][variant]
   std::array<Buffer, kBindings> shared_{};  // the shared bindings (shapes, particles, bloom)
   std::array<Slot, kFramesInFlight> slots_{};
   std::uint32_t width_ = 0, height_ = 0;

@@ -1,12 +1,12 @@
 // render_gpu/render_gpu.h — the Vulkan compute back end: device discovery and the GPU implementation of
-// replay::Renderer. Strict mode is bit-identical to the CPU reference; fast mode uses native arithmetic.
+// frame::Renderer. Strict mode is bit-identical to the CPU reference; fast mode uses native arithmetic.
 #pragma once
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "replay/renderer.h"
+#include "frame/frame.h"
 
 namespace rad::render_gpu {
 
@@ -32,16 +32,16 @@ struct DeviceInfo {
 Result<std::vector<DeviceInfo>> listDevices();
 
 struct GpuOptions {
-  std::string device;              // index, UUID or part of the name; empty: a real GPU if present, else lavapipe
-  bool verifyPhysics = true;       // compare the GPU physics with the CPU sim every tick (exit 1 on a difference)
+  std::string device;  // index, UUID or part of the name; empty: a real GPU if present, else lavapipe
 };
 
-class GpuRenderer : public replay::Renderer {
+class GpuRenderer : public frame::Renderer {
  public:
   virtual const DeviceInfo& device() const = 0;
   // Validation-layer errors and warnings seen so far (RADIANCE_VK_VALIDATION=1 enables the layers).
   virtual std::uint32_t validationMessages() const = 0;
-  // Ticks whose debris the GPU physics kernel stepped and the CPU sim confirmed.
+  // Ticks whose debris the GPU physics kernel stepped and the CPU sim confirmed (every frame with debris is checked:
+  // a difference stops the render with exit status 1).
   virtual std::uint64_t physicsTicksVerified() const = 0;
 };
 

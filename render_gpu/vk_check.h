@@ -1,5 +1,6 @@
 // render_gpu/vk_check.h — the one helper every Vulkan call goes through. A failing call becomes an Error with exit
-// status 3 (environment) that names the call and the VkResult; device loss says so plainly. Internal to render_gpu/.
+// status 3 (environment) that names the call and the VkResult; device loss says so plainly. Public, so that every
+// Vulkan host in Radiance (the renderer and the play window's presenters) checks its calls the same way.
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -9,7 +10,7 @@
 
 #include <string>
 
-#include "sim/result.h"
+#include "base/result.h"
 
 namespace rad::render_gpu {
 

@@ -1,5 +1,3 @@
-# Traces: the .rtrace container, input scripts, record/verify/seek/diff (SPEC §4).
-add_library(radiance_replay STATIC format.cpp replay.cpp script.cpp renderer.cpp compare.cpp)
-target_include_directories(radiance_replay PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(radiance_replay PUBLIC radiance_sim PRIVATE radiance_flags fmt::fmt nlohmann_json::nlohmann_json
-  PkgConfig::XXHASH PkgConfig::ZSTD)
+# Traces: the .rtrace container, input scripts, record/verify/seek/diff (docs/TRACE_FORMAT.md).
+radiance_component(NAME replay FOLDER replay PUBLIC_HEADERS replay.h SOURCES format.cpp replay.cpp script.cpp
+  DEPENDS base sim PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json PkgConfig::XXHASH PkgConfig::ZSTD)

@@ -369,7 +369,7 @@ class Decoder {
       const auto it = o.find(key);
       if (it == o.end() || !it->is_number()) return fail(at, "metadata field 'render.{}' missing or not a number", key);
       out = static_cast<float>(it->get<double>());
-      if (const char* why = checkRenderSetting(s, out)) return fail(at, "metadata field 'render.{}': {}", key, why);
+      if (auto why = checkRenderSetting(s, out)) return fail(at, "metadata field 'render.{}': {}", key, *why);
       return success();
     };
 
@@ -395,7 +395,7 @@ class Decoder {
     if (render == j.end() || !render->is_object()) return fail(at, "metadata field 'render' missing or not an object");
     if (auto s = floatField(*render, "brightness", RenderSetting::Brightness, m.render.brightness); !s) return s;
     if (auto s = floatField(*render, "glow", RenderSetting::Glow, m.render.glow); !s) return s;
-    if (auto s = unsignedField(*render, "steps", 1, 1024, v); !s) return s;
+    if (auto s = unsignedField(*render, "steps", limits::kMinRaySteps, limits::kMaxRaySteps, v); !s) return s;
     m.render.steps = static_cast<std::uint32_t>(v);
 
     const auto by = j.find("recorded_by");
@@ -469,7 +469,7 @@ class Decoder {
       if (e.tick > t.meta.ticks || (!t.events.empty() && e.tick < t.events.back().tick)) {
         return fail(at, "render event {} at tick {} is out of order or past the end", i, e.tick);
       }
-      if (const char* why = checkRenderSetting(e.setting, e.value)) return fail(at, "render event {}: {}", i, why);
+      if (auto why = checkRenderSetting(e.setting, e.value)) return fail(at, "render event {}: {}", i, *why);
       t.events.push_back(e);
     }
     return success();

@@ -48,14 +48,20 @@ std::vector<sim::Part> differingParts(const TickHashes& a, const TickHashes& b) 
 
 // ---- Trace -------------------------------------------------------------------------------------------------------
 
-const char* checkRenderSetting(RenderSetting setting, float value) {
+std::optional<std::string> checkRenderSetting(RenderSetting setting, float value) {
   if (!std::isfinite(value)) return "not a finite number";
   switch (setting) {
-    case RenderSetting::Brightness: return (value >= 0.0f && value <= 10.0f) ? nullptr : "brightness must be in 0..10";
-    case RenderSetting::Glow: return (value >= 0.0f && value <= 10.0f) ? nullptr : "glow must be in 0..10";
+    case RenderSetting::Brightness:
+      if (value >= 0.0f && value <= limits::kMaxBrightness) return std::nullopt;
+      return fmt::format("brightness must be in 0..{}", limits::kMaxBrightness);
+    case RenderSetting::Glow:
+      if (value >= 0.0f && value <= limits::kMaxGlow) return std::nullopt;
+      return fmt::format("glow must be in 0..{}", limits::kMaxGlow);
     case RenderSetting::Steps:
-      return (value >= 1.0f && value <= 1024.0f && value == std::floor(value)) ? nullptr
-                                                                               : "steps must be an integer in 1..1024";
+      if (value >= float(limits::kMinRaySteps) && value <= float(limits::kMaxRaySteps) && value == std::floor(value)) {
+        return std::nullopt;
+      }
+      return fmt::format("steps must be an integer in {}..{}", limits::kMinRaySteps, limits::kMaxRaySteps);
   }
   return "unknown setting";
 }

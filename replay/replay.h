@@ -1,4 +1,4 @@
-// replay/replay.h — traces: record, read, write, verify, seek and diff (SPEC §4). Public interface of `radiance_replay`.
+// replay/replay.h — traces: record, read, write, verify, seek and diff (docs/RULES.md, "Traces"). Public interface of `radiance_replay`.
 //
 //   Trace ............ the in-memory form of an .rtrace file
 //   Files ............ encode/decode and file IO (docs/TRACE_FORMAT.md is the byte-level description)
@@ -13,7 +13,8 @@
 #include <string_view>
 #include <vector>
 
-#include "sim/result.h"
+#include "base/limits.h"
+#include "base/result.h"
 #include "sim/sim.h"
 
 namespace rad::replay {
@@ -21,14 +22,14 @@ namespace rad::replay {
 // ---- Trace -------------------------------------------------------------------------------------------------------
 
 inline constexpr std::uint16_t kContainerVersion = 1;
-inline constexpr std::uint32_t kDefaultKeyframeInterval = 600;  // 10 s of game time
-inline constexpr std::uint32_t kMaxTicks = 60u * 60u * 60u * 4u;  // 4 hours: anything longer is not a trace we made
+inline constexpr std::uint32_t kDefaultKeyframeInterval = limits::kDefaultKeyframeInterval;
+inline constexpr std::uint32_t kMaxTicks = limits::kMaxTicks;
 
 // Render settings a trace carries: initial values in the metadata, changes as timed events.
 struct RenderSettings {
-  float brightness = 1.0f;
-  float glow = 1.0f;
-  std::uint32_t steps = 72;
+  float brightness = limits::kDefaultBrightness;
+  float glow = limits::kDefaultGlow;
+  std::uint32_t steps = limits::kDefaultRaySteps;
   bool operator==(const RenderSettings&) const = default;
 };
 enum class RenderSetting : std::uint8_t { Brightness = 0, Glow = 1, Steps = 2 };
@@ -39,8 +40,8 @@ struct RenderEvent {
   float value;
   bool operator==(const RenderEvent&) const = default;
 };
-// Range check for one setting value; nullptr when valid, else what is wrong.
-const char* checkRenderSetting(RenderSetting setting, float value);
+// Range check for one setting value (limits in base/limits.h); nothing when valid, else what is wrong.
+std::optional<std::string> checkRenderSetting(RenderSetting setting, float value);
 std::string_view renderSettingName(RenderSetting setting);
 
 struct BuildInfo {

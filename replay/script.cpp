@@ -105,7 +105,7 @@ Result<Script> parseScript(std::string_view text, std::string_view name, std::ui
       known = true;
       float value = 0.0f;
       if (w.size() != 3 || !parseNumber(w[2], value)) return fail(fmt::format("'{}' needs a number", action));
-      if (const char* why = checkRenderSetting(setting, value)) return fail(why);
+      if (auto why = checkRenderSetting(setting, value)) return fail(*why);
       RenderEvent e{tick, setting, value};
       // Keep events ordered by tick whatever order the lines come in (stable for equal ticks).
       auto at = std::upper_bound(script.events.begin(), script.events.end(), e,

@@ -1,4 +1,5 @@
-# The shading and physics code shared by the CPU (C++/GLM) and the GPU (GLSL). Header-only on the C++ side.
-add_library(radiance_shade INTERFACE)
-target_include_directories(radiance_shade INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(radiance_shade INTERFACE glm::glm)
+# The shading and physics code shared by the CPU (C++/GLM) and the GPU (GLSL). Header-only on the C++ side; every
+# header is public (both hosts compile all of them), shade/contract.h is the contract with the hosts.
+radiance_component(NAME shade FOLDER shade HEADER_ONLY
+  PUBLIC_HEADERS prelude.h world.h contract.h shapes.h math.h exact.h debris.h scene.h march.h shading.h post.h
+  LIBS glm::glm)

@@ -1,7 +1,7 @@
 // shade/debris.h — the debris update, one source for the CPU sim and the GPU physics kernel.
 //
 // Only +, -, *, min/max and comparisons appear here, so IEEE-754 round-to-nearest gives the same bits on every
-// conformant device. The order of operations is part of the sim's semantics (SPEC §3); changing it changes every hash
+// conformant device. The order of operations is part of the sim's semantics (docs/RULES.md, "The game"); changing it changes every hash
 // and needs a new sim-semantics version (sim/sim.h, kSimSemanticsVersion).
 //
 // Denormals: no shader on our devices can choose its float32 denormal mode, so this code never lets one arise. Every
@@ -10,7 +10,7 @@
 // ever subnormal either.
 #ifndef RADIANCE_SHADE_DEBRIS_H
 #define RADIANCE_SHADE_DEBRIS_H
-#include "layout.h"
+#include "world.h"
 #include "math.h"
 
 SHADE_BEGIN
@@ -36,7 +36,7 @@ SHADE_FN Particle stepDebris(Particle p, float paddleX) {
   PRECISE vec4 vel = p.vel;
   PRECISE float rotation = p.color.w;
 
-  // Explicit Euler, dt = 1 tick, in exactly this order (SPEC §3).
+  // Explicit Euler, dt = 1 tick, in exactly this order (docs/RULES.md, "The game").
   vel.y = vel.y - DEBRIS_GRAVITY;
   pos.x = pos.x + vel.x;
   pos.y = pos.y + vel.y;
@@ -89,17 +89,6 @@ SHADE_FN Particle stepDebris(Particle p, float paddleX) {
   q.vel = vec4(flushTiny(vel.x), flushTiny(vel.y), flushTiny(vel.z), flushTiny(vel.w));
   q.color = vec4(p.color.x, p.color.y, p.color.z, flushTiny(rotation));
   return q;
-}
-
-// A particle as the renderer draws it: tumbling about z by its rotation angle and about x by 0.7 of it.
-SHADE_FN DebrisShape shapeOfParticle(Particle p) {
-  SinCos a = sinCos(p.color.w);
-  SinCos b = sinCos(p.color.w * 0.7f);
-  DebrisShape s;
-  s.center = vec4(p.pos.x, p.pos.y, p.pos.z, DEBRIS_HALF_SIZE);
-  s.rotation = vec4(a.c, a.s, b.c, b.s);
-  s.colour = vec4(p.color.x, p.color.y, p.color.z, 1.0f);
-  return s;
 }
 
 SHADE_END

@@ -24,12 +24,14 @@ using uint = std::uint32_t;
 #define SHADE_BEGIN namespace rad::shade {
 #define SHADE_END }
 #define SHADE_FN [[gnu::always_inline]] inline
+#define SHADE_ACCESSOR inline
 #define SHADE_CONST constexpr
 #define PRECISE
 #else
 #define SHADE_BEGIN
 #define SHADE_END
 #define SHADE_FN
+#define SHADE_ACCESSOR
 #define SHADE_CONST const
 #define PRECISE precise
 #endif

@@ -1,22 +1,23 @@
 // shade/scene.h — signed distance functions and the scene: the single definition of what the renderers see.
 // Common C++/GLSL subset (see prelude.h).
 //
-// The scene is read through accessor functions that each side defines before including this header:
-//   FrameParams sceneFrame();  SceneBall sceneBall(uint i);  Brick sceneBrick(uint i);  DebrisShape sceneDebris(uint i);
-// (GLSL: storage-buffer reads; C++: render_cpu binds them to the frame being rendered.)
+// The scene is read only through the accessors that shade/contract.h declares and each host defines.
 //
 //   Primitives ....... sdBox, sdRoundBox, sdTumbledBox, sphere distance
 //   Scene ............ mapOpaque (everything that casts shadows), mapScene (plus the balls, which are lights)
 //   Materials ........ ids carried with the distance of the nearest object
 #ifndef RADIANCE_SHADE_SCENE_H
 #define RADIANCE_SHADE_SCENE_H
-#include "layout.h"
+#include "contract.h"
+#include "shapes.h"
 #include "debris.h"
 #include "math.h"
 
 SHADE_BEGIN
 
 SHADE_CONST float BRICK_ROUNDING = 0.12f;
+
+
 
 struct SceneHit {
   float d;

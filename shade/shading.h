@@ -22,9 +22,6 @@ struct PixelResult {
   uint rays;       // primary plus shadow rays
 };
 
-SHADE_FN vec3 unpackColour(uint c) {
-  return vec3(float(c & 255u), float((c >> 8u) & 255u), float((c >> 16u) & 255u)) * 0.003921569f;
-}
 
 // Blinn-Phong lobe with exponent 32, by five squarings (no pow()).
 SHADE_FN float specular32(vec3 n, vec3 l, vec3 v) {

@@ -2,7 +2,7 @@
 //
 //   Start ............ makeInitialState(), loadLevel()
 //   Buttons .......... launch, spawning (+1, x2, RGB), reset, next level, toggles, debris cap
-//   Paddle ........... manual movement and autoplay (SPEC §3, exactly)
+//   Paddle ........... manual movement and autoplay (docs/RULES.md, "The game", exactly)
 //   Balls ............ movement, walls, paddle, bricks; destroyed bricks spawn debris
 //   Game flow ........ the game goes on by itself: respawn after all balls are lost, next level after a clear
 //
@@ -170,7 +170,7 @@ void applyButtons(State& s, std::uint16_t buttons) {
 
 // ---- Paddle ------------------------------------------------------------------------------------------------------
 
-// Autoplay, exactly as SPEC §3 states it: the lowest active ball whose y-velocity is negative; move toward its x by
+// Autoplay, exactly as docs/RULES.md ("The game") states it: the lowest active ball whose y-velocity is negative; move toward its x by
 // 20 % of the difference. No look-ahead. Ties go to the lower slot index.
 void autoplayPaddle(State& s) {
   const Ball* target = nullptr;
@@ -376,23 +376,5 @@ int bricksLeft(const State& s) {
 
 int debrisCount(const State& s) { return static_cast<int>(s.debris.size()); }
 
-const char* buttonName(Button b) {
-  switch (b) {
-    case kLeft: return "left";
-    case kRight: return "right";
-    case kLaunch: return "launch";
-    case kSpawnOne: return "split";
-    case kSpawnDouble: return "double";
-    case kSpawnRgb: return "rgb";
-    case kResetLevel: return "reset";
-    case kNextLevel: return "next-level";
-    case kToggleAutoplay: return "autoplay";
-    case kToggleDebris: return "debris";
-    case kClearDebris: return "clear-debris";
-    case kDebrisCapUp: return "cap-up";
-    case kDebrisCapDown: return "cap-down";
-  }
-  return nullptr;
-}
 
 }  // namespace rad::sim

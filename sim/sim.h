@@ -1,4 +1,4 @@
-// sim/sim.h — the deterministic Breakout simulation (SPEC §3). Public interface of the `radiance_sim` target.
+// sim/sim.h — the deterministic Breakout simulation (docs/RULES.md, "The game"). Public interface of the `radiance_sim` target.
 //
 //   Constants ........ fixed numbers of the game; changing one changes the sim's semantics
 //   Inputs ........... one Input per tick: a mask of buttons held or pressed during that tick
@@ -18,7 +18,8 @@
 #include <string_view>
 #include <vector>
 
-#include "shade/layout.h"
+#include "base/limits.h"
+#include "shade/world.h"
 
 namespace rad::sim {
 
@@ -28,17 +29,18 @@ namespace rad::sim {
 // recorded under another sim-semantics version is refused rather than replayed into a false desync.
 inline constexpr std::uint32_t kSimSemanticsVersion = 1;
 
-inline constexpr int kTicksPerSecond = 60;
+inline constexpr int kTicksPerSecond = limits::kTicksPerSecond;
 inline constexpr int kMaxBalls = static_cast<int>(shade::MAX_BALLS);
 inline constexpr int kBrickColumns = 10;
 inline constexpr int kBrickRows = 8;
 inline constexpr int kBrickSlots = kBrickColumns * kBrickRows;
 inline constexpr int kLevelCount = 6;
 inline constexpr int kDebrisPerBrick = 8;
-inline constexpr std::uint32_t kMinDebrisCap = 8;
-inline constexpr std::uint32_t kMaxDebrisCap = shade::MAX_DEBRIS;
-inline constexpr std::uint32_t kDebrisCapStep = 32;
-inline constexpr std::uint32_t kDefaultDebrisCap = 80;
+inline constexpr std::uint32_t kMinDebrisCap = limits::kMinDebrisCap;
+inline constexpr std::uint32_t kMaxDebrisCap = limits::kMaxDebrisCap;
+inline constexpr std::uint32_t kDebrisCapStep = limits::kDebrisCapStep;
+inline constexpr std::uint32_t kDefaultDebrisCap = limits::kDefaultDebrisCap;
+static_assert(kMaxDebrisCap == shade::MAX_DEBRIS);
 
 inline constexpr float kAutoplayGain = 0.2f;      // autoplay closes 20 % of the paddle-ball gap per tick
 inline constexpr float kPaddleManualSpeed = 0.6f;  // units per tick while left/right is held
@@ -74,8 +76,6 @@ struct Input {
   bool operator==(const Input&) const = default;
 };
 
-// The name a script uses for a button ("left", "split", ...); nullptr for an unknown bit.
-const char* buttonName(Button b);
 
 // ---- State -------------------------------------------------------------------------------------------------------
 

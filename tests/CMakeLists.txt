@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp exact_test.cpp bench_test.cpp)
-target_link_libraries(radiance_tests PRIVATE radiance_bench radiance_replay radiance_render_cpu radiance_flags GTest::gtest_main)
+target_link_libraries(radiance_tests PRIVATE radiance_bench radiance_replay radiance_render_cpu radiance_flags fmt::fmt
+  nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(radiance_tests PRIVATE
   RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
@@ -11,7 +12,9 @@ gtest_discover_tests(radiance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # The Vulkan back end needs a device (lavapipe in CI); one process for the suite so that the device is set up once.
 add_executable(radiance_gpu_tests gpu_test.cpp)
-target_link_libraries(radiance_gpu_tests PRIVATE radiance_render_gpu radiance_render_cpu radiance_flags fmt::fmt GTest::gtest_main)
+find_package(Vulkan REQUIRED)
+target_link_libraries(radiance_gpu_tests PRIVATE radiance_render_gpu radiance_render_cpu radiance_flags fmt::fmt Vulkan::Vulkan
+  GTest::gtest_main)
 target_compile_definitions(radiance_gpu_tests PRIVATE RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
   RADIANCE_SANITIZED=$<BOOL:${RADIANCE_SANITIZE}>
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
@@ -27,7 +30,7 @@ set_tests_properties(bench.QuickRunAndReportInBrowser PROPERTIES TIMEOUT 900)
 # and keep to the common subset's rules (no swizzles).
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 add_test(NAME glsl.SharedHeadersCompile
-  COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -I${PROJECT_SOURCE_DIR}
+  COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -I${CMAKE_BINARY_DIR}/include/shade
           ${CMAKE_CURRENT_SOURCE_DIR}/glsl/shade_check.comp -o ${CMAKE_CURRENT_BINARY_DIR}/shade_check.spv)
 add_test(NAME glsl.SharedHeadersHaveNoSwizzles
   COMMAND sh -c "! grep -nE '[.](xyz|xy|yz|xz|zw|xyzw|rgb|rgba|rg)[^a-zA-Z0-9_]' ${PROJECT_SOURCE_DIR}/shade/*.h")
@@ -38,3 +41,11 @@ endif()
 if(RADIANCE_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The architecture the build enforces: probes compiled with each component's own include paths.
+set(arch_args)
+foreach(c render_cpu render_gpu sim frame bench)
+  list(APPEND arch_args "${c}=$<JOIN:$<TARGET_PROPERTY:radiance_${c},INCLUDE_DIRECTORIES>,:>")
+endforeach()
+add_test(NAME architecture.BuildRefusesForbiddenIncludesAndEdges
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check.sh ${CMAKE_CXX_COMPILER} ${arch_args})

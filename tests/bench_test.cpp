@@ -1,4 +1,4 @@
-// tests/bench_test.cpp — the score and the outlier rules of SPEC §6, on hand-computed cases: every rule, its edges,
+// tests/bench_test.cpp — the score and the outlier rules of docs/RULES.md ("The benchmark"), on hand-computed cases: every rule, its edges,
 // ties, bursts of 2 to 5, dips that must stay, multi-run files; the statistics; the telemetry CSV.
 #include <gtest/gtest.h>
 
@@ -318,7 +318,7 @@ TEST(TelemetryCsv, RefusesMalformedFiles) {
 // ---- Accuracy ----------------------------------------------------------------------------------------------------
 
 TEST(Accuracy, ImageErrorByHand) {
-  replay::Frame reference, test;
+  frame::Frame reference, test;
   reference.hdr = {0.5f, 0.5f, 0.5f, 1.0f, 1.0f, 1.0f};
   test.hdr = {0.5f, 0.75f, 0.5f, 1.0f, 1.0f, 1.0f};
   reference.display = {10, 10, 10, 200, 200, 200};

@@ -1,5 +1,6 @@
-// tests/cli_test.cpp — the `radiance` command as users and scripts see it: exit statuses (SPEC §7), one-line messages,
+// tests/cli_test.cpp — the `radiance` command as users and scripts see it: exit statuses (docs/RULES.md, "Exit statuses"), one-line messages,
 // nothing half-written.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -155,9 +156,78 @@ TEST_F(Cli, DumpPrintsFloatsThatReadBackBitExact) {
   expectRefused(radiance("trace dump " + test::tracePath("bench_2.rtrace") + " --tick 99999"), 2, "past the end");
 }
 
+// A write that fails half way (the file-size limit cuts the temporary file short: the write reports EFBIG) must leave
+// neither the target nor the temporary file behind; the directory holds exactly what it held before.
 TEST_F(Cli, FailedWriteLeavesNothingBehind) {
   expectRefused(radiance("record --seed 1 --ticks 10 -o " + path("no/such/dir/x.rtrace")), 2, "cannot create");
-  EXPECT_TRUE(fs::is_empty(dir_ / "") || !fs::exists(dir_ / "no"));
+  EXPECT_FALSE(fs::exists(dir_ / "no"));
+  fs::create_directories(dir_ / "w");
+  const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 4; exec " + test::radianceBinary() +
+                          " record --seed 1 --ticks 3000 --autoplay -o " + path("w/x.rtrace") + "\" 2>" + path("err");
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 3) << slurp(dir_ / "err");
+  EXPECT_NE(slurp(dir_ / "err").find("write failed"), std::string::npos) << slurp(dir_ / "err");
+  EXPECT_TRUE(fs::is_empty(dir_ / "w")) << "a temporary or partial file was left behind";
+}
+
+// ---- A new user's first commands, and what a review found -------------------------------------------------------
+
+TEST_F(Cli, NoCommandPrintsTheCommandListWithStatusTwo) {
+  const Outcome r = radiance("");
+  EXPECT_EQ(r.status, 2);
+  for (const char* command : {"record", "trace", "render", "validate", "bench", "score", "accuracy", "devices"}) {
+    EXPECT_NE(r.err.find(command), std::string::npos) << "the list lacks " << command << ":\n" << r.err;
+  }
+}
+
+TEST_F(Cli, UnwritableOutputFoldersAreBadInputNotACrash) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  expectRefused(radiance("validate --trace " + trace + " --frames 10 --size 16x9 --heatmaps /proc/x"), 2,
+                "/proc/x: cannot create output directory");
+  expectRefused(radiance("render --trace " + trace + " --frames 10 --size 16x9 -o /proc/x"), 2,
+                "/proc/x: cannot create output directory");
+}
+
+TEST_F(Cli, StepsOutsideTheirRangeAreRefused) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  for (const char* command : {"render", "validate"}) {
+    for (const char* steps : {"0", "1025"}) {
+      const Outcome r = radiance(std::string(command) + " --trace " + trace + " --frames 10 --size 16x9 --steps " + steps +
+                                 " -o " + path("o"));
+      EXPECT_EQ(r.status, 2) << command << " --steps " << steps << ": " << r.err;
+      EXPECT_NE(r.err.find("not in range 1 to 1024"), std::string::npos) << r.err;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
+TEST_F(Cli, RenderJsonNamesTheThreadCountThatRan) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  for (const char* threads : {"1", "3"}) {
+    const Outcome r = radiance("render --trace " + trace + " --frames 10 --size 16x9 --no-exr --threads " +
+                               std::string(threads) + " -o " + path("t"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(slurp(dir_ / "t" / "render.json"));
+    EXPECT_EQ(j.at("backend").get<std::string>(), fmt::format("cpu reference (oneTBB, {} threads)", threads));
+  }
+}
+
+TEST_F(Cli, BenchOnTheCpuRefusesFastMode) {
+  expectRefused(radiance("bench --backend cpu --mode fast --preset quick -o " + path("b")), 2,
+                "the CPU reference renders strict only");
+  EXPECT_FALSE(fs::exists(dir_ / "b"));
+}
+
+TEST_F(Cli, RenderWithoutOutputWritesIntoRadianceResults) {
+  const std::string cmd = "cd " + dir_.string() + " && " + test::radianceBinary() + " render --trace " +
+                          test::tracePath("test_short.rtrace") + " --frames 10 --size 16x9 --no-exr >" + path("stdout") +
+                          " 2>" + path("err");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / "err");
+  EXPECT_TRUE(fs::exists(dir_ / "radiance-results" / "render" / "render.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "radiance-results" / "render" / "frame_000010.png"));
+  const std::string out = slurp(dir_ / "stdout");
+  EXPECT_NE(out.find("wrote radiance-results/render/render.json"), std::string::npos) << out;
 }
 
 // ---- bench and score -----------------------------------------------------------------------------------------------

@@ -3,19 +3,20 @@
 // 1, 2 and 8 threads and with every saving off, unit normals at every hit and marches that stay inside their budget.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
 #include "render_cpu/render_cpu.h"
-#include "replay/renderer.h"
+#include "frame/frame.h"
 #include "test_paths.h"
 
 namespace rad {
 namespace {
 
 using render_cpu::CpuFrame;
-using replay::PackedScene;
-using replay::RenderOptions;
+using frame::PackedScene;
+using frame::RenderOptions;
 using replay::RenderSettings;
 
 RenderOptions sized(std::uint32_t w, std::uint32_t h) {
@@ -41,7 +42,7 @@ void expectStable(const PackedScene& scene, RenderOptions options, const std::st
   SCOPED_TRACE(what);
   options.threads = 1;
   const CpuFrame one = render_cpu::renderScene(scene, options);
-  const replay::Frame& f = one.frame;
+  const frame::Frame& f = one.frame;
   EXPECT_EQ(one.floatFlags, 0u) << flagNames(one.floatFlags);
   ASSERT_EQ(f.hdr.size(), std::size_t{f.width} * f.height * 3);
   for (float v : f.hdr) {
@@ -49,7 +50,6 @@ void expectStable(const PackedScene& scene, RenderOptions options, const std::st
     ASSERT_GE(v, 0.0f);
     ASSERT_LT(std::fpclassify(v) == FP_SUBNORMAL, 1) << "subnormal HDR value";
   }
-  for (std::uint16_t s : f.steps) ASSERT_LE(s, f.maxSteps) << "march exceeded its step budget";
   for (float d : f.depth) ASSERT_TRUE(std::isfinite(d));
   // Every saving off (`--effects all`: no culling, every pass) must give the same bits.
   {
@@ -84,7 +84,7 @@ void expectStable(const PackedScene& scene, RenderOptions options, const std::st
 PackedScene sceneAt(const replay::Trace& t, std::uint32_t tick, const RenderOptions& o) {
   auto s = replay::stateAt(t, tick);
   EXPECT_TRUE(s.ok());
-  return replay::packScene(*s, replay::renderSettingsAt(t, tick), o);
+  return frame::packScene(*s, replay::renderSettingsAt(t, tick), o);
 }
 
 sim::State fieldState() { return sim::makeInitialState({.seed = 3, .level = 0, .debrisCap = 8192, .autoplay = false}); }
@@ -117,13 +117,30 @@ TEST(Stability, TinyAndOddSizes) {
   }
 }
 
+// The budget binds: at 1 step every primary ray stops after exactly one step (none can decide in zero); at 16 the
+// frame's longest marches are cut at exactly 16; at 1024 they run on past 16 and end on their own, below the budget.
 TEST(Stability, StepBudgetsOneAnd1024) {
   const replay::Trace t = test::loadTrace("bench_1.rtrace");
-  for (std::uint32_t steps : {1u, 1024u}) {
+  for (std::uint32_t steps : {1u, 16u, 1024u}) {
     RenderOptions o = sized(40, 24);
     o.steps = steps;
+    o.diagnostics = true;
     const PackedScene scene = sceneAt(t, 900, o);
     expectStable(scene, o, "steps " + std::to_string(steps));
+    o.threads = 1;
+    const frame::Frame f = render_cpu::renderScene(scene, o).frame;
+    ASSERT_EQ(f.steps.size(), std::size_t{40} * 24);
+    const std::uint16_t most = *std::max_element(f.steps.begin(), f.steps.end());
+    const std::uint16_t least = *std::min_element(f.steps.begin(), f.steps.end());
+    if (steps == 1) {
+      EXPECT_EQ(least, 1u);
+      EXPECT_EQ(most, 1u);
+    } else if (steps == 16) {
+      EXPECT_EQ(most, 16u) << "no march was cut at its budget";
+    } else {
+      EXPECT_GT(most, 16u) << "the marches did not run past a smaller budget";
+      EXPECT_LT(most, 1024u);
+    }
   }
   RenderOptions o = sized(40, 24);
   o.shadowSteps = 1;
@@ -139,7 +156,7 @@ TEST(Stability, BrightnessAndGlowExtremes) {
     settings.brightness = brightness;
     settings.glow = glow;
     const RenderOptions o = sized(48, 27);
-    expectStable(replay::packScene(*s, settings, o), o,
+    expectStable(frame::packScene(*s, settings, o), o,
                  "brightness " + std::to_string(brightness) + " glow " + std::to_string(glow));
   }
 }
@@ -154,7 +171,7 @@ TEST(Stability, BallsTouchingWallBrickAndPaddle) {
   s.balls[2] = sim::Ball{s.paddle.x, s.paddle.y + 0.4f + 0.7f, 0.0f, 0.0f, sim::kBallHeld, 0xffffffffu};  // paddle top
   s.balls[3] = sim::Ball{-20.0f + 0.7f, 16.0f - 0.7f, -0.1f, 0.3f, sim::kBallFlying, 0xff8040ffu};        // corner
   const RenderOptions o = sized(64, 36);
-  expectStable(replay::packScene(s, RenderSettings{}, o), o, "contacts");
+  expectStable(frame::packScene(s, RenderSettings{}, o), o, "contacts");
 }
 
 TEST(Stability, DebrisPiledInACorner) {
@@ -171,7 +188,7 @@ TEST(Stability, DebrisPiledInACorner) {
     }
   }
   const RenderOptions o = sized(40, 24);
-  expectStable(replay::packScene(s, RenderSettings{}, o), o, "pile");
+  expectStable(frame::packScene(s, RenderSettings{}, o), o, "pile");
 }
 
 TEST(Stability, MaximumDebris8192) {
@@ -185,7 +202,7 @@ TEST(Stability, MaximumDebris8192) {
     s.debris.push_back(p);
   }
   const RenderOptions o = sized(12, 7);
-  const PackedScene scene = replay::packScene(s, RenderSettings{}, o);
+  const PackedScene scene = frame::packScene(s, RenderSettings{}, o);
   EXPECT_EQ(scene.counts.debris, 8192u);
   expectStable(scene, o, "8192 debris");
 }
@@ -195,7 +212,7 @@ TEST(Stability, EmptyFieldAndEscapingRays) {
   for (sim::Brick& b : s.bricks) b.hits = 0;
   for (sim::Ball& b : s.balls) b = sim::Ball{};
   const RenderOptions o = sized(48, 27);
-  const PackedScene scene = replay::packScene(s, RenderSettings{}, o);
+  const PackedScene scene = frame::packScene(s, RenderSettings{}, o);
   EXPECT_EQ(scene.counts.bricks + scene.counts.balls + scene.counts.debris, 0u);
   expectStable(scene, o, "empty field");
   // Rays leaving the arena must escape within their budget, whatever their direction.
@@ -219,10 +236,21 @@ TEST(Stability, GrazingRaysAlongFloorAndWalls) {
   const float wallDir[3] = {0.0f, 1.0f, 0.0f};
   for (const float* o3 : {floorOrigin, wallOrigin}) {
     const float* d3 = o3 == floorOrigin ? floorDir : wallDir;
-    for (unsigned budget : {1u, 72u, 1024u}) {
+    // A smaller budget walks the same path and stops at exactly min(budget, the steps the ray needs on its own); a
+    // ray that finishes within the budget ends where it ends with any larger one.
+    const render_cpu::PixelProbe wide = render_cpu::probeRay(scene, o3, d3, 1024);
+    EXPECT_TRUE(std::isfinite(wide.t));
+    EXPECT_LT(wide.steps, 1024u) << "a grazing ray never finished";
+    for (unsigned budget : {1u, 8u, 72u}) {
       const render_cpu::PixelProbe p = render_cpu::probeRay(scene, o3, d3, budget);
-      EXPECT_LE(p.steps, budget);
+      EXPECT_EQ(p.steps, std::min(budget, wide.steps)) << "budget " << budget;
       EXPECT_TRUE(std::isfinite(p.t));
+      if (wide.steps <= budget) {
+        EXPECT_EQ(p.t, wide.t);
+        EXPECT_EQ(p.hit, wide.hit);
+      } else {
+        EXPECT_LT(p.t, wide.t) << "a cut march must not have travelled as far";
+      }
     }
   }
 }
@@ -332,17 +360,17 @@ TEST(DistanceField, GradientHasUnitLengthAwayFromCreases) {
 // ---- The frame set and sizes parsers -----------------------------------------------------------------------------
 
 TEST(Frames, ParsesRangesAndRefusesNonsense) {
-  auto f = replay::parseFrames("10:20:5", 100);
+  auto f = frame::parseFrames("10:20:5", 100);
   ASSERT_TRUE(f.ok());
   EXPECT_EQ(f->ticks, (std::vector<std::uint32_t>{10, 15, 20}));
-  EXPECT_EQ(replay::parseFrames("7", 100)->ticks, std::vector<std::uint32_t>{7});
+  EXPECT_EQ(frame::parseFrames("7", 100)->ticks, std::vector<std::uint32_t>{7});
   for (const char* bad : {"", "a", "5:3", "1:2:0", "1:200", "1:2:3:4", "-1"}) {
-    EXPECT_FALSE(replay::parseFrames(bad, 100).ok()) << bad;
+    EXPECT_FALSE(frame::parseFrames(bad, 100).ok()) << bad;
   }
-  EXPECT_EQ(replay::parseSize("480p")->width, 854u);
-  EXPECT_EQ(replay::parseSize("4k")->height, 2160u);
-  EXPECT_EQ(replay::parseSize("3x7")->height, 7u);
-  for (const char* bad : {"0x5", "5x0", "4000x100", "x", "12", "axb"}) EXPECT_FALSE(replay::parseSize(bad).ok()) << bad;
+  EXPECT_EQ(frame::parseSize("480p")->width, 854u);
+  EXPECT_EQ(frame::parseSize("4k")->height, 2160u);
+  EXPECT_EQ(frame::parseSize("3x7")->height, 7u);
+  for (const char* bad : {"0x5", "5x0", "4000x100", "x", "12", "axb"}) EXPECT_FALSE(frame::parseSize(bad).ok()) << bad;
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// tests/sim_test.cpp — the rules of SPEC §3, checked with the spec's own numbers rather than the sim's constants.
+// tests/sim_test.cpp — the rules of docs/RULES.md ("The game"), checked with the spec's own numbers rather than the sim's constants.
 #include <gtest/gtest.h>
 
 #include <cmath>

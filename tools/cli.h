@@ -8,7 +8,7 @@
 #include <string>
 
 #include "replay/replay.h"
-#include "sim/result.h"
+#include "base/result.h"
 
 namespace rad::cli {
 
@@ -25,6 +25,9 @@ void addAccuracyCommand(CLI::App& app, Runner& run);
 
 // Prints "radiance: <message>" on stderr and returns the error's exit status.
 Exit report(const Error& error);
+
+// Where bench, render, accuracy and validate --heatmaps write when not given -o: a folder in the current directory.
+inline constexpr const char* kDefaultOutputRoot = "radiance-results";
 
 // Creates `dir` (and its parents) for a command's output; exit status 2 when it cannot.
 Status makeOutputDirectory(const std::string& dir);

@@ -24,7 +24,7 @@ struct AccuracyArgs {
   std::uint32_t debris = 0;  // 0: the trace's own cap
   std::string backend = "gpu";
   std::string device;
-  std::string output;
+  std::string output = std::string(kDefaultOutputRoot) + "/accuracy";
 };
 
 std::string base64(std::span<const std::uint8_t> bytes) {
@@ -84,9 +84,9 @@ Exit runAccuracy(const AccuracyArgs& a) {
   auto trace = replay::readTraceFile(tracePath);
   if (!trace) return report(trace.error());
   if (a.debris != 0) *trace = replay::withDebrisCap(*trace, a.debris);
-  auto frames = replay::parseFrames(a.frames, trace->meta.ticks);
+  auto frames = frame::parseFrames(a.frames, trace->meta.ticks);
   if (!frames) return report(frames.error());
-  auto size = replay::parseSize(a.size);
+  auto size = frame::parseSize(a.size);
   if (!size) return report(size.error());
   if (a.repeats < 1 || a.repeats > 100) return report(badInput("--repeats must be 1..100"));
   auto renderer = makeRenderer(a.backend, a.device);
@@ -103,7 +103,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   config.knobs = *knobs;
   // The CPU renders strict only; a GPU's everyday mode is fast.
   const std::string mode = a.mode.empty() ? (a.backend == "cpu" ? "strict" : "fast") : a.mode;
-  config.baseMode = mode == "strict" ? replay::Accuracy::Strict : replay::Accuracy::Fast;
+  config.baseMode = mode == "strict" ? frame::Accuracy::Strict : frame::Accuracy::Fast;
 
   auto interrupt = std::make_unique<InterruptWatch>();
   std::string lastPhase;
@@ -159,14 +159,16 @@ void addAccuracyCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--knobs", args->knobs, "all, or a comma list of steps, shadow-steps, epsilon, mode, debris, effects "
                                           "(effects: the time each saving saves; the images stay identical)")
       ->capture_default_str();
-  cmd->add_option("--debris", args->debris, "Re-simulate the trace with this debris cap (8..8192; 640 for Extreme)")
-      ->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
+  cmd->add_option("--debris", args->debris, fmt::format("Re-simulate the trace with this debris cap ({}..{}; 640 for Extreme)",
+                                                        limits::kMinDebrisCap, limits::kMaxDebrisCap))
+      ->check(CLI::Range(limits::kMinDebrisCap, limits::kMaxDebrisCap));
   cmd->add_option("--mode", args->mode, "Mode of every setting but the mode knob's (default: fast on the GPU, strict on the CPU)")
       ->check(CLI::IsMember({"strict", "fast"}));
   cmd->add_option("--repeats", args->repeats, "Renders per setting; the time is their median")->capture_default_str();
   cmd->add_option("--backend", args->backend, "gpu or cpu")->check(CLI::IsMember({"cpu", "gpu"}))->capture_default_str();
   cmd->add_option("--device", args->device, "GPU device: index, name or UUID");
-  cmd->add_option("-o,--output", args->output, "Output directory for accuracy.json and accuracy.html")->required();
+  cmd->add_option("-o,--output", args->output, "Output directory for accuracy.json and accuracy.html (created if missing)")
+      ->capture_default_str();
   cmd->callback([&run, args] { run = [args] { return runAccuracy(*args); }; });
 }
 

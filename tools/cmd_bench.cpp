@@ -1,4 +1,4 @@
-// tools/cmd_bench.cpp — `radiance bench` (the benchmark of SPEC §6) and `radiance score` (re-scores any telemetry
+// tools/cmd_bench.cpp — `radiance bench` (the benchmark of docs/RULES.md ("The benchmark")) and `radiance score` (re-scores any telemetry
 // CSV with the same rules).
 //
 // bench: a progress line while it runs, a one-screen summary at the end, and three files in the output directory
@@ -30,18 +30,17 @@ struct BenchArgs {
   std::int64_t debris = -1, steps = -1, runs = -1, frameStep = -1, verifyFrames = -1;
   std::string backend = "gpu";
   std::string device;
-  std::string mode = "fast";
+  std::string mode;  // empty: fast on the GPU; the CPU reference renders strict only
   std::string effects = "all";
-  unsigned threads = 0;
   std::string traces = "traces";
-  std::string output;
+  std::string output = kDefaultOutputRoot;
 };
 
 Result<bench::Settings> settingsFrom(const BenchArgs& a) {
   auto s = bench::presetSettings(a.preset);
   if (!s) return s.error();
   if (!a.size.empty()) {
-    auto size = replay::parseSize(a.size);
+    auto size = frame::parseSize(a.size);
     if (!size) return size.error();
     s->width = size->width;
     s->height = size->height;
@@ -51,8 +50,12 @@ Result<bench::Settings> settingsFrom(const BenchArgs& a) {
   if (a.runs >= 0) s->runs = static_cast<std::uint32_t>(a.runs);
   if (a.frameStep >= 0) s->frameStep = static_cast<std::uint32_t>(a.frameStep);
   if (a.verifyFrames >= 0) s->verifyFrames = static_cast<std::uint32_t>(a.verifyFrames);
-  s->accuracy = a.mode == "strict" ? replay::Accuracy::Strict : replay::Accuracy::Fast;
-  s->savings = replay::savingsOf(a.effects);
+  if (a.backend == "cpu" && a.mode == "fast") {
+    return badInput("--mode fast: the CPU reference renders strict only (use --backend gpu for fast mode)");
+  }
+  const bool strict = a.mode == "strict" || (a.mode.empty() && a.backend == "cpu");
+  s->accuracy = strict ? frame::Accuracy::Strict : frame::Accuracy::Fast;
+  s->savings = frame::savingsOf(a.effects);
   if (auto st = bench::checkSettings(*s); !st) return st.error();
   return s;
 }
@@ -84,8 +87,8 @@ class ProgressLine {
 void printSummary(const bench::BenchResult& r, const std::string& reportPath) {
   const bench::Settings& s = r.settings;
   fmt::print("\nRadiance benchmark — {} preset: {}x{}, {} debris, {} steps, {} run{}, {} mode, effects {}{}\n", s.preset,
-             s.width, s.height, s.debris, s.steps, s.runs, s.runs == 1 ? "" : "s", replay::accuracyName(s.accuracy),
-             replay::effectsName(s.savings), r.complete ? "" : "  [INCOMPLETE: stopped early]");
+             s.width, s.height, s.debris, s.steps, s.runs, s.runs == 1 ? "" : "s", frame::accuracyName(s.accuracy),
+             frame::effectsName(s.savings), r.complete ? "" : "  [INCOMPLETE: stopped early]");
   fmt::print("Device: {}\n", r.environment.backend);
   fmt::print("  {:<18} {:>7} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9} {:>5} {:>8} {:>8}\n", "", "samples", "avg FPS",
              "median", "min", "max", "clean min", "clean max", "outl.", "1% low", "0.1% low");
@@ -135,9 +138,9 @@ Exit runBench(const BenchArgs& a) {
   const replay::BuildInfo build = currentBuild();
   env.build = fmt::format("radiance {} ({}, {})", build.version, build.compiler, build.buildType);
   env.machine = build.machine;
-  std::unique_ptr<replay::Renderer> renderer;
+  std::unique_ptr<frame::Renderer> renderer;
   if (a.backend == "gpu") {
-    auto gpu = render_gpu::makeGpuRenderer({a.device, true});
+    auto gpu = render_gpu::makeGpuRenderer({a.device});
     if (!gpu) return report(gpu.error());
     const render_gpu::DeviceInfo& d = (*gpu)->device();
     env.device = d.name;
@@ -150,7 +153,7 @@ Exit runBench(const BenchArgs& a) {
     env.device = build.machine;
     env.driver = "CPU reference (oneTBB)";
   }
-  std::unique_ptr<replay::Renderer> reference = render_cpu::makeCpuRenderer();
+  std::unique_ptr<frame::Renderer> reference = render_cpu::makeCpuRenderer();
 
   ProgressLine progress;
   auto interrupt = std::make_unique<InterruptWatch>();
@@ -193,7 +196,7 @@ Result<std::string> readText(const std::string& path) {
 }
 
 Exit runScore(const ScoreArgs& a) {
-  auto size = replay::parseSize(a.size);
+  auto size = frame::parseSize(a.size);
   if (!size) return report(size.error());
   auto text = readText(a.telemetry);
   if (!text) return report(text.error());
@@ -241,16 +244,16 @@ void addBenchCommands(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"cpu", "gpu"}))
       ->capture_default_str();
   cmd->add_option("--device", args->device, "GPU device: index, name or UUID (see `radiance devices`)");
-  cmd->add_option("--mode", args->mode, "Accuracy of the measured frames: fast (native GPU arithmetic) or strict")
-      ->check(CLI::IsMember({"strict", "fast"}))
-      ->capture_default_str();
+  cmd->add_option("--mode", args->mode, "Accuracy of the measured frames: fast (native GPU arithmetic; the GPU's "
+                                        "default) or strict (the CPU reference's only mode)")
+      ->check(CLI::IsMember({"strict", "fast"}));
   cmd->add_option("--effects", args->effects, "all (the full reference workload, scored by default) or needed (the "
                                               "engine skips work that cannot change a bit; the result says which)")
       ->check(CLI::IsMember({"all", "needed"}))
       ->capture_default_str();
   cmd->add_option("--traces", args->traces, "Directory holding bench_warmup.rtrace and bench_1..4.rtrace")->capture_default_str();
   cmd->add_option("-o,--output", args->output, "Output directory for the JSON, CSV and HTML files (created if missing)")
-      ->required();
+      ->capture_default_str();
   cmd->callback([&run, args] { run = [args] { return runBench(*args); }; });
 
   auto score = std::make_shared<ScoreArgs>();

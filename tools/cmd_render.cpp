@@ -10,7 +10,7 @@
 #include "cli.h"
 #include "images.h"
 #include "render_args.h"
-#include "shade/layout.h"
+#include "shade/contract.h"
 
 namespace rad::cli {
 namespace {
@@ -21,11 +21,11 @@ struct RenderCommandArgs {
   RenderArgs render;
   bool diagnostics = false;
   bool noExr = false;
-  std::string output;
+  std::string output = std::string(kDefaultOutputRoot) + "/render";
 };
 
 // Diagnostic images. Fixed mappings (not per-frame normalisation) so that images of different frames compare.
-std::vector<std::uint8_t> depthImage(const replay::Frame& f) {
+std::vector<std::uint8_t> depthImage(const frame::Frame& f) {
   std::vector<std::uint8_t> g(f.depth.size());
   for (std::size_t i = 0; i < g.size(); ++i) {
     const float v = 1.0f - (f.depth[i] - 30.0f) / 60.0f;  // near (30 units) white, far (90) black
@@ -34,7 +34,7 @@ std::vector<std::uint8_t> depthImage(const replay::Frame& f) {
   return g;
 }
 
-std::vector<std::uint8_t> materialImage(const replay::Frame& f) {
+std::vector<std::uint8_t> materialImage(const frame::Frame& f) {
   static constexpr std::uint8_t kPalette[shade::MATERIAL_COUNT][3] = {
       {0, 0, 0}, {40, 80, 160}, {90, 90, 110}, {255, 255, 255}, {80, 220, 255}, {255, 120, 40}, {200, 60, 220}};
   std::vector<std::uint8_t> rgb(f.material.size() * 3);
@@ -46,7 +46,7 @@ std::vector<std::uint8_t> materialImage(const replay::Frame& f) {
 }
 
 // Steps as a fraction of the budget: black, blue, magenta, orange, white.
-std::vector<std::uint8_t> stepsImage(const replay::Frame& f) {
+std::vector<std::uint8_t> stepsImage(const frame::Frame& f) {
   static constexpr float kRamp[5][3] = {{0, 0, 0}, {20, 40, 200}, {200, 30, 160}, {255, 150, 20}, {255, 255, 255}};
   std::vector<std::uint8_t> rgb(f.steps.size() * 3);
   for (std::size_t i = 0; i < f.steps.size(); ++i) {
@@ -58,7 +58,7 @@ std::vector<std::uint8_t> stepsImage(const replay::Frame& f) {
   return rgb;
 }
 
-Status writeFrameFiles(const std::string& dir, const replay::Frame& f, const RenderCommandArgs& a, json& files) {
+Status writeFrameFiles(const std::string& dir, const frame::Frame& f, const RenderCommandArgs& a, json& files) {
   const std::string stem = fmt::format("{}/frame_{:06}", dir, f.tick);
   auto record = [&](const std::string& path) { files.push_back(std::filesystem::path(path).filename().string()); };
   if (!a.noExr) {
@@ -90,11 +90,11 @@ Exit runRender(const RenderCommandArgs& a) {
   json frames = json::array();
   double totalMs = 0.0;
   const auto start = std::chrono::steady_clock::now();
-  const Status rendered = (*renderer)->render(job->trace, job->frames, job->options, [&](const replay::Frame& f) -> Status {
+  const Status rendered = (*renderer)->render(job->trace, job->frames, job->options, [&](const frame::Frame& f) -> Status {
     json files = json::array();
     if (auto s = writeFrameFiles(a.output, f, a, files); !s) return s;
     totalMs += f.milliseconds;
-    frames.push_back({{"tick", f.tick}, {"hdr_hash", hex(replay::hashHdr(f))}, {"display_hash", hex(replay::hashDisplay(f))},
+    frames.push_back({{"tick", f.tick}, {"hdr_hash", hex(frame::hashHdr(f))}, {"display_hash", hex(frame::hashDisplay(f))},
                       {"ms", f.milliseconds}, {"rays", f.rays}, {"scene_evals", f.evals}, {"max_steps", f.maxSteps},
                       {"bricks", f.counts.bricks}, {"balls", f.counts.balls}, {"debris", f.counts.debris},
                       {"ball_lights", f.counts.lights}, {"files", files}});
@@ -116,7 +116,7 @@ Exit runRender(const RenderCommandArgs& a) {
       {"trace_name", job->trace.meta.name},
       {"final_hash", job->trace.hashes.empty() ? std::string() : hex(job->trace.hashes.back().whole)},
       {"backend", (*renderer)->name()},
-      {"mode", replay::accuracyName(o.accuracy)},
+      {"mode", frame::accuracyName(o.accuracy)},
       {"width", o.width},
       {"height", o.height},
       {"steps", o.steps ? json(*o.steps) : json("trace")},
@@ -145,7 +145,7 @@ void addRenderCommand(CLI::App& app, Runner& run) {
   addBackendOptions(cmd, args->render);
   cmd->add_flag("--diagnostics", args->diagnostics, "Also write depth, material and march-step heat-map images");
   cmd->add_flag("--no-exr", args->noExr, "Skip the OpenEXR files (PNG and JSON only)");
-  cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")->required();
+  cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")->capture_default_str();
   cmd->callback([&run, args] { run = [args] { return runRender(*args); }; });
 }
 

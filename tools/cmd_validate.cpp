@@ -27,14 +27,14 @@ struct ValidateArgs {
   std::string heatmaps;
 };
 
-bool withinTolerance(const replay::FrameDiff& d, replay::Accuracy mode) {
-  if (mode == replay::Accuracy::Strict) return d.identical();
+bool withinTolerance(const frame::FrameDiff& d, frame::Accuracy mode) {
+  if (mode == frame::Accuracy::Strict) return d.identical();
   const double share = d.pixels ? static_cast<double>(d.displayOverOneLevel) / static_cast<double>(d.pixels) : 0.0;
   return d.nonFinite == 0 && share <= kFastMaxShareOverOneLevel && d.displayMeanLevels <= kFastMaxMeanLevels;
 }
 
 // Black where equal; brighter with log2 of the ULP distance; magenta for NaN or infinity.
-std::vector<std::uint8_t> heatmap(const replay::FrameDiff& d) {
+std::vector<std::uint8_t> heatmap(const frame::FrameDiff& d) {
   std::vector<std::uint8_t> rgb(d.ulpMap.size() * 3);
   for (std::size_t i = 0; i < d.ulpMap.size(); ++i) {
     const std::uint32_t u = d.ulpMap[i];
@@ -54,27 +54,29 @@ Exit runValidate(const ValidateArgs& a) {
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
   job->options.diagnostics = true;  // depth, material and steps tell a march divergence from a shading one
+  if (!a.heatmaps.empty()) {
+    if (auto s = makeOutputDirectory(a.heatmaps); !s) return report(s.error());
+  }
   auto cpu = makeRenderer("cpu", "");
   if (!cpu) return report(cpu.error());
   auto gpu = makeRenderer("gpu", a.render.device);
   if (!gpu) return report(gpu.error());
-  if (!a.heatmaps.empty()) std::filesystem::create_directories(a.heatmaps);
 
-  std::map<std::uint32_t, replay::Frame> reference;
-  replay::RenderOptions cpuOptions = job->options;
-  cpuOptions.accuracy = replay::Accuracy::Strict;  // the reference is always strict
-  if (auto s = (*cpu)->render(job->trace, job->frames, cpuOptions, [&](const replay::Frame& f) {
+  std::map<std::uint32_t, frame::Frame> reference;
+  frame::RenderOptions cpuOptions = job->options;
+  cpuOptions.accuracy = frame::Accuracy::Strict;  // the reference is always strict
+  if (auto s = (*cpu)->render(job->trace, job->frames, cpuOptions, [&](const frame::Frame& f) {
         reference.emplace(f.tick, f);
         return success();
       }); !s) {
     return report(s.error());
   }
 
-  const replay::Accuracy mode = job->options.accuracy;
+  const frame::Accuracy mode = job->options.accuracy;
   json frames = json::array();
   int failures = 0;
-  const Status rendered = (*gpu)->render(job->trace, job->frames, job->options, [&](const replay::Frame& f) -> Status {
-    const replay::FrameDiff d = replay::compareFrames(reference.at(f.tick), f);
+  const Status rendered = (*gpu)->render(job->trace, job->frames, job->options, [&](const frame::Frame& f) -> Status {
+    const frame::FrameDiff d = frame::compareFrames(reference.at(f.tick), f);
     const bool ok = withinTolerance(d, mode);
     failures += ok ? 0 : 1;
     fmt::print("tick {:>5}: {} of {} pixels differ (HDR max |d| {:.3g}, max {} ulp, {} non-finite; display max {} "
@@ -98,14 +100,14 @@ Exit runValidate(const ValidateArgs& a) {
                       {"display_mean_levels", d.displayMeanLevels}, {"display_over_one_level", d.displayOverOneLevel},
                       {"steps_differing", d.stepsDiffering}, {"material_differing", d.materialDiffering},
                       {"depth_differing", d.depthDiffering},
-                      {"cpu_hdr_hash", hex(replay::hashHdr(reference.at(f.tick)))}, {"gpu_hdr_hash", hex(replay::hashHdr(f))},
+                      {"cpu_hdr_hash", hex(frame::hashHdr(reference.at(f.tick)))}, {"gpu_hdr_hash", hex(frame::hashHdr(f))},
                       {"cpu_ms", reference.at(f.tick).milliseconds}, {"gpu_ms", f.milliseconds},
                       {"within_tolerance", ok}, {"heatmaps", files}});
     return success();
   });
   if (!rendered) return report(rendered.error());
 
-  const json summary = {{"trace", a.render.trace}, {"mode", replay::accuracyName(mode)}, {"reference", (*cpu)->name()},
+  const json summary = {{"trace", a.render.trace}, {"mode", frame::accuracyName(mode)}, {"reference", (*cpu)->name()},
                         {"device", (*gpu)->name()}, {"width", job->options.width}, {"height", job->options.height},
                         {"frames", frames}, {"failures", failures}, {"passed", failures == 0},
                         {"fast_bounds", {{"max_share_over_one_level", kFastMaxShareOverOneLevel},
@@ -116,8 +118,9 @@ Exit runValidate(const ValidateArgs& a) {
       return report(s.error());
     }
   }
-  fmt::print("{}: {} frames, {} mode on {}: {}\n", a.render.trace, frames.size(), replay::accuracyName(mode),
+  fmt::print("{}: {} frames, {} mode on {}: {}\n", a.render.trace, frames.size(), frame::accuracyName(mode),
              (*gpu)->name(), failures == 0 ? "PASS" : fmt::format("FAIL ({} frames out of tolerance)", failures));
+  if (!a.heatmaps.empty()) fmt::print("heat maps in {}/\n", a.heatmaps);
   return failures == 0 ? Exit::Ok : Exit::CheckFailed;
 }
 
@@ -130,7 +133,10 @@ void addValidateCommand(CLI::App& app, Runner& run) {
   addRenderOptions(cmd, args->render);
   cmd->add_option("--device", args->render.device, "GPU device: index, name or UUID (see `radiance devices`)");
   cmd->add_option("--json", args->jsonPath, "Write a JSON summary here");
-  cmd->add_option("--heatmaps", args->heatmaps, "Write per-frame difference heat maps (PNG) into this directory");
+  cmd->add_option("--heatmaps", args->heatmaps, fmt::format("Write per-frame difference heat maps (PNG) into this "
+                                                            "directory (given without one: {}/heatmaps)", kDefaultOutputRoot))
+      ->expected(0, 1)
+      ->default_str(std::string(kDefaultOutputRoot) + "/heatmaps");
   cmd->callback([&run, args] { run = [args] { return runValidate(*args); }; });
 }
 

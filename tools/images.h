@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/result.h"
+#include "base/result.h"
 
 namespace rad::images {
 

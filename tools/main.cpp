@@ -1,5 +1,5 @@
 // tools/main.cpp — `radiance <command> [options]`. Exit status: 0 ok, 1 check failed, 2 bad usage or input,
-// 3 environment (SPEC §7).
+// 3 environment (docs/RULES.md, "Exit statuses").
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Radiance: a deterministic SDF-raymarching GPU benchmark with a bit-exact CPU reference.\n"
                "Exit status: 0 ok, 1 a check failed, 2 bad usage or input, 3 environment (no device, missing dependency).",
                "radiance"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   app.set_version_flag("--version", std::string("radiance ") + RADIANCE_VERSION);
   cli::Runner run;
   cli::addRecordCommand(app, run);
@@ -102,5 +102,10 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : static_cast<int>(Exit::BadInput);
   }
-  return run ? static_cast<int>(run()) : static_cast<int>(Exit::BadInput);
+  if (!run) {
+    // No command: the command list (what --help prints) on stderr, and bad usage.
+    std::fputs(app.help().c_str(), stderr);
+    return static_cast<int>(Exit::BadInput);
+  }
+  return static_cast<int>(run());
 }

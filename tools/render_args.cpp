@@ -12,21 +12,27 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--trace", a.trace, "Trace file (.rtrace)")->required();
   cmd->add_option("--frames", a.frames, "Ticks to render: A, or A:B[:STEP] inclusive (tick t = state after t ticks)")
       ->capture_default_str();
-  cmd->add_option("--size", a.size, "WxH (1x1..3840x2160) or 480p, 720p, 1080p, 2.5k, 4k")->capture_default_str();
-  cmd->add_option("--steps", a.steps, "Primary-ray march steps, 1..1024 (default: the trace's setting, 72)");
-  cmd->add_option("--shadow-steps", a.shadowSteps, "Soft-shadow march steps, 1..160")->capture_default_str();
+  cmd->add_option("--size", a.size, fmt::format("WxH (1x1..{}x{}) or 480p, 720p, 1080p, 2.5k, 4k", limits::kMaxWidth,
+                                                limits::kMaxHeight))->capture_default_str();
+  cmd->add_option("--steps", a.steps, fmt::format("Primary-ray march steps, {}..{} (default: the trace's setting, {})",
+                                                  limits::kMinRaySteps, limits::kMaxRaySteps, limits::kDefaultRaySteps))
+      ->check(CLI::Range(limits::kMinRaySteps, limits::kMaxRaySteps));
+  cmd->add_option("--shadow-steps", a.shadowSteps, fmt::format("Soft-shadow march steps, 1..{}", limits::kMaxShadowSteps))
+      ->check(CLI::Range(1u, limits::kMaxShadowSteps))
+      ->capture_default_str();
   cmd->add_option("--hit-epsilon", a.hitEpsilon, "Scene distance below which a ray hits")->capture_default_str();
   cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic; the CPU reference always renders strict)")
       ->check(CLI::IsMember({"strict", "fast"}))
       ->capture_default_str();
   cmd->add_option("--threads", a.threads, "CPU threads (0: every core)")->capture_default_str();
-  cmd->add_option("--effects", a.effects, "needed (skip work that cannot change a bit of the frame) or all (the full "
-                                         "reference workload); the images are identical")
+  cmd->add_option("--effects", a.effects, "needed (skip work that cannot change a bit of the frame) or all (disables "
+                                         "every saving: the full reference workload); the images are identical")
       ->check(CLI::IsMember({"needed", "all"}))
       ->capture_default_str();
   cmd->add_option("--debris-cap", a.debrisCap,
-                  "Re-simulate the trace's inputs with this debris cap (8..8192); balls and bricks play out the same")
-      ->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
+                  fmt::format("Re-simulate the trace's inputs with this debris cap ({}..{}); balls and bricks play out "
+                              "the same", limits::kMinDebrisCap, limits::kMaxDebrisCap))
+      ->check(CLI::Range(limits::kMinDebrisCap, limits::kMaxDebrisCap));
 }
 
 void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
@@ -40,25 +46,25 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   auto trace = replay::readTraceFile(a.trace);
   if (!trace) return trace.error();
   if (a.debrisCap != 0) *trace = replay::withDebrisCap(*trace, a.debrisCap);
-  auto frames = replay::parseFrames(a.frames, trace->meta.ticks);
+  auto frames = frame::parseFrames(a.frames, trace->meta.ticks);
   if (!frames) return frames.error();
-  auto size = replay::parseSize(a.size);
+  auto size = frame::parseSize(a.size);
   if (!size) return size.error();
   RenderJob job{std::move(*trace), std::move(*frames), {}};
-  replay::RenderOptions& o = job.options;
+  frame::RenderOptions& o = job.options;
   o.width = size->width;
   o.height = size->height;
   if (a.steps != 0) o.steps = a.steps;
   o.shadowSteps = a.shadowSteps;
   o.hitEpsilon = a.hitEpsilon;
-  o.accuracy = a.mode == "fast" ? replay::Accuracy::Fast : replay::Accuracy::Strict;
+  o.accuracy = a.mode == "fast" ? frame::Accuracy::Fast : frame::Accuracy::Strict;
   o.threads = a.threads;
-  o.savings = replay::savingsOf(a.effects);
-  if (auto s = replay::checkOptions(o); !s) return s.error();
+  o.savings = frame::savingsOf(a.effects);
+  if (auto s = frame::checkOptions(o); !s) return s.error();
   return job;
 }
 
-Result<std::unique_ptr<replay::Renderer>> makeRenderer(const std::string& backend, const std::string& device) {
+Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device) {
   if (backend == "cpu") {
     if (!device.empty()) return badInput("--device applies to the gpu back end only");
     return render_cpu::makeCpuRenderer();
@@ -67,7 +73,7 @@ Result<std::unique_ptr<replay::Renderer>> makeRenderer(const std::string& backen
   options.device = device;
   auto gpu = render_gpu::makeGpuRenderer(options);
   if (!gpu) return gpu.error();
-  return std::unique_ptr<replay::Renderer>(std::move(*gpu));
+  return std::unique_ptr<frame::Renderer>(std::move(*gpu));
 }
 
 }  // namespace rad::cli

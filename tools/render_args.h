@@ -1,12 +1,12 @@
 // tools/render_args.h — options shared by every command that renders (render, validate, bench, accuracy), and the
-// back-end factory: commands ask for "cpu" or "gpu" and get a replay::Renderer.
+// back-end factory: commands ask for "cpu" or "gpu" and get a frame::Renderer.
 #pragma once
 #include <CLI/CLI.hpp>
 
 #include <memory>
 #include <string>
 
-#include "replay/renderer.h"
+#include "frame/frame.h"
 
 namespace rad::cli {
 
@@ -14,9 +14,9 @@ struct RenderArgs {
   std::string trace;
   std::string frames = "0";
   std::string size = "480p";
-  std::uint32_t steps = 0;  // 0: the trace's setting
-  std::uint32_t shadowSteps = shade::MAX_SHADOW_STEPS;
-  float hitEpsilon = 0.001f;
+  std::uint32_t steps = 0;  // 0 (not given): the trace's setting
+  std::uint32_t shadowSteps = limits::kMaxShadowSteps;
+  float hitEpsilon = limits::kHitEpsilon;
   std::string mode = "strict";
   unsigned threads = 0;
   std::uint32_t debrisCap = 0;  // 0: the trace's own cap; else the trace's inputs re-simulated with this cap
@@ -31,12 +31,12 @@ void addBackendOptions(CLI::App* cmd, RenderArgs& args);
 
 struct RenderJob {
   replay::Trace trace;
-  replay::FrameSet frames;
-  replay::RenderOptions options;
+  frame::FrameSet frames;
+  frame::RenderOptions options;
 };
 Result<RenderJob> prepareRenderJob(const RenderArgs& args);
 
 // "cpu" or "gpu" (with an optional device index, name or UUID).
-Result<std::unique_ptr<replay::Renderer>> makeRenderer(const std::string& backend, const std::string& device);
+Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device);
 
 }  // namespace rad::cli

@@ -4,7 +4,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 
-#include "shade/layout.h"
+#include "shade/contract.h"
 
 #if defined(KERNEL_PHYSICS) || defined(KERNEL_SHAPES)
 layout(local_size_x = 64) in;
@@ -17,39 +17,37 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(constant_id = 0) const bool BLOOM_ENABLED = true;
 layout(constant_id = 1) const bool CULL_OBJECTS = true;
 
-layout(std430, binding = 0) readonly buffer SceneBuffer {
+layout(std430, binding = BINDING_SCENE) readonly buffer SceneBuffer {
   FrameParams frame;
   SceneBall balls[MAX_BALLS];
   Brick bricks[BRICK_SLOTS];
 } scene;
-layout(std430, binding = 1) buffer DebrisBuffer { DebrisShape debris[]; };
-layout(std430, binding = 2) buffer ParticleBuffer { Particle particles[]; };
-layout(std430, binding = 3) buffer HdrBuffer { vec4 hdr[]; };
-layout(std430, binding = 4) buffer DiagBuffer { uvec4 diag[]; };
-layout(std430, binding = 5) buffer BloomABuffer { vec4 bloomA[]; };
-layout(std430, binding = 6) buffer BloomBBuffer { vec4 bloomB[]; };
-layout(std430, binding = 7) buffer DisplayBuffer { uint display[]; };
-layout(std430, binding = 8) readonly buffer CullBuffer { CullBounds cullBounds[]; };
-layout(std430, binding = 9) readonly buffer GridBuffer { uint grid[]; };
+layout(std430, binding = BINDING_SHAPES) buffer ShapesBuffer { DebrisShape shapes[]; };
+layout(std430, binding = BINDING_PARTICLES) buffer ParticleBuffer { Particle particles[]; };
+layout(std430, binding = BINDING_HDR) buffer HdrBuffer { vec4 hdr[]; };
+layout(std430, binding = BINDING_DIAG) buffer DiagBuffer { uvec4 diag[]; };
+layout(std430, binding = BINDING_BLOOM_A) buffer BloomABuffer { vec4 bloomA[]; };
+layout(std430, binding = BINDING_BLOOM_B) buffer BloomBBuffer { vec4 bloomB[]; };
+layout(std430, binding = BINDING_DISPLAY) buffer DisplayBuffer { uint display[]; };
+layout(std430, binding = BINDING_CULL) readonly buffer CullBuffer { CullBounds cullBounds[]; };
+layout(std430, binding = BINDING_GRID) readonly buffer GridBuffer { uint grid[]; };
 
-layout(push_constant) uniform Push {
-  uint width;
-  uint height;
-  uint halfWidth;
-  uint halfHeight;
-  uint rowOffset;  // first row of this dispatch (heavy frames are split into bands)
-  uint count;      // particles to process (physics, shapes)
-  float paddleX;
-  float strength;
-} pc;
+layout(push_constant) uniform PushBlock { KernelPush pc; };
 
+// The accessors shade/contract.h declares: storage-buffer reads.
 FrameParams sceneFrame() { return scene.frame; }
 SceneBall sceneBall(uint i) { return scene.balls[i]; }
 Brick sceneBrick(uint i) { return scene.bricks[i]; }
-DebrisShape sceneDebris(uint i) { return debris[i]; }
+DebrisShape sceneDebris(uint i) { return shapes[i]; }
 CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
 uint sceneGridWord(uint i) { return grid[i]; }
 bool sceneCulling() { return CULL_OBJECTS; }
+
+// The frame's size and its bloom image's, from FrameParams alone.
+uint frameWidth() { return scene.frame.width; }
+uint frameHeight() { return scene.frame.height; }
+uint bloomWidth() { return halfSize(scene.frame.width); }
+uint bloomHeight() { return halfSize(scene.frame.height); }
 
 #include "shade/exact.h"
 #if STRICT
@@ -62,11 +60,11 @@ float ssqrt(float x) { return sqrt(x); }
 
 // Each post-processing pass reads one image: the kernel picks which.
 #if defined(KERNEL_BLOOM_DOWN)
-vec3 postInput(int x, int y) { vec4 v = hdr[y * int(pc.width) + x]; return vec3(v.x, v.y, v.z); }
+vec3 postInput(int x, int y) { vec4 v = hdr[y * int(frameWidth()) + x]; return vec3(v.x, v.y, v.z); }
 #elif defined(KERNEL_BLOOM_BLUR_X) || defined(KERNEL_COMPOSITE)
-vec3 postInput(int x, int y) { vec4 v = bloomA[y * int(pc.halfWidth) + x]; return vec3(v.x, v.y, v.z); }
+vec3 postInput(int x, int y) { vec4 v = bloomA[y * int(bloomWidth()) + x]; return vec3(v.x, v.y, v.z); }
 #else
-vec3 postInput(int x, int y) { vec4 v = bloomB[y * int(pc.halfWidth) + x]; return vec3(v.x, v.y, v.z); }
+vec3 postInput(int x, int y) { vec4 v = bloomB[y * int(bloomWidth()) + x]; return vec3(v.x, v.y, v.z); }
 #endif
 
 #include "shade/debris.h"
@@ -82,28 +80,28 @@ void main() {
 #elif defined(KERNEL_SHAPES)
   uint i = gl_GlobalInvocationID.x;
   if (i < pc.count) {
-    debris[i] = shapeOfParticle(particles[i]);
+    shapes[i] = shapeOfParticle(particles[i]);
   }
 #elif defined(KERNEL_RENDER)
   uint x = gl_GlobalInvocationID.x;
   uint y = gl_GlobalInvocationID.y + pc.rowOffset;
-  if (x >= pc.width || y >= pc.height) {
+  if (x >= frameWidth() || y >= frameHeight()) {
     return;
   }
   PixelResult r = shadePixel(x, y);
-  uint i = y * pc.width + x;
+  uint i = y * frameWidth() + x;
   hdr[i] = vec4(r.hdr, 0.0f);
-  diag[i] = uvec4(floatBitsToUint(r.depth), r.material | (r.rays << 8u), r.steps, r.evals);
+  diag[i] = packDiagnostics(r.depth, r.material, r.rays, r.steps, r.evals);
 #elif defined(KERNEL_BLOOM_DOWN) || defined(KERNEL_BLOOM_BLUR_X) || defined(KERNEL_BLOOM_BLUR_Y)
   int x = int(gl_GlobalInvocationID.x);
   int y = int(gl_GlobalInvocationID.y);
-  int hw = int(pc.halfWidth);
-  int hh = int(pc.halfHeight);
+  int hw = int(bloomWidth());
+  int hh = int(bloomHeight());
   if (x >= hw || y >= hh) {
     return;
   }
 #if defined(KERNEL_BLOOM_DOWN)
-  bloomA[y * hw + x] = vec4(bloomDownsample(x, y, int(pc.width), int(pc.height)), 0.0f);
+  bloomA[y * hw + x] = vec4(bloomDownsample(x, y, int(frameWidth()), int(frameHeight())), 0.0f);
 #elif defined(KERNEL_BLOOM_BLUR_X)
   bloomB[y * hw + x] = vec4(bloomBlur(x, y, hw, hh, 1, 0), 0.0f);
 #else
@@ -112,17 +110,17 @@ void main() {
 #elif defined(KERNEL_COMPOSITE)
   uint x = gl_GlobalInvocationID.x;
   uint y = gl_GlobalInvocationID.y;
-  if (x >= pc.width || y >= pc.height) {
+  if (x >= frameWidth() || y >= frameHeight()) {
     return;
   }
-  uint i = y * pc.width + x;
+  uint i = y * frameWidth() + x;
   vec4 h = hdr[i];
   vec3 c = vec3(h.x, h.y, h.z);
   if (BLOOM_ENABLED) {
-    c = bloomComposite(c, bloomUpsample(int(x), int(y), int(pc.halfWidth), int(pc.halfHeight)), pc.strength);
+    c = bloomComposite(c, bloomUpsample(int(x), int(y), int(bloomWidth()), int(bloomHeight())), scene.frame.bloomStrength);
     hdr[i] = vec4(c, 0.0f);
   }
   uvec3 d = displayLevels(c);
-  display[i] = d.x | (d.y << 8u) | (d.z << 16u) | 0xFF000000u;
+  display[i] = packDisplay(d);
 #endif
 }

@@ -18,9 +18,9 @@ void BM_CpuFrames(benchmark::State& bs) {
     bs.SkipWithError(trace.error().message.c_str());
     return;
   }
-  replay::RenderOptions options;
+  frame::RenderOptions options;
   const char* size = std::getenv("RADIANCE_BENCH_SIZE");
-  auto parsed = replay::parseSize(size ? size : "480p");
+  auto parsed = frame::parseSize(size ? size : "480p");
   if (!parsed) {
     bs.SkipWithError(parsed.error().message.c_str());
     return;
@@ -29,15 +29,15 @@ void BM_CpuFrames(benchmark::State& bs) {
   options.height = parsed->height;
   options.steps = 72;
   options.threads = static_cast<unsigned>(bs.range(0));
-  std::vector<replay::PackedScene> scenes;
+  std::vector<frame::PackedScene> scenes;
   for (std::uint32_t tick : {600u, 1200u, 1800u}) {
     auto state = replay::stateAt(*trace, tick);
-    scenes.push_back(replay::packScene(*state, replay::renderSettingsAt(*trace, tick), options));
+    scenes.push_back(frame::packScene(*state, replay::renderSettingsAt(*trace, tick), options));
   }
   std::uint64_t rays = 0, evals = 0, frames = 0;
   const auto start = std::chrono::steady_clock::now();
   for (auto _ : bs) {
-    for (const replay::PackedScene& scene : scenes) {
+    for (const frame::PackedScene& scene : scenes) {
       const render_cpu::CpuFrame f = render_cpu::renderScene(scene, options);
       rays += f.frame.rays;
       evals += f.frame.evals;

@@ -4,26 +4,27 @@
 #extension GL_GOOGLE_include_directive : require
 layout(local_size_x = 8, local_size_y = 8) in;
 
-#include "shade/layout.h"
+#include "shade/contract.h"
 
-layout(std430, binding = 0) readonly buffer SceneBuffer {
+layout(std430, binding = BINDING_SCENE) readonly buffer SceneBuffer {
   FrameParams frame;
   SceneBall balls[MAX_BALLS];
   Brick bricks[BRICK_SLOTS];
 } scene;
-layout(std430, binding = 1) readonly buffer DebrisBuffer { DebrisShape debris[]; };
-layout(std430, binding = 2) buffer ParticleBuffer { Particle particles[]; };
-layout(std430, binding = 3) buffer ImageBuffer { vec4 pixels[]; };
-layout(std430, binding = 4) readonly buffer CullBuffer { CullBounds cullBounds[]; };
-layout(std430, binding = 5) readonly buffer GridBuffer { uint grid[]; };
+layout(std430, binding = BINDING_SHAPES) readonly buffer ShapesBuffer { DebrisShape shapes[]; };
+layout(std430, binding = BINDING_PARTICLES) buffer ParticleBuffer { Particle particles[]; };
+layout(std430, binding = BINDING_HDR) buffer ImageBuffer { vec4 pixels[]; };
+layout(std430, binding = BINDING_CULL) readonly buffer CullBuffer { CullBounds cullBounds[]; };
+layout(std430, binding = BINDING_GRID) readonly buffer GridBuffer { uint grid[]; };
 
+// The accessors shade/contract.h declares (the test reads its own small set of buffers).
 FrameParams sceneFrame() { return scene.frame; }
 SceneBall sceneBall(uint i) { return scene.balls[i]; }
 Brick sceneBrick(uint i) { return scene.bricks[i]; }
-DebrisShape sceneDebris(uint i) { return debris[i]; }
+DebrisShape sceneDebris(uint i) { return shapes[i]; }
 CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
 uint sceneGridWord(uint i) { return grid[i]; }
-bool sceneCulling() { return (scene.frame.savings & SAVE_CULL_OBJECTS) != 0u; }
+bool sceneCulling() { return cullingAllowed(scene.frame); }
 vec3 postInput(int x, int y) { return pixels[y * int(scene.frame.width) + x].xyz; }
 float sdiv(float a, float b) { return a / b; }
 float ssqrt(float x) { return sqrt(x); }
@@ -47,5 +48,7 @@ void main() {
   particles[id.x] = stepDebris(particles[id.x], scene.frame.paddle.x);
   DebrisShape s = shapeOfParticle(particles[id.x]);
   c.x = c.x + exactDiv(c.y, 3.0f) + exactSqrt(c.z);
-  pixels[id.y * scene.frame.width + id.x] = vec4(c + s.center.xyz, float(levels.x + r.steps));
+  pixels[id.y * scene.frame.width + id.x] = vec4(c + s.center.xyz, float(packDisplay(levels) + r.steps));
+  uvec4 d = packDiagnostics(r.depth, r.material, r.rays, r.steps, r.evals);
+  particles[id.y].pos.w = float(diagMaterial(d) + diagRays(d) + channelOf(d.x, 1u));
 }

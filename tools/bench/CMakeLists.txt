@@ -1,4 +1,4 @@
-# The benchmark: telemetry, score and outliers, the run protocol, and the result files (SPEC §6). The HTML report
+# The benchmark: telemetry, score and outliers, the run protocol, and the result files (docs/RULES.md, "The benchmark"). The HTML report
 # inlines the charting library from vendor/ (npm: chart.js, chartjs-plugin-zoom, hammerjs; see vendor/fetch.sh).
 set(vendor ${CMAKE_CURRENT_SOURCE_DIR}/vendor)
 set(report_js ${vendor}/hammer.min.js ${vendor}/chart.umd.min.js ${vendor}/chartjs-plugin-zoom.min.js)
@@ -10,7 +10,7 @@ add_custom_command(OUTPUT ${report_js_h}
   COMMENT "Embedding the report's charting library"
   VERBATIM)
 
-add_library(radiance_bench STATIC score.cpp telemetry_csv.cpp protocol.cpp results.cpp accuracy.cpp ${report_js_h})
-target_include_directories(radiance_bench PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(radiance_bench PUBLIC radiance_replay PRIVATE radiance_flags fmt::fmt nlohmann_json::nlohmann_json
-  PkgConfig::XXHASH)
+radiance_component(NAME bench FOLDER tools/bench PUBLIC_HEADERS bench.h
+  SOURCES score.cpp telemetry_csv.cpp protocol.cpp results.cpp accuracy.cpp ${report_js_h}
+  DEPENDS base frame replay PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+target_include_directories(radiance_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

@@ -20,7 +20,7 @@ namespace rad::bench {
 
 // ---- Error -------------------------------------------------------------------------------------------------------
 
-ImageError imageError(const replay::Frame& reference, const replay::Frame& test) {
+ImageError imageError(const frame::Frame& reference, const frame::Frame& test) {
   ImageError e;
   const std::size_t n = std::min(reference.hdr.size(), test.hdr.size());
   double hdrSum = 0.0, squares = 0.0;
@@ -63,38 +63,38 @@ namespace {
 struct Setting {
   std::string knob, label;
   double value;
-  replay::RenderOptions options;
+  frame::RenderOptions options;
   std::uint32_t debris = 0;  // debris knob only
 };
 
-std::vector<Setting> settingsFor(const std::string& knob, const replay::RenderOptions& base) {
+std::vector<Setting> settingsFor(const std::string& knob, const frame::RenderOptions& base) {
   std::vector<Setting> out;
-  const auto add = [&](std::string label, double value, replay::RenderOptions o, std::uint32_t debris = 0) {
+  const auto add = [&](std::string label, double value, frame::RenderOptions o, std::uint32_t debris = 0) {
     out.push_back({knob, std::move(label), value, o, debris});
   };
   if (knob == "steps") {
     for (std::uint32_t s : {8u, 16u, 24u, 32u, 48u, 72u, 96u, 128u, 256u, 512u, 1024u}) {
-      replay::RenderOptions o = base;
+      frame::RenderOptions o = base;
       o.steps = s;
       add(fmt::format("steps {}", s), s, o);
     }
   } else if (knob == "shadow-steps") {
     for (std::uint32_t s : {8u, 16u, 32u, 48u, 64u, 96u, 128u, 160u}) {
-      replay::RenderOptions o = base;
+      frame::RenderOptions o = base;
       o.shadowSteps = s;
       add(fmt::format("shadow steps {}", s), s, o);
     }
   } else if (knob == "epsilon") {
     for (float eps : {0.0001f, 0.0003f, 0.001f, 0.003f, 0.01f, 0.03f, 0.1f}) {
-      replay::RenderOptions o = base;
+      frame::RenderOptions o = base;
       o.hitEpsilon = eps;
       add(fmt::format("epsilon {}", eps), eps, o);
     }
   } else if (knob == "mode") {
-    for (replay::Accuracy a : {replay::Accuracy::Strict, replay::Accuracy::Fast}) {
-      replay::RenderOptions o = base;
+    for (frame::Accuracy a : {frame::Accuracy::Strict, frame::Accuracy::Fast}) {
+      frame::RenderOptions o = base;
       o.accuracy = a;
-      add(std::string(replay::accuracyName(a)), a == replay::Accuracy::Strict ? 0.0 : 1.0, o);
+      add(std::string(frame::accuracyName(a)), a == frame::Accuracy::Strict ? 0.0 : 1.0, o);
     }
   } else if (knob == "effects") {
     // What each saving is worth: none, each alone, all. The images must be identical (error "identical").
@@ -103,7 +103,7 @@ std::vector<Setting> settingsFor(const std::string& knob, const replay::RenderOp
                                                               {"skip bloom only", shade::SAVE_SKIP_BLOOM},
                                                               {"effects needed (all savings)", shade::SAVE_ALL}};
     for (const auto& [label, savings] : variants) {
-      replay::RenderOptions o = base;
+      frame::RenderOptions o = base;
       o.savings = savings;
       add(label, savings, o);
     }
@@ -138,10 +138,10 @@ ImageError combine(const std::vector<ImageError>& errors) {
   return out;
 }
 
-Picture pictureOf(const std::string& title, const replay::Frame& f) { return {title, f.width, f.height, f.display}; }
+Picture pictureOf(const std::string& title, const frame::Frame& f) { return {title, f.width, f.height, f.display}; }
 
 // |reference - test| of the display image, amplified 8x: where the cheap setting goes wrong.
-Picture differenceOf(const std::string& title, const replay::Frame& reference, const replay::Frame& test) {
+Picture differenceOf(const std::string& title, const frame::Frame& reference, const frame::Frame& test) {
   Picture p{title, test.width, test.height, std::vector<std::uint8_t>(test.display.size())};
   for (std::size_t i = 0; i < p.rgb.size() && i < reference.display.size(); ++i) {
     const int d = std::abs(int{reference.display[i]} - int{test.display[i]}) * 8;
@@ -154,111 +154,137 @@ Picture differenceOf(const std::string& title, const replay::Frame& reference, c
 
 std::vector<std::string> accuracyKnobs() { return {"steps", "shadow-steps", "epsilon", "mode", "debris", "effects"}; }
 
+namespace {
+
+// One sweep in progress: what every step reads, and the report it fills. A step returns false when Ctrl-C stopped it
+// (the report is then marked incomplete and returned as far as it got).
+struct Sweep {
+  const AccuracyConfig& config;
+  const replay::Trace& trace;
+  frame::Renderer& renderer;
+  frame::Renderer& reference;
+  const RunHooks& hooks;
+  const frame::FrameSet frames;
+  AccuracyReport report;
+  std::vector<frame::Frame> refFrames;
+};
+
+// The reference: strict, 1024 march steps, 160 shadow steps, on the CPU (lavapipe's loop cap would cut it short).
+// Debris is cost only, and effects compare against their own "effects all" images: neither needs the reference.
+Result<bool> renderReference(Sweep& w, const frame::RenderOptions& base) {
+  const bool needed = std::any_of(w.config.knobs.begin(), w.config.knobs.end(),
+                                  [](const std::string& k) { return k != "debris" && k != "effects"; });
+  if (!needed) return true;
+  frame::RenderOptions o = base;
+  o.steps = limits::kReferenceRaySteps;
+  o.shadowSteps = limits::kMaxShadowSteps;
+  o.accuracy = frame::Accuracy::Strict;
+  const std::string what = fmt::format("reference ({} steps, strict)", limits::kReferenceRaySteps);
+  auto done = renderTimed(w.reference, w.trace, w.frames, o, w.hooks, what,
+                          [&](const frame::Frame& f) { w.refFrames.push_back(f); });
+  if (!done) return done.error();
+  for (const frame::Frame& f : w.refFrames) w.report.referenceMs += f.milliseconds / static_cast<double>(w.refFrames.size());
+  if (*done) {
+    w.report.pictures.push_back(pictureOf(fmt::format("reference: {} steps, {} shadow steps, strict (CPU)",
+                                                      limits::kReferenceRaySteps, limits::kMaxShadowSteps),
+                                          w.refFrames.front()));
+  }
+  return *done;
+}
+
+// One untimed pass first, so that the first setting timed does not also pay for a cold device (clocks, caches).
+Result<bool> warmUp(Sweep& w, frame::RenderOptions o) {
+  o.images = false;
+  return renderTimed(w.renderer, w.trace, w.frames, o, w.hooks, "warm-up (untimed)", [](const frame::Frame&) {});
+}
+
+// One setting: `repeats` timed renders (the first also keeps its images for the error), the median per frame.
+Result<bool> measureSetting(Sweep& w, const std::string& knob, const Setting& setting,
+                            std::vector<frame::Frame>& effectsBase) {
+  const bool costOnly = knob == "debris";
+  const replay::Trace resimulated = costOnly ? traceWithDebris(w.trace, setting.debris) : replay::Trace{};
+  const replay::Trace& used = costOnly ? resimulated : w.trace;
+  const std::size_t n = w.frames.ticks.size();
+  AccuracyPoint point{knob, setting.label, setting.value, costOnly, 0.0, {}, {}};
+  std::vector<std::vector<double>> perFrame(n);
+  std::vector<ImageError> errors;
+  for (std::uint32_t r = 0; r < w.config.repeats; ++r) {
+    frame::RenderOptions o = setting.options;
+    o.images = r == 0 && !costOnly;
+    std::size_t i = 0;
+    double sum = 0.0;
+    const std::string phase = fmt::format("{} ({}/{})", setting.label, r + 1, w.config.repeats);
+    auto done = renderTimed(w.renderer, used, w.frames, o, w.hooks, phase, [&](const frame::Frame& f) {
+      perFrame[i].push_back(f.milliseconds);
+      sum += f.milliseconds;
+      if (o.images && knob == "effects") {
+        if (effectsBase.size() < n) effectsBase.push_back(f);
+        errors.push_back(imageError(effectsBase[i], f));
+      } else if (o.images) {
+        errors.push_back(imageError(w.refFrames[i], f));
+        if (i == 0 && setting.label == w.config.cheapLabel) {
+          w.report.pictures.push_back(pictureOf(setting.label + " (" + w.report.backend + ")", f));
+          w.report.pictures.push_back(differenceOf("difference x8", w.refFrames[i], f));
+        }
+      }
+      ++i;
+    });
+    if (!done) return done.error();
+    if (!*done) return false;
+    point.msRepeats.push_back(sum / static_cast<double>(n));
+  }
+  for (const std::vector<double>& ms : perFrame) point.msPerFrame += median(ms) / static_cast<double>(perFrame.size());
+  point.error = combine(errors);
+  w.report.points.push_back(point);
+  return true;
+}
+
+// Every setting of one knob, in order.
+Result<bool> measureKnob(Sweep& w, const std::string& knob, const frame::RenderOptions& base) {
+  const std::vector<Setting> settings = settingsFor(knob, base);
+  if (settings.empty()) {
+    return badInput(fmt::format("unknown knob '{}': choose steps, shadow-steps, epsilon, mode, debris, effects", knob));
+  }
+  std::vector<frame::Frame> effectsBase;  // the effects knob: "effects all" is what every saving must equal
+  for (const Setting& setting : settings) {
+    auto done = measureSetting(w, knob, setting, effectsBase);
+    if (!done || !*done) return done;
+  }
+  return true;
+}
+
+}  // namespace
+
 Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const replay::Trace& trace,
-                                        replay::Renderer& renderer, replay::Renderer& reference,
+                                        frame::Renderer& renderer, frame::Renderer& reference,
                                         const RunHooks& hooks) {
   if (config.ticks.empty()) return badInput("the accuracy sweep needs at least one frame");
   if (config.repeats == 0 || config.repeats > 100) return badInput("--repeats must be 1..100");
   const auto began = std::chrono::steady_clock::now();
-  AccuracyReport report;
-  report.config = config;
-  report.traceName = trace.meta.name;
-  report.backend = renderer.name();
-  report.reference = reference.name();
-  report.started = localTime("%Y-%m-%d %H:%M:%S");
-  const replay::FrameSet frames{config.ticks};
+  Sweep w{config, trace, renderer, reference, hooks, frame::FrameSet{config.ticks}, {}, {}};
+  w.report.config = config;
+  w.report.traceName = trace.meta.name;
+  w.report.backend = renderer.name();
+  w.report.reference = reference.name();
+  w.report.started = localTime("%Y-%m-%d %H:%M:%S");
 
-  replay::RenderOptions base;
+  frame::RenderOptions base;
   base.width = config.width;
   base.height = config.height;
-  base.steps = 72;
+  base.steps = limits::kDefaultRaySteps;
   base.accuracy = config.baseMode;
-  if (auto s = replay::checkOptions(base); !s) return s.error();
+  if (auto s = frame::checkOptions(base); !s) return s.error();
 
-  // The reference: strict, 1024 march steps, 160 shadow steps, on the CPU (lavapipe's loop cap would cut it short).
-  replay::RenderOptions refOptions = base;
-  refOptions.steps = 1024;
-  refOptions.shadowSteps = 160;
-  refOptions.accuracy = replay::Accuracy::Strict;
-  std::vector<replay::Frame> refFrames;
-  // Debris is cost only, and effects compare against their own "effects all" images: neither needs the reference.
-  const bool needsReference = std::any_of(config.knobs.begin(), config.knobs.end(),
-                                          [](const std::string& k) { return k != "debris" && k != "effects"; });
-  if (needsReference) {
-    auto ref = renderTimed(reference, trace, frames, refOptions, hooks, "reference (1024 steps, strict)",
-                           [&](const replay::Frame& f) { refFrames.push_back(f); });
-    if (!ref) return ref.error();
-    for (const replay::Frame& f : refFrames) report.referenceMs += f.milliseconds / static_cast<double>(refFrames.size());
-    if (!*ref) {
-      report.complete = false;
-      return report;
-    }
-    report.pictures.push_back(pictureOf("reference: 1024 steps, 160 shadow steps, strict (CPU)", refFrames.front()));
-  }
-
-  // One untimed pass first, so that the first setting timed does not also pay for a cold device (clocks, caches).
-  {
-    replay::RenderOptions warm = base;
-    warm.images = false;
-    auto done = renderTimed(renderer, trace, frames, warm, hooks, "warm-up (untimed)", [](const replay::Frame&) {});
-    if (!done) return done.error();
-    if (!*done) {
-      report.complete = false;
-      return report;
-    }
-  }
-
-  for (const std::string& knob : config.knobs) {
-    const std::vector<Setting> settings = settingsFor(knob, base);
-    std::vector<replay::Frame> effectsBase;  // the effects knob: "effects all" is what every saving must equal
-    if (settings.empty()) {
-      return badInput(fmt::format("unknown knob '{}': choose steps, shadow-steps, epsilon, mode, debris, effects", knob));
-    }
-    for (const Setting& setting : settings) {
-      const bool costOnly = knob == "debris";
-      const replay::Trace& scene = trace;
-      replay::Trace resimulated;
-      if (costOnly) resimulated = traceWithDebris(trace, setting.debris);
-      const replay::Trace& used = costOnly ? resimulated : scene;
-      AccuracyPoint point{knob, setting.label, setting.value, costOnly, 0.0, {}, {}};
-      std::vector<std::vector<double>> perFrame(frames.ticks.size());
-      std::vector<ImageError> errors;
-      for (std::uint32_t r = 0; r < config.repeats; ++r) {
-        replay::RenderOptions o = setting.options;
-        o.images = r == 0 && !costOnly;
-        std::size_t i = 0;
-        double sum = 0.0;
-        auto done = renderTimed(renderer, used, frames, o, hooks,
-                                fmt::format("{} ({}/{})", setting.label, r + 1, config.repeats), [&](const replay::Frame& f) {
-                                  perFrame[i].push_back(f.milliseconds);
-                                  sum += f.milliseconds;
-                                  if (o.images && knob == "effects") {
-                                    if (effectsBase.size() < frames.ticks.size()) effectsBase.push_back(f);
-                                    errors.push_back(imageError(effectsBase[i], f));
-                                  } else if (o.images) {
-                                    errors.push_back(imageError(refFrames[i], f));
-                                    if (i == 0 && setting.label == config.cheapLabel) {
-                                      report.pictures.push_back(pictureOf(setting.label + " (" + report.backend + ")", f));
-                                      report.pictures.push_back(differenceOf("difference x8", refFrames[i], f));
-                                    }
-                                  }
-                                  ++i;
-                                });
-        if (!done) return done.error();
-        if (!*done) {
-          report.complete = false;
-          report.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-          return report;
-        }
-        point.msRepeats.push_back(sum / static_cast<double>(frames.ticks.size()));
-      }
-      for (const std::vector<double>& ms : perFrame) point.msPerFrame += median(ms) / static_cast<double>(perFrame.size());
-      point.error = combine(errors);
-      report.points.push_back(point);
-    }
-  }
-  report.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  return report;
+  const auto finish = [&](bool complete) {
+    w.report.complete = complete;
+    w.report.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    return w.report;
+  };
+  auto done = renderReference(w, base);
+  if (done && *done) done = warmUp(w, base);
+  for (std::size_t k = 0; done && *done && k < config.knobs.size(); ++k) done = measureKnob(w, config.knobs[k], base);
+  if (!done) return done.error();
+  return finish(*done);
 }
 
 // ---- Results -----------------------------------------------------------------------------------------------------
@@ -283,9 +309,9 @@ json reportObject(const AccuracyReport& r) {
   }
   return {{"format", "radiance-accuracy-1"}, {"trace", r.traceName}, {"ticks", r.config.ticks},
           {"width", r.config.width}, {"height", r.config.height}, {"repeats", r.config.repeats},
-          {"base", {{"steps", 72}, {"shadow_steps", 160}, {"hit_epsilon", 0.001}, {"mode", replay::accuracyName(r.config.baseMode)},
+          {"base", {{"steps", limits::kDefaultRaySteps}, {"shadow_steps", limits::kMaxShadowSteps}, {"hit_epsilon", limits::kHitEpsilon}, {"mode", frame::accuracyName(r.config.baseMode)},
                     {"debris", "the trace's own"}}},
-          {"reference", {{"renderer", r.reference}, {"steps", 1024}, {"shadow_steps", 160}, {"mode", "strict"},
+          {"reference", {{"renderer", r.reference}, {"steps", limits::kReferenceRaySteps}, {"shadow_steps", limits::kMaxShadowSteps}, {"mode", "strict"},
                          {"ms_per_frame", r.referenceMs}}},
           {"backend", r.backend}, {"started", r.started}, {"wall_seconds", r.wallSeconds}, {"complete", r.complete},
           {"points", points}};
@@ -381,10 +407,11 @@ figure{display:inline-block;margin:8px;width:360px;vertical-align:top}img{image-
   page += html::kErrorBox;
   page += fmt::format("<p class=\"meta\"><span>trace</span> {} · <span>frames</span> {} · <span>size</span> {}x{} · "
                       "<span>repeats</span> {} (median) · <span>measured on</span> {} · <span>reference</span> {} "
-                      "(1024 steps, 160 shadow steps, strict; {:.0f} ms/frame) · <span>defaults</span> 72 steps, 160 "
-                      "shadow steps, epsilon 0.001, {} mode · <span>started</span> {}{}</p>\n",
+                      "({} steps, {} shadow steps, strict; {:.0f} ms/frame) · <span>defaults</span> {} steps, {} "
+                      "shadow steps, epsilon {}, {} mode · <span>started</span> {}{}</p>\n",
                       r.traceName, ticks, r.config.width, r.config.height, r.config.repeats, r.backend, r.reference,
-                      r.referenceMs, replay::accuracyName(r.config.baseMode), r.started,
+                      limits::kReferenceRaySteps, limits::kMaxShadowSteps, r.referenceMs, limits::kDefaultRaySteps,
+                      limits::kMaxShadowSteps, limits::kHitEpsilon, frame::accuracyName(r.config.baseMode), r.started,
                       r.complete ? "" : " · <b>INCOMPLETE</b>");
   page += "<h2>Reference, a cheap setting, and where they differ</h2>\n" + pictures;
   page += charts;

@@ -1,4 +1,4 @@
-// tools/bench/bench.h — the benchmark (SPEC §6): telemetry, the score and its outlier rules, statistics, the run
+// tools/bench/bench.h — the benchmark (docs/RULES.md, "The benchmark"): telemetry, the score and its outlier rules, statistics, the run
 // protocol over the Renderer interface, and the result files (JSON, CSV, self-contained HTML report).
 //
 //   Telemetry ........ one sample per 0.1 s of trace time; CSV in and out (`radiance score` re-scores any file)
@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include "replay/renderer.h"
+#include "frame/frame.h"
 
 namespace rad::bench {
 
@@ -48,7 +48,7 @@ std::string outlierReason(std::uint8_t flags);  // "high spike", "high burst of 
 
 // Linear interpolation between closest ranks: position p·(n−1) in the sorted values. NaN for an empty set.
 double percentile(std::vector<double> values, double p);
-// The outlier rules of SPEC §6 over one run's FPS samples in order; none flagged when n < 3.
+// The outlier rules of docs/RULES.md ("The benchmark") over one run's FPS samples in order; none flagged when n < 3.
 std::vector<std::uint8_t> findOutliers(std::span<const double> fps);
 // sqrt(W·H) · FPS · (1 + debris/320) · (1 + (balls−1)/4) · (1 + bricks/80) / 64
 double sampleScore(const Sample& s, std::uint32_t width, std::uint32_t height);
@@ -79,20 +79,19 @@ Scored scoreSamples(std::span<const Sample> samples, std::uint32_t width, std::u
 
 struct Settings {
   std::string preset;                 // the preset these settings started from
-  std::uint32_t width = 854, height = 480;
-  std::uint32_t debris = 80;          // debris cap the canonical traces are re-simulated with
-  std::uint32_t steps = 72;
+  std::uint32_t width = limits::kDefaultWidth, height = limits::kDefaultHeight;
+  std::uint32_t debris = limits::kDefaultDebrisCap;  // debris cap the canonical traces are re-simulated with
+  std::uint32_t steps = limits::kDefaultRaySteps;
   std::uint32_t frameStep = 1;        // render every k-th tick (k divides 6 or is 6)
   std::uint32_t runs = 1;             // 1 (single) or 4 (multi)
   std::uint32_t warmupTicks = 60;     // the warm-up renders the first second of bench_warmup
   std::uint32_t verifyFrames = 2;     // strict frames per run checked against the CPU reference
   std::uint32_t verifyWidth = 256, verifyHeight = 144;  // at most this size (the run's own if smaller)
-  replay::Accuracy accuracy = replay::Accuracy::Fast;
+  frame::Accuracy accuracy = frame::Accuracy::Fast;
   // The workload scored: 0 = the full reference workload (every effect evaluated, comparable with every other
   // score); shade::SAVE_ALL (`--effects needed`) = the engine with its savings.
   std::uint32_t savings = 0;
 };
-std::vector<std::string> presetNames();                 // default, rtx5090, extreme, quick
 Result<Settings> presetSettings(std::string_view name); // "RTX 5090" and "rtx5090" both name the 720p preset
 Status checkSettings(const Settings& s);
 
@@ -142,8 +141,8 @@ struct RunHooks {
 };
 
 // Runs the protocol with `renderer` (the back end measured) and `reference` (the CPU reference for the verification).
-Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tracesDir, replay::Renderer& renderer,
-                                 replay::Renderer& reference, const RunHooks& hooks);
+Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tracesDir, frame::Renderer& renderer,
+                                 frame::Renderer& reference, const RunHooks& hooks);
 
 // ---- Results -----------------------------------------------------------------------------------------------------
 
@@ -167,14 +166,14 @@ struct ImageError {
   double psnr = 0.0;
   std::uint64_t nonFinite = 0;
 };
-ImageError imageError(const replay::Frame& reference, const replay::Frame& test);
+ImageError imageError(const frame::Frame& reference, const frame::Frame& test);
 
 struct AccuracyConfig {
   std::uint32_t width = 128, height = 72;
   std::vector<std::uint32_t> ticks;           // frames of the trace
   std::uint32_t repeats = 3;                  // timing: the median of this many renders
   std::vector<std::string> knobs;             // steps, shadow-steps, epsilon, mode, debris
-  replay::Accuracy baseMode = replay::Accuracy::Fast;  // every setting but the swept one stays at the default
+  frame::Accuracy baseMode = frame::Accuracy::Fast;  // every setting but the swept one stays at the default
   std::string cheapLabel = "steps 16";        // the setting whose image is shown beside the reference
 };
 std::vector<std::string> accuracyKnobs();
@@ -205,7 +204,7 @@ struct AccuracyReport {
 };
 
 Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const replay::Trace& trace,
-                                        replay::Renderer& renderer, replay::Renderer& reference, const RunHooks& hooks);
+                                        frame::Renderer& renderer, frame::Renderer& reference, const RunHooks& hooks);
 std::string accuracyJson(const AccuracyReport& r);
 // `pngBase64[i]` is pictures[i] encoded (the caller owns image encoding).
 std::string accuracyHtml(const AccuracyReport& r, std::span<const std::string> pngBase64);

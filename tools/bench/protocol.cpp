@@ -1,4 +1,4 @@
-// tools/bench/protocol.cpp — presets and the run protocol of SPEC §6.
+// tools/bench/protocol.cpp — presets and the run protocol of docs/RULES.md ("The benchmark").
 //
 //   Presets .......... the four named workloads
 //   Traces ........... the canonical traces, verified before anything is timed
@@ -41,19 +41,13 @@ Settings make(const char* name, std::uint32_t w, std::uint32_t h, std::uint32_t 
 // Default and "RTX 5090" render every tick; Extreme renders one frame per 0.1 s sample (it is 20x the work of
 // Default per frame). The quick preset is sized to finish in about two minutes on 2 cores with lavapipe.
 const Preset kPresets[] = {
-    {"default", "Default", make("default", 854, 480, 80, 1)},
-    {"rtx5090", "RTX 5090", make("rtx5090", 1280, 720, 80, 1)},
+    {"default", "Default", make("default", limits::kDefaultWidth, limits::kDefaultHeight, limits::kDefaultDebrisCap, 1)},
+    {"rtx5090", "RTX 5090", make("rtx5090", 1280, 720, limits::kDefaultDebrisCap, 1)},
     {"extreme", "Extreme", make("extreme", 1920, 1080, 640, 6)},
-    {"quick", "Quick", make("quick", 96, 54, 80, 6)},
+    {"quick", "Quick", make("quick", 96, 54, limits::kDefaultDebrisCap, 6)},
 };
 
 }  // namespace
-
-std::vector<std::string> presetNames() {
-  std::vector<std::string> names;
-  for (const Preset& p : kPresets) names.emplace_back(p.name);
-  return names;
-}
 
 Result<Settings> presetSettings(std::string_view name) {
   for (const Preset& p : kPresets) {
@@ -71,11 +65,11 @@ Status checkSettings(const Settings& s) {
   if (s.debris > sim::kMaxDebrisCap || (s.debris != 0 && s.debris < sim::kMinDebrisCap)) {
     return badInput(fmt::format("--debris must be 0 or {}..{}, not {}", sim::kMinDebrisCap, sim::kMaxDebrisCap, s.debris));
   }
-  replay::RenderOptions o;
+  frame::RenderOptions o;
   o.width = s.width;
   o.height = s.height;
   o.steps = s.steps;
-  return replay::checkOptions(o);
+  return frame::checkOptions(o);
 }
 
 bool BenchResult::verified() const {
@@ -121,8 +115,8 @@ Result<LoadedTrace> loadCanonical(const std::string& dir, const std::string& nam
   return out;
 }
 
-replay::FrameSet runFrames(std::uint32_t firstTick, std::uint32_t lastTick, std::uint32_t step) {
-  replay::FrameSet set;
+frame::FrameSet runFrames(std::uint32_t firstTick, std::uint32_t lastTick, std::uint32_t step) {
+  frame::FrameSet set;
   for (std::uint32_t t = firstTick; t <= lastTick; t += step) set.ticks.push_back(t);
   return set;
 }
@@ -146,13 +140,13 @@ std::string localTime(const char* format) {
   return buf;
 }
 
-Result<bool> renderTimed(replay::Renderer& renderer, const replay::Trace& trace, const replay::FrameSet& frames,
-                         const replay::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
-                         const std::function<void(const replay::Frame&)>& onFrame) {
+Result<bool> renderTimed(frame::Renderer& renderer, const replay::Trace& trace, const frame::FrameSet& frames,
+                         const frame::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
+                         const std::function<void(const frame::Frame&)>& onFrame) {
   bool stopped = false;
   std::uint32_t done = 0;
   const Clock::time_point start = Clock::now();
-  const Status s = renderer.render(trace, frames, options, [&](const replay::Frame& f) -> Status {
+  const Status s = renderer.render(trace, frames, options, [&](const frame::Frame& f) -> Status {
     onFrame(f);
     ++done;
     if (hooks.progress) {
@@ -181,7 +175,7 @@ class RunRecorder {
   RunRecorder(std::uint32_t run, std::uint32_t frameStep, std::vector<Sample>& out)
       : run_(run), framesPerSample_(kTicksPerSample / frameStep), out_(out) {}
 
-  void add(const replay::Frame& f) {
+  void add(const frame::Frame& f) {
     if (!started_) {
       windowStart_ = f.startedMs;
       started_ = true;
@@ -225,31 +219,31 @@ std::vector<std::uint32_t> verifyTicks(std::uint32_t lastTick, std::uint32_t ste
   return ticks;
 }
 
-Result<bool> verifyRun(const Settings& s, std::uint32_t run, const replay::Trace& trace, replay::Renderer& renderer,
-                       replay::Renderer& reference, const RunHooks& hooks, std::vector<Verification>& out) {
-  replay::FrameSet frames{verifyTicks(trace.meta.ticks, s.frameStep, s.verifyFrames)};
+Result<bool> verifyRun(const Settings& s, std::uint32_t run, const replay::Trace& trace, frame::Renderer& renderer,
+                       frame::Renderer& reference, const RunHooks& hooks, std::vector<Verification>& out) {
+  frame::FrameSet frames{verifyTicks(trace.meta.ticks, s.frameStep, s.verifyFrames)};
   if (frames.ticks.empty()) return true;
-  replay::RenderOptions o;
+  frame::RenderOptions o;
   o.width = std::min(s.width, s.verifyWidth);
   o.height = std::min(s.height, s.verifyHeight);
   o.steps = s.steps;
-  o.accuracy = replay::Accuracy::Strict;
+  o.accuracy = frame::Accuracy::Strict;
   std::vector<std::uint64_t> expected;
   const std::string phase = fmt::format("verify run {}", run);
   auto ref = renderTimed(reference, trace, frames, o, hooks, phase + " (CPU reference)",
-                         [&](const replay::Frame& f) { expected.push_back(replay::hashHdr(f) ^ replay::hashDisplay(f)); });
+                         [&](const frame::Frame& f) { expected.push_back(frame::hashHdr(f) ^ frame::hashDisplay(f)); });
   if (!ref || !*ref) return ref;
   std::size_t i = 0;
-  return renderTimed(renderer, trace, frames, o, hooks, phase, [&](const replay::Frame& f) {
-    out.push_back({run, f.tick, expected[i++], replay::hashHdr(f) ^ replay::hashDisplay(f)});
+  return renderTimed(renderer, trace, frames, o, hooks, phase, [&](const frame::Frame& f) {
+    out.push_back({run, f.tick, expected[i++], frame::hashHdr(f) ^ frame::hashDisplay(f)});
   });
 }
 
 
 }  // namespace
 
-Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tracesDir, replay::Renderer& renderer,
-                                 replay::Renderer& reference, const RunHooks& hooks) {
+Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tracesDir, frame::Renderer& renderer,
+                                 frame::Renderer& reference, const RunHooks& hooks) {
   if (auto s = checkSettings(settings); !s) return s.error();
   BenchResult result;
   result.settings = settings;
@@ -267,7 +261,7 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
     runs.push_back(std::move(*t));
   }
 
-  replay::RenderOptions options;
+  frame::RenderOptions options;
   options.width = settings.width;
   options.height = settings.height;
   options.steps = settings.steps;
@@ -278,16 +272,16 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
   // Warm-up: pipelines built, caches and clocks up; nothing recorded.
   const std::uint32_t warmupLast = std::min(settings.warmupTicks, warmup->trace.meta.ticks);
   auto warmed = renderTimed(renderer, warmup->trace, runFrames(settings.frameStep, warmupLast, settings.frameStep),
-                            options, hooks, "warm-up", [](const replay::Frame&) {});
+                            options, hooks, "warm-up", [](const frame::Frame&) {});
   if (!warmed) return warmed.error();
   result.complete = *warmed;
 
   for (std::uint32_t r = 1; r <= settings.runs && result.complete; ++r) {
     const replay::Trace& trace = runs[r - 1].trace;
-    const replay::FrameSet frames = runFrames(settings.frameStep, trace.meta.ticks, settings.frameStep);
+    const frame::FrameSet frames = runFrames(settings.frameStep, trace.meta.ticks, settings.frameStep);
     RunRecorder recorder(r, settings.frameStep, result.samples);
     auto measured = renderTimed(renderer, trace, frames, options, hooks, fmt::format("run {}/{}", r, settings.runs),
-                                [&](const replay::Frame& f) { recorder.add(f); });
+                                [&](const frame::Frame& f) { recorder.add(f); });
     if (!measured) return measured.error();
     result.complete = *measured;
     if (!result.complete || settings.verifyFrames == 0) continue;

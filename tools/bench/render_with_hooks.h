@@ -9,9 +9,9 @@
 namespace rad::bench {
 
 // Renders `frames`, handing every frame to `onFrame`. Returns false when the stop flag ended it early.
-Result<bool> renderTimed(replay::Renderer& renderer, const replay::Trace& trace, const replay::FrameSet& frames,
-                         const replay::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
-                         const std::function<void(const replay::Frame&)>& onFrame);
+Result<bool> renderTimed(frame::Renderer& renderer, const replay::Trace& trace, const frame::FrameSet& frames,
+                         const frame::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
+                         const std::function<void(const frame::Frame&)>& onFrame);
 
 // Local time now, strftime-formatted ("%Y-%m-%d %H:%M:%S").
 std::string localTime(const char* format);

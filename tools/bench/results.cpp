@@ -93,7 +93,7 @@ json resultObject(const BenchResult& r) {
       {"workload", workloadName(s)},
       {"settings", {{"preset", s.preset}, {"width", s.width}, {"height", s.height}, {"debris", s.debris},
                     {"steps", s.steps}, {"frame_step", s.frameStep}, {"runs", s.runs}, {"warmup_ticks", s.warmupTicks},
-                    {"mode", replay::accuracyName(s.accuracy)}, {"verify_frames_per_run", s.verifyFrames},
+                    {"mode", frame::accuracyName(s.accuracy)}, {"verify_frames_per_run", s.verifyFrames},
                     {"verify_size", fmt::format("{}x{}", std::min(s.width, s.verifyWidth), std::min(s.height, s.verifyHeight))}}},
       {"environment", {{"backend", r.environment.backend}, {"device", r.environment.device},
                        {"driver", r.environment.driver}, {"vulkan", r.environment.vulkanVersion},
@@ -276,7 +276,7 @@ std::string reportHtml(const BenchResult& r) {
       cfg("preset", s.preset) + cfg("resolution", fmt::format("{}x{}", s.width, s.height)) +
       cfg("debris", std::to_string(s.debris)) + cfg("march steps", std::to_string(s.steps)) +
       cfg("frames", s.frameStep == 1 ? "every tick" : fmt::format("every {}th tick", s.frameStep)) +
-      cfg("runs", fmt::format("{} measured + warm-up", s.runs)) + cfg("mode", std::string(replay::accuracyName(s.accuracy))) +
+      cfg("runs", fmt::format("{} measured + warm-up", s.runs)) + cfg("mode", std::string(frame::accuracyName(s.accuracy))) +
       cfg("workload", workloadName(s)) + cfg("device", e.device) + cfg("driver", e.driver) +
       cfg("Vulkan", e.vulkanVersion) + cfg("back end", e.backend) + cfg("build", e.build) + cfg("machine", e.machine) +
       cfg("started", r.started) + cfg("wall time", fmt::format("{:.1f} s", r.wallSeconds));

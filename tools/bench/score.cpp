@@ -1,4 +1,4 @@
-// tools/bench/score.cpp — the score, the outlier rules and the statistics, exactly as SPEC §6 states them.
+// tools/bench/score.cpp — the score, the outlier rules and the statistics, exactly as docs/RULES.md ("The benchmark") states them.
 //
 // Everything here is double precision over the telemetry as written to the CSV (shortest round-trip decimal), so
 // `radiance score` on a benchmark's own CSV reproduces the benchmark's score to the last bit.

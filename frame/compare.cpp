@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "renderer.h"
+#include "frame/frame.h"
 
-namespace rad::replay {
+namespace rad::frame {
 namespace {
 
 // Maps float bits onto integers that are ordered like the floats, so that subtraction counts representable values.
@@ -71,4 +71,4 @@ FrameDiff compareFrames(const Frame& ref, const Frame& test) {
   return d;
 }
 
-}  // namespace rad::replay
+}  // namespace rad::frame

@@ -1,6 +1,6 @@
 // sim/result.h — Result<T>: the error-returning convention at every Radiance API boundary.
 //
-// No exceptions cross an API boundary. A failure carries the process exit status it maps to (SPEC §7) and a one-line
+// No exceptions cross an API boundary. A failure carries the process exit status it maps to (docs/RULES.md, "Exit statuses") and a one-line
 // message meant for a human: what went wrong, where (file, byte offset, line), and what to do when that is obvious.
 #pragma once
 #include <string>
@@ -9,7 +9,7 @@
 
 namespace rad {
 
-// Exit statuses of the `radiance` command (SPEC §7). Other tools rely on these numbers.
+// Exit statuses of the `radiance` command (docs/RULES.md, "Exit statuses"). Other tools rely on these numbers.
 enum class Exit : int {
   Ok = 0,
   CheckFailed = 1,  // desync, image mismatch, threshold exceeded

@@ -1,9 +1,11 @@
-// replay/renderer.h — the one narrow interface both renderers implement: render these frames of this trace with
-// these settings. The benchmark, validation and accuracy tools sit on it and never ask which back end runs.
+// frame/frame.h — the one narrow interface both renderers implement: render this sequence of sim states with these
+// settings. The benchmark, validation, accuracy, the play window and bug reports sit on it and never ask which back
+// end runs. Public interface of `radiance_frame`, the component between replay (traces) and the back ends.
 //
 //   Options .......... size, march budgets, accuracy mode, threads, diagnostics
 //   Frames ........... which ticks to render (`A:B[:STEP]`), sizes and presets
 //   Frame ............ what a renderer hands back: HDR and display images, diagnostics, counts, timing
+//   Frame sources .... the states to render, one per frame: a trace walk, or a live game (the play window)
 //   Renderer ......... the interface
 //   Scene packing .... sim state -> the std430 scene both back ends read (shared, so both see the same bytes)
 #pragma once
@@ -14,10 +16,14 @@
 #include <string_view>
 #include <vector>
 
-#include "replay.h"
-#include "shade/layout.h"
+#include "base/limits.h"
+#include "replay/replay.h"
+#include "shade/contract.h"
 
-namespace rad::replay {
+namespace rad::frame {
+
+using replay::RenderSettings;
+using replay::Trace;
 
 // ---- Options -----------------------------------------------------------------------------------------------------
 
@@ -28,19 +34,23 @@ std::string_view accuracyName(Accuracy a);
 std::uint32_t savingsOf(std::string_view effects);
 std::string_view effectsName(std::uint32_t savings);
 
-inline constexpr std::uint32_t kMaxWidth = 3840;
-inline constexpr std::uint32_t kMaxHeight = 2160;
+inline constexpr std::uint32_t kMaxWidth = limits::kMaxWidth;
+inline constexpr std::uint32_t kMaxHeight = limits::kMaxHeight;
+static_assert(limits::kMaxRaySteps == shade::MAX_RAY_STEPS && limits::kMaxShadowSteps == shade::MAX_SHADOW_STEPS &&
+              limits::kMaxDebrisCap == shade::MAX_DEBRIS, "base/limits.h and shade/contract.h must agree");
 
+// The one settings struct every front end fills (render, validate, bench, accuracy, the play window, bug reports).
 struct RenderOptions {
-  std::uint32_t width = 854;
-  std::uint32_t height = 480;
+  std::uint32_t width = limits::kDefaultWidth;
+  std::uint32_t height = limits::kDefaultHeight;
   std::optional<std::uint32_t> steps;  // primary-ray budget; default: the trace's setting at each frame
-  std::uint32_t shadowSteps = shade::MAX_SHADOW_STEPS;
-  float hitEpsilon = 0.001f;
+  std::uint32_t shadowSteps = limits::kMaxShadowSteps;
+  float hitEpsilon = limits::kHitEpsilon;
   Accuracy accuracy = Accuracy::Strict;
   unsigned threads = 0;  // CPU back end: 0 = every core
   bool diagnostics = false;
   bool images = true;  // false: timing and counts only (the benchmark); a GPU then reads nothing back
+  bool displayOnly = false;  // with images: only the display image (a window); hdr, diagnostics and counts stay empty
   // Work the renderer may skip because it cannot change a bit of the frame (shade::SAVE_*): every saving by default;
   // 0 (`--effects all`) evaluates every object at every step and runs every pass: the full reference workload.
   std::uint32_t savings = shade::SAVE_ALL;
@@ -116,12 +126,56 @@ std::uint64_t ulpDistance(float a, float b);
 // Called once per rendered frame, in tick order; an error stops the render and is returned by render().
 using FrameSink = std::function<Status(const Frame&)>;
 
+// ---- Frame sources -----------------------------------------------------------------------------------------------
+
+// What a renderer renders: one sim state per frame, and every tick stepped between two frames (a GPU back end steps
+// the debris of each of those ticks with its own physics kernel, so it must see them all).
+enum class Advance {
+  Continue,  // state() is the previous frame's state stepped tick by tick; onTick saw each of those ticks
+  Jump,      // state() was replaced (the first frame, a seek, a restart): a renderer re-uploads what it keeps
+  End,       // no more frames
+};
+// Called after every tick stepped between two frames with the state after it and what the tick did.
+using TickHook = std::function<Status(const sim::State& after, const sim::TickReport& report)>;
+
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  // Moves to the next frame to render.
+  virtual Result<Advance> advance(const TickHook& onTick) = 0;
+  // The state and the render settings of the current frame (valid after an advance that did not return End).
+  virtual const sim::State& state() const = 0;
+  virtual RenderSettings settings() const = 0;
+};
+
+// The frames `frames` of `trace`: seeks through keyframes to the first, then steps the recorded inputs.
+class TraceFrames final : public FrameSource {
+ public:
+  TraceFrames(const Trace& trace, const FrameSet& frames) : trace_(trace), frames_(frames) {}
+  Result<Advance> advance(const TickHook& onTick) override;
+  const sim::State& state() const override { return state_; }
+  RenderSettings settings() const override;
+
+ private:
+  const Trace& trace_;
+  const FrameSet& frames_;
+  std::size_t next_ = 0;
+  sim::State state_{};
+};
+
+// ---- Renderer ----------------------------------------------------------------------------------------------------
+
 class Renderer {
  public:
   virtual ~Renderer() = default;
   virtual std::string name() const = 0;  // "cpu (oneTBB, 2 threads)", "gpu: NVIDIA H100 ...", ...
-  virtual Status render(const Trace& trace, const FrameSet& frames, const RenderOptions& options,
-                        const FrameSink& sink) = 0;
+  // Renders every frame `frames` yields until End, calling `sink` for each in order.
+  virtual Status renderFrames(FrameSource& frames, const RenderOptions& options, const FrameSink& sink) = 0;
+  // The frames `frames` of `trace`.
+  Status render(const Trace& trace, const FrameSet& frames, const RenderOptions& options, const FrameSink& sink) {
+    TraceFrames source(trace, frames);
+    return renderFrames(source, options, sink);
+  }
 };
 
 // ---- Scene packing -----------------------------------------------------------------------------------------------
@@ -137,8 +191,4 @@ struct PackedScene {
 PackedScene packScene(const sim::State& state, const RenderSettings& settings, const RenderOptions& options);
 shade::DebrisShape debrisShape(const sim::Particle& p);
 
-// Walks the trace to each frame's tick (seeking through keyframes to the first) and calls `visit` with the state.
-Status forEachFrameState(const Trace& trace, const FrameSet& frames,
-                         const std::function<Status(const sim::State&, const RenderSettings&)>& visit);
-
-}  // namespace rad::replay
+}  // namespace rad::frame

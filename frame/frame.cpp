@@ -1,5 +1,5 @@
-// replay/renderer.cpp — what both renderers share: option checks, frame sets, sizes, scene packing, frame hashes.
-#include "renderer.h"
+// frame/frame.cpp — what both renderers share: option checks, frame sets, sizes, scene packing, frame hashes.
+#include "frame/frame.h"
 
 #include <algorithm>
 #include <cstring>
@@ -10,9 +10,9 @@
 
 #include <charconv>
 
-#include "shade/debris.h"
+#include "shade/shapes.h"
 
-namespace rad::replay {
+namespace rad::frame {
 namespace {
 
 bool parseU32(std::string_view s, std::uint32_t& out) {
@@ -200,9 +200,7 @@ PackedScene packScene(const sim::State& state, const RenderSettings& settings, c
     if (b.state == sim::kBallInactive) continue;
     shade::SceneBall& sb = scene.data.balls[balls++];
     sb.pos = glm::vec4(b.x, b.y, 0.0f, shade::BALL_RADIUS);
-    sb.colour = glm::vec4(shade::vec3(static_cast<float>(b.colour & 0xffu), static_cast<float>((b.colour >> 8u) & 0xffu),
-                                      static_cast<float>((b.colour >> 16u) & 0xffu)) * 0.003921569f,
-                          1.0f);
+    sb.colour = glm::vec4(shade::unpackColour(b.colour), 1.0f);
   }
   f.ballCount = balls;
   f.lightCount = std::min(balls, shade::MAX_BALL_LIGHTS);
@@ -223,16 +221,24 @@ PackedScene packScene(const sim::State& state, const RenderSettings& settings, c
   return scene;
 }
 
-Status forEachFrameState(const Trace& trace, const FrameSet& frames,
-                         const std::function<Status(const sim::State&, const RenderSettings&)>& visit) {
-  if (frames.ticks.empty()) return success();
-  auto state = stateAt(trace, frames.ticks.front());
-  if (!state) return state.error();
-  for (std::uint32_t tick : frames.ticks) {
-    while (state->game.tick < tick) sim::step(*state, trace.inputs[state->game.tick]);
-    if (auto s = visit(*state, renderSettingsAt(trace, tick)); !s) return s;
+Result<Advance> TraceFrames::advance(const TickHook& onTick) {
+  if (next_ == frames_.ticks.size()) return Advance::End;
+  const std::uint32_t tick = frames_.ticks[next_++];
+  if (next_ == 1) {
+    auto start = replay::stateAt(trace_, tick);
+    if (!start) return start.error();
+    state_ = std::move(*start);
+    return Advance::Jump;
   }
-  return success();
+  while (state_.game.tick < tick) {
+    const sim::TickReport report = sim::step(state_, trace_.inputs[state_.game.tick]);
+    if (onTick) {
+      if (auto s = onTick(state_, report); !s) return s.error();
+    }
+  }
+  return Advance::Continue;
 }
 
-}  // namespace rad::replay
+RenderSettings TraceFrames::settings() const { return replay::renderSettingsAt(trace_, state_.game.tick); }
+
+}  // namespace rad::frame

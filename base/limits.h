@@ -1,0 +1,44 @@
+// base/limits.h — the one home of Radiance's defaults and limits. Every command line, help text, the benchmark,
+// the accuracy sweep, the trace reader and the play window take their numbers from here; docs/RULES.md explains them.
+// The shading code (shade/) carries the same budgets for the GPU as GLSL constants; frame/frame.h checks that the two
+// agree at compile time.
+#pragma once
+#include <cstdint>
+
+namespace rad::limits {
+
+// ---- Ray marching ------------------------------------------------------------------------------------------------
+inline constexpr std::uint32_t kDefaultRaySteps = 72;   // primary-ray budget
+inline constexpr std::uint32_t kMinRaySteps = 1;
+inline constexpr std::uint32_t kMaxRaySteps = 1024;
+inline constexpr std::uint32_t kRayStepsKeyStep = 8;    // the play window's [ and ]
+inline constexpr std::uint32_t kMaxShadowSteps = 160;   // soft-shadow budget, also the default
+inline constexpr float kHitEpsilon = 0.001f;            // a primary ray hits below this scene distance
+inline constexpr std::uint32_t kReferenceRaySteps = 1024;  // the accuracy sweep's reference
+
+// ---- Frame sizes -------------------------------------------------------------------------------------------------
+inline constexpr std::uint32_t kDefaultWidth = 854;  // 480p
+inline constexpr std::uint32_t kDefaultHeight = 480;
+inline constexpr std::uint32_t kMaxWidth = 3840;     // 4K
+inline constexpr std::uint32_t kMaxHeight = 2160;
+
+// ---- Debris ------------------------------------------------------------------------------------------------------
+inline constexpr std::uint32_t kDefaultDebrisCap = 80;
+inline constexpr std::uint32_t kMinDebrisCap = 8;
+inline constexpr std::uint32_t kMaxDebrisCap = 8192;
+inline constexpr std::uint32_t kDebrisCapStep = 32;  // N / M in the play window, and the sim's cap buttons
+inline constexpr std::uint32_t kDebrisPresets[] = {0, 80, 320, 640};
+
+// ---- Render settings a trace carries -----------------------------------------------------------------------------
+inline constexpr float kDefaultBrightness = 1.0f;
+inline constexpr float kDefaultGlow = 1.0f;
+inline constexpr float kSettingKeyStep = 0.1f;  // brightness and glow per key press
+inline constexpr float kMaxBrightness = 10.0f;
+inline constexpr float kMaxGlow = 10.0f;
+
+// ---- Time --------------------------------------------------------------------------------------------------------
+inline constexpr int kTicksPerSecond = 60;
+inline constexpr std::uint32_t kDefaultKeyframeInterval = 600;  // 10 s of game time
+inline constexpr std::uint32_t kMaxTicks = 60u * 60u * 60u * 4u;  // 4 hours: anything longer is not a trace we made
+
+}  // namespace rad::limits
