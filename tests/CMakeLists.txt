@@ -35,6 +35,8 @@ add_test(NAME glsl.SharedHeadersCompile
 add_test(NAME glsl.SharedHeadersHaveNoSwizzles
   COMMAND sh -c "! grep -nE '[.](xyz|xy|yz|xz|zw|xyzw|rgb|rgba|rg)[^a-zA-Z0-9_]' ${PROJECT_SOURCE_DIR}/shade/*.h")
 
+add_subdirectory(play)
+
 if(RADIANCE_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -52,8 +52,8 @@ void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys) 
     ms.reserve(samples_.size());
     for (const Sample& s : samples_) ms.push_back(static_cast<float>(s.gpuMs));
     const float top = ms.empty() ? 1.0f : std::max(1.0f, *std::max_element(ms.begin(), ms.end()) * 1.2f);
-    const std::string overlay = fmt::format("GPU ms, last {:.0f} s (max {:.1f})", kGraphSeconds, top / 1.2f);
-    ImGui::PlotLines("##gpu", ms.data(), static_cast<int>(ms.size()), 0, overlay.c_str(), 0.0f, top, ImVec2(220, 40));
+    ImGui::TextDisabled("GPU ms, last %.0f s (top %.1f)", kGraphSeconds, static_cast<double>(top));
+    ImGui::PlotLines("##gpu", ms.data(), static_cast<int>(ms.size()), 0, nullptr, 0.0f, top, ImVec2(220, 36));
     if (in.paused) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.2f, 1.0f), "PAUSED");
     ImGui::Text("tick %u (%.1f s)", in.tick, in.tick / 60.0);
     if (in.watching) {

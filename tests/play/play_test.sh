@@ -1,0 +1,153 @@
+#!/usr/bin/env bash
+# tests/play/play_test.sh RADIANCE OUT TRACE_INPUTS — `radiance play` end to end on the default Vulkan device
+# (lavapipe in CI) under Xvfb, with the validation layers on (RADIANCE_VK_VALIDATION=1):
+#   1. bad input: an unknown --vsync, a damaged --trace, no display without --headless: exit 2/3, nothing written
+#   2. the window, keys injected with xdotool (Space, D held ~1 s, 3, V, ], B, F2 twice, a resize), quit with Q: the
+#      trace verifies, its inputs hold the presses in order, the RGB split gives 3+ balls, the steps event is there,
+#      the validation layers stayed silent; then watched (`--trace`) to its end, in sync
+#   3. strict, --no-hud, window at the render size: the screenshot equals `render --backend cpu` of the written
+#      trace bit for bit, for the window presenter and for the offscreen presenter (--headless)
+#   4. each VSync mode presents with the validation layers silent; a surface without IMMEDIATE falls back and says so
+set -euo pipefail
+radiance=$(realpath "$1")
+out=$2
+inputs=$(realpath "$3")
+rm -rf "$out"
+mkdir -p "$out"
+cd "$out"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+export RADIANCE_VK_VALIDATION=1
+start=$(date +%s)
+for tool in Xvfb xdotool compare; do command -v $tool >/dev/null || fail "$tool is not installed (tools/test.sh installs it)"; done
+
+# Pixels of two PNGs: ImageMagick's count of differing pixels (AE), 0 when identical.
+same_pixels() {
+  local ae
+  ae=$(compare -metric AE "$1" "$2" null: 2>&1) || true
+  [ "$ae" = "0" ] || fail "$1 and $2 differ in $ae pixels"
+}
+silent_layers() {
+  ! grep -q "Vulkan validation" "$1" || { grep "Vulkan validation" "$1" | head -5; fail "$1: validation messages"; }
+  grep -q "validation messages: 0" "$1" || fail "$1: no 'validation messages: 0' summary"
+}
+
+# ---- 1. bad input --------------------------------------------------------------------------------------------------
+mkdir bad && cd bad
+set +e
+"$radiance" play --vsync sometimes --headless >log 2>&1; rc=$?
+set -e
+[ $rc -eq 2 ] || fail "unknown --vsync: exit $rc, wanted 2"
+grep -q "unknown mode 'sometimes'" log || fail "unknown --vsync: message: $(cat log)"
+"$radiance" record --seed 5 --ticks 120 -o ok.rtrace >/dev/null
+head -c 200 ok.rtrace >damaged.rtrace
+set +e
+"$radiance" play --trace damaged.rtrace --headless >log 2>&1; rc=$?
+set -e
+[ $rc -eq 2 ] || fail "damaged --trace: exit $rc, wanted 2 ($(cat log))"
+set +e
+env -u DISPLAY -u WAYLAND_DISPLAY "$radiance" play --size 32x18 >log 2>&1; rc=$?
+set -e
+[ $rc -eq 3 ] || fail "no display: exit $rc, wanted 3"
+grep -q -- "--headless" log || fail "no display: the message does not say --headless: $(cat log)"
+[ "$(ls | sort | tr '\n' ' ')" = "damaged.rtrace log ok.rtrace " ] || fail "bad input wrote files: $(ls)"
+cd ..
+echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), nothing written"
+
+# ---- Xvfb ----------------------------------------------------------------------------------------------------------
+display=""
+for n in $(seq $((100 + $$ % 100)) 299); do
+  [ -e /tmp/.X$n-lock ] || [ -e /tmp/.X11-unix/X$n ] && continue
+  Xvfb ":$n" -screen 0 640x480x24 -nolisten tcp >xvfb.log 2>&1 &
+  xvfb=$!
+  for _ in $(seq 50); do [ -e /tmp/.X11-unix/X$n ] && break; sleep 0.1; done
+  if kill -0 $xvfb 2>/dev/null && [ -e /tmp/.X11-unix/X$n ]; then display=":$n"; break; fi
+done
+[ -n "$display" ] || fail "Xvfb did not start"
+trap 'kill $xvfb 2>/dev/null || true' EXIT
+export DISPLAY=$display
+
+# ---- 2. the window, played with keys -------------------------------------------------------------------------------
+"$radiance" play --size 64x36 --seed 11 --record keys.rtrace >keys.log 2>&1 &
+game=$!
+wid=$(timeout 60 xdotool search --sync --name '^Radiance$' | head -1) || fail "no window appeared"
+xdotool windowfocus --sync "$wid" 2>/dev/null || true
+sleep 4  # the first frame (lavapipe compiles the kernels)
+key() { xdotool key --clearmodifiers "$@"; sleep 0.6; }
+key space
+xdotool keydown d; sleep 1.2; xdotool keyup d; sleep 0.4
+key 3
+key v
+key bracketright
+key b
+key F2
+key F2
+xdotool windowsize "$wid" 96 54; sleep 1
+key q
+timeout 90 tail --pid=$game -f /dev/null || { kill $game; fail "play did not quit on Q"; }
+wait $game || { cat keys.log; fail "play exited $?"; }
+[ -f keys.rtrace ] || fail "no trace written"
+grep -q "trace written to keys.rtrace" keys.log || fail "the exit line does not name the trace: $(tail -3 keys.log)"
+"$radiance" trace verify keys.rtrace >verify.log || { cat verify.log; fail "the played trace does not verify"; }
+"$inputs" keys.rtrace >inputs.txt
+first() { awk -v b="$1" '$2 == b { print $1; exit }' inputs.txt; }
+launch=$(first launch); right=$(first right); rgb=$(first rgb); debris=$(first debris); autoplay=$(first autoplay)
+rights=$(grep -c ' right$' inputs.txt || true)
+for v in launch right rgb debris autoplay; do [ -n "${!v}" ] || { cat inputs.txt; fail "no '$v' input recorded"; }; done
+[ "$launch" -lt "$right" ] && [ "$right" -lt "$rgb" ] && [ "$rgb" -lt "$debris" ] && [ "$debris" -le "$autoplay" ] ||
+  { cat inputs.txt; fail "inputs out of order: launch $launch, right $right, rgb $rgb, debris $debris, autoplay $autoplay"; }
+[ "$rights" -ge 2 ] || fail "D held ~1 s gave $rights tick(s) of 'right'"
+for v in launch rgb debris autoplay; do
+  [ "$(grep -c " $v\$" inputs.txt)" -eq 1 ] || fail "'$v' pressed once but recorded $(grep -c " $v\$" inputs.txt) times"
+done
+balls=$("$radiance" trace dump keys.rtrace --tick $((rgb + 1)) --json | grep -c '"state": "flying"\|"state": "held"' || true)
+[ "$balls" -ge 3 ] || fail "after the RGB split (tick $rgb): $balls balls"
+"$radiance" trace info keys.rtrace --json >info.json
+tr -d ' \n' <info.json | grep -q '"setting":"steps","tick":[0-9]*,"value":80.0}' || { cat info.json; fail "no steps 80 render event"; }
+grep -q "vsync on" keys.log && grep -q "vsync triple" keys.log || fail "F2 did not switch vsync: $(cat keys.log)"
+silent_layers keys.log
+echo "  window + keys: launch@$launch right@$right x$rights rgb@$rgb ($balls balls) debris@$debris autoplay@$autoplay; verifies; $(grep -o 'validation messages: 0' keys.log)"
+
+# Watched to the end in the window, the recorded hashes checked every tick.
+ticks=$(grep -o '"ticks": [0-9]*' info.json | grep -o '[0-9]*$')
+"$radiance" play --trace keys.rtrace --quit-after-ticks "$ticks" --no-hud >watch.log 2>&1 &
+watcher=$!
+wid=$(timeout 60 xdotool search --sync --name 'watching' | head -1) || fail "no watch window"
+sleep 3
+xdotool windowfocus --sync "$wid" 2>/dev/null || true
+xdotool key --clearmodifiers End
+timeout 120 tail --pid=$watcher -f /dev/null || { kill $watcher; fail "watching did not end"; }
+wait $watcher || { cat watch.log; fail "watch exited $?"; }
+grep -q "in sync with the recording" watch.log || fail "watch: $(cat watch.log)"
+silent_layers watch.log
+echo "  watch: $ticks ticks, in sync"
+
+# ---- 3. strict screenshots equal the CPU reference -----------------------------------------------------------------
+printf '2 launch\n6 right 10\n14 rgb\n16 steps 64\n' >strict.txt
+for presenter in window headless; do
+  flag=""; [ $presenter = headless ] && flag=--headless
+  "$radiance" play $flag --size 48x27 --mode strict --no-hud --seed 4 --script strict.txt --quit-after-ticks 24 \
+    --screenshot 18:$presenter.png --record $presenter.rtrace >$presenter.log 2>&1 || { cat $presenter.log; fail "$presenter strict run"; }
+  "$radiance" render --trace $presenter.rtrace --backend cpu --frames 18 --size 48x27 --mode strict --no-exr \
+    -o cpu_$presenter >/dev/null
+  same_pixels $presenter.png cpu_$presenter/frame_000018.png
+  silent_layers $presenter.log
+done
+grep -q "offscreen ring" headless.log || fail "--headless did not use the offscreen ring here"
+echo "  strict screenshots: window and offscreen ring identical to the CPU reference"
+
+# ---- 4. VSync modes ------------------------------------------------------------------------------------------------
+for mode in off on triple; do
+  "$radiance" play --size 32x18 --seed 2 --vsync $mode --quit-after-ticks 12 --record v_$mode.rtrace >v_$mode.log 2>&1 ||
+    { cat v_$mode.log; fail "vsync $mode"; }
+  silent_layers v_$mode.log
+  grep -q "played 12 ticks" v_$mode.log || fail "vsync $mode: $(tail -2 v_$mode.log)"
+done
+RADIANCE_PLAY_PRESENT_MODES=fifo "$radiance" play --size 32x18 --seed 2 --vsync off --quit-after-ticks 6 \
+  --record fallback.rtrace >fallback.log 2>&1 || { cat fallback.log; fail "fallback run"; }
+grep -q "IMMEDIATE unsupported by this surface, fell back to FIFO" fallback.log || fail "no fallback message: $(cat fallback.log)"
+silent_layers fallback.log
+"$radiance" play --headless --size 32x18 --seed 2 --vsync on --quit-after-ticks 6 --record ring_on.rtrace >ring_on.log 2>&1 ||
+  { cat ring_on.log; fail "ring vsync on"; }
+silent_layers ring_on.log
+echo "  vsync off/on/triple presented with silent layers; IMMEDIATE -> FIFO fallback said so"
+echo "play test passed in $(( $(date +%s) - start )) s"
