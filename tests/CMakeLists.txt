@@ -6,6 +6,7 @@ target_link_libraries(radiance_tests PRIVATE radiance_bench radiance_replay radi
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(radiance_tests PRIVATE
   RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
+  RADIANCE_SANITIZED=$<BOOL:${RADIANCE_SANITIZE}>
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
 add_dependencies(radiance_tests radiance)
 gtest_discover_tests(radiance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
@@ -18,6 +19,19 @@ target_link_libraries(radiance_gpu_tests PRIVATE radiance_render_gpu radiance_re
 target_compile_definitions(radiance_gpu_tests PRIVATE RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
   RADIANCE_SANITIZED=$<BOOL:${RADIANCE_SANITIZE}>
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
+# The kernel that runs shade/exact.h alone (compiled and marked NoContraction like the strict kernels).
+set(exact_spv ${CMAKE_CURRENT_BINARY_DIR}/exact_check.raw.spv)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h
+  COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -I${CMAKE_BINARY_DIR}/include/shade
+          --depfile ${exact_spv}.d ${CMAKE_CURRENT_SOURCE_DIR}/glsl/exact_check.comp -o ${exact_spv} --quiet
+  COMMAND spirv_tool --no-contraction ${exact_spv} ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h kSpvExactCheck
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/glsl/exact_check.comp spirv_tool
+  DEPFILE ${exact_spv}.d
+  COMMENT "SPIR-V: exact_check (strict)"
+  VERBATIM)
+target_sources(radiance_gpu_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h)
+target_include_directories(radiance_gpu_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME gpu.Suite COMMAND radiance_gpu_tests)
 set_tests_properties(gpu.Suite PROPERTIES TIMEOUT 1200)
 

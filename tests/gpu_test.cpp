@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +21,8 @@
 
 #include "render_cpu/render_cpu.h"
 #include "render_gpu/render_gpu.h"
+#include "shade/exact.h"
+#include "exact_check_spv.h"  // kSpvExactCheck: tests/glsl/exact_check.comp
 #include "test_paths.h"
 
 namespace rad {
@@ -274,6 +278,301 @@ TEST_F(Gpu, DeviceIsListedWithFloatControls) {
   }
   vkDestroyInstance(instance, nullptr);
   EXPECT_TRUE(found) << "the chosen device " << chosen.uuid << " is not among the instance's devices";
+}
+
+// shade/exact.h's division and square root in a GPU kernel of their own (tests/glsl/exact_check.comp, NoContraction
+// like the strict kernels) over millions of inputs, bit for bit against the CPU: IEEE where the quotient is normal, and
+// the same header compiled as C++ elsewhere (flush to zero, saturation). Own instance on the renderer's device (by
+// UUID), with the validation layers when they are installed.
+VkBool32 VKAPI_PTR countExactMessage(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
+                                     const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+  ++*static_cast<int*>(user);
+  ADD_FAILURE() << "validation: " << data->pMessage;
+  return VK_FALSE;
+}
+
+std::vector<std::uint32_t> exactOperands(std::uint32_t count) {
+  std::vector<std::uint32_t> v(2 * static_cast<std::size_t>(count));
+  std::uint64_t s = 42;
+  auto next = [&s] {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<std::uint32_t>((z ^ (z >> 31)) >> 32);
+  };
+  for (std::uint32_t i = 0; i < count; ++i) {
+    std::uint32_t a = next(), b = next();
+    switch (i % 8) {
+      case 0:  // the whole exponent range
+        a = (a & 0x807FFFFFu) | ((1u + next() % 254u) << 23);
+        b = (b & 0x807FFFFFu) | ((1u + next() % 254u) << 23);
+        break;
+      case 1: a = a | 0x007FFFFFu; break;                                          // all-ones numerator mantissa
+      case 2: b = b | 0x007FFFFFu; break;                                          // all-ones denominator mantissa
+      case 3:  // consecutive numerator mantissas
+        a = (a & 0x7F800000u) | ((i >> 3) & 0x007FFFFFu);
+        b = 0x3F800000u | (b & 0x007FFFFFu);
+        break;
+      case 4:  // consecutive denominator mantissas against 2 - ulp
+        b = (a & 0xFF800000u) | ((i >> 3) & 0x007FFFFFu);
+        a = 0x3FFFFFFFu;
+        break;
+      default:  // [2^-60, 2^60]
+        a = (a & 0x807FFFFFu) | ((67u + next() % 121u) << 23);
+        b = (b & 0x807FFFFFu) | ((67u + next() % 121u) << 23);
+    }
+    if ((a & 0x7F800000u) == 0x7F800000u) a &= 0xBFFFFFFFu;  // keep operands finite and normal
+    if ((b & 0x7F800000u) == 0x7F800000u) b &= 0xBFFFFFFFu;
+    if ((a & 0x7F800000u) == 0u) a |= 0x00800000u;
+    if ((b & 0x7F800000u) == 0u) b |= 0x00800000u;
+    v[2 * i] = a;
+    v[2 * i + 1] = b;
+  }
+  return v;
+}
+
+TEST_F(Gpu, ExactDivisionAndSquareRootKernelMatchesTheCpu) {
+  const std::uint32_t batch = 4000000, batches = RADIANCE_SANITIZED ? 1 : 4;
+  const std::string uuid = gpu_->device().uuid;
+
+  std::vector<const char*> layers, extensions;
+  std::uint32_t nl = 0;
+  vkEnumerateInstanceLayerProperties(&nl, nullptr);
+  std::vector<VkLayerProperties> available(nl);
+  vkEnumerateInstanceLayerProperties(&nl, available.data());
+  for (const VkLayerProperties& l : available) {
+    if (std::string(l.layerName) == "VK_LAYER_KHRONOS_validation") {
+      layers.push_back("VK_LAYER_KHRONOS_validation");
+      extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    }
+  }
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.apiVersion = VK_API_VERSION_1_1;
+  VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  ci.pApplicationInfo = &app;
+  ci.enabledLayerCount = static_cast<std::uint32_t>(layers.size());
+  ci.ppEnabledLayerNames = layers.data();
+  ci.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
+  ci.ppEnabledExtensionNames = extensions.data();
+  VkInstance instance = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreateInstance(&ci, nullptr, &instance), VK_SUCCESS);
+  int messages = 0;
+  VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+  if (!layers.empty()) {
+    VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    mi.messageSeverity =
+        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
+    mi.pfnUserCallback = countExactMessage;
+    mi.pUserData = &messages;
+    auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
+    ASSERT_NE(create, nullptr);
+    ASSERT_EQ(create(instance, &mi, nullptr, &messenger), VK_SUCCESS);
+  }
+
+  std::uint32_t n = 0;
+  vkEnumeratePhysicalDevices(instance, &n, nullptr);
+  std::vector<VkPhysicalDevice> physical(n);
+  vkEnumeratePhysicalDevices(instance, &n, physical.data());
+  VkPhysicalDevice pd = VK_NULL_HANDLE;
+  for (VkPhysicalDevice p : physical) {
+    VkPhysicalDeviceIDProperties id{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES};
+    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    props.pNext = &id;
+    vkGetPhysicalDeviceProperties2(p, &props);
+    std::string u;
+    for (std::uint8_t byte : id.deviceUUID) u += fmt::format("{:02x}", byte);
+    if (u == uuid) pd = p;
+  }
+  ASSERT_NE(pd, VK_NULL_HANDLE);
+  std::uint32_t nq = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(pd, &nq, nullptr);
+  std::vector<VkQueueFamilyProperties> families(nq);
+  vkGetPhysicalDeviceQueueFamilyProperties(pd, &nq, families.data());
+  std::uint32_t family = nq;
+  for (std::uint32_t f = 0; f < nq && family == nq; ++f) {
+    if (families[f].queueFlags & VK_QUEUE_COMPUTE_BIT) family = f;
+  }
+  ASSERT_LT(family, nq);
+  const float priority = 1.0f;
+  VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+  qi.queueFamilyIndex = family;
+  qi.queueCount = 1;
+  qi.pQueuePriorities = &priority;
+  VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+  di.queueCreateInfoCount = 1;
+  di.pQueueCreateInfos = &qi;
+  VkDevice device = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreateDevice(pd, &di, nullptr, &device), VK_SUCCESS);
+  VkQueue queue = VK_NULL_HANDLE;
+  vkGetDeviceQueue(device, family, 0, &queue);
+
+  const VkDeviceSize bytes = 2ull * batch * sizeof(std::uint32_t);
+  VkPhysicalDeviceMemoryProperties mem{};
+  vkGetPhysicalDeviceMemoryProperties(pd, &mem);
+  VkBuffer buffers[2] = {};
+  VkDeviceMemory memory[2] = {};
+  void* mapped[2] = {};
+  for (int k = 0; k < 2; ++k) {
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bi.size = bytes;
+    bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    ASSERT_EQ(vkCreateBuffer(device, &bi, nullptr, &buffers[k]), VK_SUCCESS);
+    VkMemoryRequirements req{};
+    vkGetBufferMemoryRequirements(device, buffers[k], &req);
+    const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    std::uint32_t type = mem.memoryTypeCount;
+    for (std::uint32_t t = 0; t < mem.memoryTypeCount && type == mem.memoryTypeCount; ++t) {
+      if ((req.memoryTypeBits & (1u << t)) && (mem.memoryTypes[t].propertyFlags & want) == want) type = t;
+    }
+    ASSERT_LT(type, mem.memoryTypeCount);
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = type;
+    ASSERT_EQ(vkAllocateMemory(device, &ai, nullptr, &memory[k]), VK_SUCCESS);
+    ASSERT_EQ(vkBindBufferMemory(device, buffers[k], memory[k], 0), VK_SUCCESS);
+    ASSERT_EQ(vkMapMemory(device, memory[k], 0, bytes, 0, &mapped[k]), VK_SUCCESS);
+  }
+
+  VkDescriptorSetLayoutBinding bindings[2] = {};
+  for (std::uint32_t k = 0; k < 2; ++k) {
+    bindings[k].binding = k;
+    bindings[k].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings[k].descriptorCount = 1;
+    bindings[k].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+  }
+  VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  li.bindingCount = 2;
+  li.pBindings = bindings;
+  VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreateDescriptorSetLayout(device, &li, nullptr, &setLayout), VK_SUCCESS);
+  VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(std::uint32_t)};
+  VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  pli.setLayoutCount = 1;
+  pli.pSetLayouts = &setLayout;
+  pli.pushConstantRangeCount = 1;
+  pli.pPushConstantRanges = &range;
+  VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreatePipelineLayout(device, &pli, nullptr, &pipelineLayout), VK_SUCCESS);
+  VkShaderModuleCreateInfo si{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  si.codeSize = sizeof(kSpvExactCheck);
+  si.pCode = kSpvExactCheck;
+  VkShaderModule module = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreateShaderModule(device, &si, nullptr, &module), VK_SUCCESS);
+  VkComputePipelineCreateInfo cpi{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  cpi.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  cpi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  cpi.stage.module = module;
+  cpi.stage.pName = "main";
+  cpi.layout = pipelineLayout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &cpi, nullptr, &pipeline), VK_SUCCESS);
+  VkDescriptorPoolSize poolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2};
+  VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  dpi.maxSets = 1;
+  dpi.poolSizeCount = 1;
+  dpi.pPoolSizes = &poolSize;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreateDescriptorPool(device, &dpi, nullptr, &pool), VK_SUCCESS);
+  VkDescriptorSetAllocateInfo dsi{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  dsi.descriptorPool = pool;
+  dsi.descriptorSetCount = 1;
+  dsi.pSetLayouts = &setLayout;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  ASSERT_EQ(vkAllocateDescriptorSets(device, &dsi, &set), VK_SUCCESS);
+  VkDescriptorBufferInfo infos[2] = {{buffers[0], 0, bytes}, {buffers[1], 0, bytes}};
+  VkWriteDescriptorSet writes[2] = {};
+  for (std::uint32_t k = 0; k < 2; ++k) {
+    writes[k] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[k].dstSet = set;
+    writes[k].dstBinding = k;
+    writes[k].descriptorCount = 1;
+    writes[k].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[k].pBufferInfo = &infos[k];
+  }
+  vkUpdateDescriptorSets(device, 2, writes, 0, nullptr);
+  VkCommandPoolCreateInfo cpci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  cpci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  cpci.queueFamilyIndex = family;
+  VkCommandPool commandPool = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreateCommandPool(device, &cpci, nullptr, &commandPool), VK_SUCCESS);
+  VkCommandBufferAllocateInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  cbi.commandPool = commandPool;
+  cbi.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  cbi.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  ASSERT_EQ(vkAllocateCommandBuffers(device, &cbi, &cmd), VK_SUCCESS);
+  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VkFence fence = VK_NULL_HANDLE;
+  ASSERT_EQ(vkCreateFence(device, &fi, nullptr, &fence), VK_SUCCESS);
+
+  const std::vector<std::uint32_t> all = exactOperands(batch * batches);
+  std::uint64_t checked = 0, ieee = 0, failures = 0;
+  for (std::uint32_t round = 0; round < batches; ++round) {
+    std::memcpy(mapped[0], all.data() + 2ull * batch * round, bytes);
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    ASSERT_EQ(vkResetCommandBuffer(cmd, 0), VK_SUCCESS);
+    ASSERT_EQ(vkBeginCommandBuffer(cmd, &begin), VK_SUCCESS);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout, 0, 1, &set, 0, nullptr);
+    vkCmdPushConstants(cmd, pipelineLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(batch), &batch);
+    vkCmdDispatch(cmd, (batch + 63) / 64, 1, 1);
+    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &barrier, 0,
+                         nullptr, 0, nullptr);
+    ASSERT_EQ(vkEndCommandBuffer(cmd), VK_SUCCESS);
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    ASSERT_EQ(vkResetFences(device, 1, &fence), VK_SUCCESS);
+    ASSERT_EQ(vkQueueSubmit(queue, 1, &submit, fence), VK_SUCCESS);
+    ASSERT_EQ(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX), VK_SUCCESS);
+    const auto* out = static_cast<const std::uint32_t*>(mapped[1]);
+    for (std::uint32_t i = 0; i < batch; ++i) {
+      const std::size_t j = 2ull * batch * round + 2ull * i;
+      const float a = std::bit_cast<float>(all[j]), b = std::bit_cast<float>(all[j + 1]);
+      const float q = a / b, r = std::sqrt(std::fabs(a));
+      const bool normal = std::fpclassify(q) == FP_NORMAL;
+      ieee += normal ? 2 : 1;
+      const std::uint32_t wantQ = std::bit_cast<std::uint32_t>(normal ? q : shade::exactDiv(a, b));
+      const std::uint32_t wantR = std::bit_cast<std::uint32_t>(r);
+      checked += 2;
+      if ((out[2 * i] != wantQ || out[2 * i + 1] != wantR) && ++failures <= 5) {
+        ADD_FAILURE() << std::hexfloat << a << " / " << b << ": GPU " << std::bit_cast<float>(out[2 * i]) << " CPU "
+                      << std::bit_cast<float>(wantQ) << "; sqrt: GPU " << std::bit_cast<float>(out[2 * i + 1])
+                      << " CPU " << r;
+      }
+    }
+  }
+  EXPECT_EQ(failures, 0u);
+  EXPECT_GT(ieee, checked * 9 / 10);
+  std::printf("[ exact    ] GPU kernel: %llu results bit-identical to the CPU (%llu against IEEE)\n",
+              static_cast<unsigned long long>(checked), static_cast<unsigned long long>(ieee));
+
+  vkDestroyFence(device, fence, nullptr);
+  vkDestroyCommandPool(device, commandPool, nullptr);
+  vkDestroyDescriptorPool(device, pool, nullptr);
+  vkDestroyPipeline(device, pipeline, nullptr);
+  vkDestroyShaderModule(device, module, nullptr);
+  vkDestroyPipelineLayout(device, pipelineLayout, nullptr);
+  vkDestroyDescriptorSetLayout(device, setLayout, nullptr);
+  for (int k = 0; k < 2; ++k) {
+    vkUnmapMemory(device, memory[k]);
+    vkDestroyBuffer(device, buffers[k], nullptr);
+    vkFreeMemory(device, memory[k], nullptr);
+  }
+  vkDestroyDevice(device, nullptr);
+  if (messenger != VK_NULL_HANDLE) {
+    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
+    destroy(instance, messenger, nullptr);
+  }
+  vkDestroyInstance(instance, nullptr);
+  EXPECT_EQ(messages, 0);
 }
 
 // Bad environments and bad requests: a clear message and the documented exit status, never a crash.

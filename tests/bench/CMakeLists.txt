@@ -6,3 +6,5 @@ target_compile_definitions(sim_bench PRIVATE RADIANCE_TRACES_DIR="${PROJECT_SOUR
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE radiance_render_cpu radiance_flags benchmark::benchmark)
 target_compile_definitions(render_bench PRIVATE RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces")
+add_executable(exact_bench exact_bench.cpp)
+target_link_libraries(exact_bench PRIVATE radiance_render_cpu radiance_flags benchmark::benchmark)
