@@ -1,8 +1,8 @@
 // render_cpu/cpu_kernel.h — the shared shading code compiled for the CPU. Internal to render_cpu/.
 //
-// The shared headers read the scene through accessor functions (shade/scene.h, shade/post.h). Here they read a
-// thread-local binding that each rendering task sets before it evaluates pixels, so several frames could render at
-// once without sharing mutable state.
+// The shared headers read the scene through the accessors shade/contract.h declares. Here they read a thread-local
+// binding that each rendering task sets before it evaluates pixels, so several frames could render at once without
+// sharing mutable state.
 #pragma once
 #include "frame/frame.h"
 #include "shade/contract.h"
