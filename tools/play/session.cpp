@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "../cli.h"
-#include "../images.h"
+#include "tools/cli.h"
+#include "tools/images.h"
 #include "render_gpu/render_gpu.h"
 
 namespace rad::play {
