@@ -72,7 +72,7 @@ Result<Size> parseSize(std::string_view spec) {
     const char* name;
     Size size;
   };
-  static constexpr Preset kPresets[] = {{"480p", {854, 480}}, {"720p", {1280, 720}}, {"1080p", {1920, 1080}},
+  static constexpr Preset kPresets[] = {{"480p", {limits::kDefaultWidth, limits::kDefaultHeight}}, {"720p", {1280, 720}}, {"1080p", {1920, 1080}},
                                         {"2.5k", {2560, 1440}}, {"1440p", {2560, 1440}}, {"4k", {3840, 2160}}};
   for (const Preset& p : kPresets) {
     if (spec == p.name) return p.size;

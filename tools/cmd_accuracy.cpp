@@ -140,7 +140,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   }
   printSavings(result->points);
   const std::string ref = result->referenceMs > 0.0
-                              ? fmt::format("reference (CPU, 1024 steps, strict): {:.0f} ms/frame", result->referenceMs)
+                              ? fmt::format("reference (CPU, {} steps, strict): {:.0f} ms/frame", limits::kReferenceRaySteps, result->referenceMs)
                               : std::string("no reference needed for these knobs (debris is cost only; effects compare with \"effects all\")");
   fmt::print("{}; {:.1f} s in all{}\nwrote {}/accuracy.json and {}/accuracy.html\n", ref, result->wallSeconds,
              result->complete ? "" : " (INCOMPLETE: stopped early)", a.output, a.output);

@@ -235,8 +235,10 @@ void addBenchCommands(CLI::App& app, Runner& run) {
                                             "every 6th tick) or quick (96x54, about two minutes on lavapipe)")
       ->capture_default_str();
   cmd->add_option("--size", args->size, "Override the preset's size: WxH or 480p, 720p, 1080p, 2.5k, 4k");
-  cmd->add_option("--debris", args->debris, "Override the debris cap: 0 or 8..8192");
-  cmd->add_option("--steps", args->steps, "Override the march steps: 1..1024");
+  cmd->add_option("--debris", args->debris, fmt::format("Override the debris cap: 0 or {}..{}", limits::kMinDebrisCap,
+                                                        limits::kMaxDebrisCap));
+  cmd->add_option("--steps", args->steps, fmt::format("Override the march steps: {}..{}", limits::kMinRaySteps,
+                                                      limits::kMaxRaySteps));
   cmd->add_option("--runs", args->runs, "Measured runs: 1 (single) or 4 (multi)");
   cmd->add_option("--frame-step", args->frameStep, "Render every k-th tick: 1, 2, 3 or 6");
   cmd->add_option("--verify-frames", args->verifyFrames, "Strict frames per run checked against the CPU reference (0: none)");
