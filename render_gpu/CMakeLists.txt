@@ -1,7 +1,10 @@
 # The Vulkan compute back end. Kernels are compiled from render_gpu/shaders/radiance.comp (which includes the shared
 # headers under shade/) to SPIR-V by glslang at build time, with dependency tracking through glslang's depfile, so an
 # edit to any shared header rebuilds them. Strict variants then pass through spirv_tool, which marks every float
-# instruction NoContraction; all variants are embedded in the binary as C++ arrays.
+# instruction NoContraction and declares RoundingModeRTE 32 (SPV_KHR_float_controls); both physics variants declare
+# RoundingModeRTE too (the CPU sim confirms the GPU's physics every tick, in either mode). PhysicsFastNoRte is the fast
+# physics kernel without the declaration, for fast mode on a device that lacks shaderRoundingModeRTEFloat32 (a module
+# may not use a capability the device lacks). All variants are embedded in the binary as C++ arrays.
 find_package(Vulkan REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
@@ -23,10 +26,17 @@ foreach(kernel PHYSICS SHAPES RENDER BLOOM_DOWN BLOOM_BLUR_X BLOOM_BLUR_Y COMPOS
     string(SUBSTRING ${w} 1 -1 rest)
     string(APPEND camel "${first}${rest}")
   endforeach()
-  foreach(mode Strict Fast)
+  set(modes Strict Fast)
+  if(kernel STREQUAL "PHYSICS")
+    list(APPEND modes FastNoRte)
+  endif()
+  foreach(mode ${modes})
     if(mode STREQUAL "Strict")
       set(strict 1)
-      set(pass --no-contraction)
+      set(pass --no-contraction --rte)
+    elseif(mode STREQUAL "Fast" AND kernel STREQUAL "PHYSICS")
+      set(strict 0)
+      set(pass --rte)
     else()
       set(strict 0)
       set(pass)

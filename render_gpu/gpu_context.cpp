@@ -66,6 +66,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFl
   return VK_FALSE;
 }
 
+constexpr std::uint32_t kInstanceApiVersion = VK_API_VERSION_1_1;
+
 struct InstanceSetup {
   VkInstance instance = VK_NULL_HANDLE;
   bool validation = false;
@@ -76,7 +78,7 @@ Result<InstanceSetup> createInstance() {
   app.pApplicationName = "radiance";
   app.applicationVersion = VK_MAKE_VERSION(0, 1, 0);
   app.pEngineName = "radiance";
-  app.apiVersion = VK_API_VERSION_1_1;
+  app.apiVersion = kInstanceApiVersion;
   std::vector<const char*> layers, extensions;
   InstanceSetup setup;
   if (validationRequested()) {
@@ -126,6 +128,14 @@ const char* typeName(VkPhysicalDeviceType t) {
   }
 }
 
+bool hasDeviceExtension(VkPhysicalDevice pd, const char* name) {
+  std::uint32_t n = 0;
+  if (vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, nullptr) != VK_SUCCESS) return false;
+  std::vector<VkExtensionProperties> all(n);
+  if (vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, all.data()) != VK_SUCCESS) return false;
+  return std::any_of(all.begin(), all.end(), [name](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
+}
+
 DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
   VkPhysicalDeviceProperties props{};
   vkGetPhysicalDeviceProperties(pd, &props);
@@ -146,11 +156,15 @@ DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
   VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
   VkPhysicalDeviceFloatControlsProperties fc{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FLOAT_CONTROLS_PROPERTIES};
   id.pNext = &subgroup;
-  // Driver and float-control properties are Vulkan 1.2 core; ask only where the device has them.
+  // Driver and float-control properties are Vulkan 1.2 core; ask only where the device has them (float controls also
+  // through VK_KHR_shader_float_controls on a 1.1 device: the same structure).
   const bool v12 = props.apiVersion >= VK_API_VERSION_1_2;
+  const bool fcExtension = !v12 && hasDeviceExtension(pd, VK_KHR_SHADER_FLOAT_CONTROLS_EXTENSION_NAME);
   if (v12) {
     subgroup.pNext = &driver;
     driver.pNext = &fc;
+  } else if (fcExtension) {
+    subgroup.pNext = &fc;
   }
   VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
   p2.pNext = &id;
@@ -160,6 +174,8 @@ DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
   if (v12) {
     d.driverName = driver.driverName;
     d.driverInfo = driver.driverInfo;
+  }
+  if (v12 || fcExtension) {
     d.floatControlsKnown = true;
     d.denormPreserveFloat32 = fc.shaderDenormPreserveFloat32 == VK_TRUE;
     d.denormFlushToZeroFloat32 = fc.shaderDenormFlushToZeroFloat32 == VK_TRUE;
@@ -215,6 +231,14 @@ Result<std::uint32_t> chooseDevice(const std::vector<DeviceInfo>& devices, const
 }
 
 }  // namespace
+
+Status strictModeAllowed(const DeviceInfo& d) {
+  if (d.roundingModeRteFloat32) return success();
+  return environmentError(fmt::format(
+      "{} cannot guarantee round-to-nearest-even float32 arithmetic in shaders (shaderRoundingModeRTEFloat32 is {}), "
+      "so strict mode cannot be bit-identical to the CPU reference on it; use --mode fast, or another device "
+      "(see `radiance devices`)", d.name, d.floatControlsKnown ? "false" : "not reported: no Vulkan 1.2 or VK_KHR_shader_float_controls"));
+}
 
 Result<std::vector<DeviceInfo>> listDevices() {
   auto setup = createInstance();
@@ -281,6 +305,16 @@ Result<std::unique_ptr<GpuContext>> GpuContext::create(const std::string& device
   VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   di.queueCreateInfoCount = 1;
   di.pQueueCreateInfos = &q;
+  // Strict kernels (and the physics kernel) declare RoundingModeRTE, a SPV_KHR_float_controls capability. It is core
+  // from Vulkan 1.2, but the version that counts is the lower of the instance's (kInstanceApiVersion, 1.1) and the
+  // device's; below 1.2 the device extension must be enabled wherever it exists.
+  std::vector<const char*> deviceExtensions;
+  if (std::min(kInstanceApiVersion, props.apiVersion) < VK_API_VERSION_1_2 &&
+      hasDeviceExtension(ctx->physical_, VK_KHR_SHADER_FLOAT_CONTROLS_EXTENSION_NAME)) {
+    deviceExtensions.push_back(VK_KHR_SHADER_FLOAT_CONTROLS_EXTENSION_NAME);
+  }
+  di.enabledExtensionCount = static_cast<std::uint32_t>(deviceExtensions.size());
+  di.ppEnabledExtensionNames = deviceExtensions.data();
   VK_CHECK(vkCreateDevice(ctx->physical_, &di, nullptr, &ctx->device));
   vkGetDeviceQueue(ctx->device, ctx->queueFamily, 0, &ctx->queue);
   return ctx;

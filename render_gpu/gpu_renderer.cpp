@@ -53,10 +53,16 @@ struct SpirvModule {
   std::size_t bytes;
 };
 
-SpirvModule spirvFor(Kernel k, Accuracy a) {
+// Every strict kernel and both physics variants declare RoundingModeRTE 32; a module may not declare it on a device
+// without shaderRoundingModeRTEFloat32. Strict mode refuses such a device (strictModeAllowed), while fast mode runs
+// there with PhysicsFastNoRte: its physics stays safe because the CPU sim confirms every GPU physics tick (a
+// difference stops the render with exit status 1), so refusing GPU physics or fast mode outright buys nothing.
+SpirvModule spirvFor(Kernel k, Accuracy a, bool rte) {
   const bool strict = a == Accuracy::Strict;
   switch (k) {
-    case kPhysics: return strict ? SpirvModule{kSpvPhysicsStrict, sizeof kSpvPhysicsStrict} : SpirvModule{kSpvPhysicsFast, sizeof kSpvPhysicsFast};
+    case kPhysics:
+      if (strict) return SpirvModule{kSpvPhysicsStrict, sizeof kSpvPhysicsStrict};
+      return rte ? SpirvModule{kSpvPhysicsFast, sizeof kSpvPhysicsFast} : SpirvModule{kSpvPhysicsFastNoRte, sizeof kSpvPhysicsFastNoRte};
     case kShapes: return strict ? SpirvModule{kSpvShapesStrict, sizeof kSpvShapesStrict} : SpirvModule{kSpvShapesFast, sizeof kSpvShapesFast};
     case kRender: return strict ? SpirvModule{kSpvRenderStrict, sizeof kSpvRenderStrict} : SpirvModule{kSpvRenderFast, sizeof kSpvRenderFast};
     case kBloomDown: return strict ? SpirvModule{kSpvBloomDownStrict, sizeof kSpvBloomDownStrict} : SpirvModule{kSpvBloomDownFast, sizeof kSpvBloomDownFast};
@@ -202,6 +208,9 @@ class VulkanRenderer final : public GpuRenderer {
   Status renderFrames(frame::FrameSource& frames, const frame::RenderOptions& options,
                       const frame::FrameSink& sink) override {
     if (auto s = frame::checkOptions(options); !s) return s;
+    if (options.accuracy == Accuracy::Strict) {
+      if (auto s = strictModeAllowed(ctx_->info); !s) return s;
+    }
     mode_ = options.accuracy == Accuracy::Strict ? 0 : 1;
     if (auto s = ensureImages(options.width, options.height); !s) return s;
     const std::uint32_t inFlight = ctx_->info.type == "cpu" ? 1 : kFramesInFlight;
@@ -237,7 +246,7 @@ class VulkanRenderer final : public GpuRenderer {
   Result<VkPipeline> pipeline(Kernel k, Variant variant) {
     VkPipeline& target = pipelines_[mode_][k][static_cast<int>(variant)];
     if (target != VK_NULL_HANDLE) return target;
-    const SpirvModule spv = spirvFor(k, mode_ == 0 ? Accuracy::Strict : Accuracy::Fast);
+    const SpirvModule spv = spirvFor(k, mode_ == 0 ? Accuracy::Strict : Accuracy::Fast, ctx_->info.roundingModeRteFloat32);
     VkShaderModuleCreateInfo si{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     si.codeSize = spv.bytes;
     si.pCode = spv.words;

@@ -31,6 +31,10 @@ struct DeviceInfo {
 // Every Vulkan device the loader reports, in enumeration order. Exit status 3 when there is no Vulkan at all.
 Result<std::vector<DeviceInfo>> listDevices();
 
+// Whether strict mode may run on the device: the strict kernels declare RoundingModeRTE 32, which only a device with
+// shaderRoundingModeRTEFloat32 guarantees. An environment error (exit status 3) with the reason otherwise.
+Status strictModeAllowed(const DeviceInfo& device);
+
 struct GpuOptions {
   std::string device;  // index, UUID or part of the name; empty: a real GPU if present, else lavapipe
 };

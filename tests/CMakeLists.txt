@@ -19,13 +19,14 @@ target_link_libraries(radiance_gpu_tests PRIVATE radiance_render_gpu radiance_re
 target_compile_definitions(radiance_gpu_tests PRIVATE RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
   RADIANCE_SANITIZED=$<BOOL:${RADIANCE_SANITIZE}>
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
-# The kernel that runs shade/exact.h alone (compiled and marked NoContraction like the strict kernels).
+# The kernel that runs shade/exact.h alone (compiled, marked NoContraction and declared RoundingModeRTE like the strict
+# kernels).
 set(exact_spv ${CMAKE_CURRENT_BINARY_DIR}/exact_check.raw.spv)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h
   COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -I${CMAKE_BINARY_DIR}/include/shade
           --depfile ${exact_spv}.d ${CMAKE_CURRENT_SOURCE_DIR}/glsl/exact_check.comp -o ${exact_spv} --quiet
-  COMMAND spirv_tool --no-contraction ${exact_spv} ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h kSpvExactCheck
+  COMMAND spirv_tool --no-contraction --rte ${exact_spv} ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h kSpvExactCheck
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/glsl/exact_check.comp spirv_tool
   DEPFILE ${exact_spv}.d
   COMMENT "SPIR-V: exact_check (strict)"

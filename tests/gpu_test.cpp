@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -23,6 +24,7 @@
 #include "render_gpu/render_gpu.h"
 #include "shade/exact.h"
 #include "exact_check_spv.h"  // kSpvExactCheck: tests/glsl/exact_check.comp
+#include "../render_gpu/shaders/kernels.h"  // every kernel embedded in render_gpu (build-dir relative)
 #include "test_paths.h"
 
 namespace rad {
@@ -403,6 +405,19 @@ TEST_F(Gpu, ExactDivisionAndSquareRootKernelMatchesTheCpu) {
   VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   di.queueCreateInfoCount = 1;
   di.pQueueCreateInfos = &qi;
+  // The kernel declares RoundingModeRTE (SPV_KHR_float_controls): with a Vulkan 1.1 instance the extension must be on.
+  ASSERT_TRUE(gpu_->device().roundingModeRteFloat32) << "the device cannot run the RoundingModeRTE kernel";
+  std::uint32_t ne = 0;
+  vkEnumerateDeviceExtensionProperties(pd, nullptr, &ne, nullptr);
+  std::vector<VkExtensionProperties> deviceExtensions(ne);
+  vkEnumerateDeviceExtensionProperties(pd, nullptr, &ne, deviceExtensions.data());
+  const char* floatControls = VK_KHR_SHADER_FLOAT_CONTROLS_EXTENSION_NAME;
+  for (const VkExtensionProperties& e : deviceExtensions) {
+    if (std::strcmp(e.extensionName, floatControls) == 0) {
+      di.enabledExtensionCount = 1;
+      di.ppEnabledExtensionNames = &floatControls;
+    }
+  }
   VkDevice device = VK_NULL_HANDLE;
   ASSERT_EQ(vkCreateDevice(pd, &di, nullptr, &device), VK_SUCCESS);
   VkQueue queue = VK_NULL_HANDLE;
@@ -605,4 +620,145 @@ TEST(GpuCli, UnknownDeviceNoDeviceAndBadSizes) {
 }
 
 }  // namespace
+}  // namespace rad
+
+namespace rad {
+
+// ---- Rounding mode (issue 15, part 2) -------------------------------------------------------------------------------
+
+namespace {
+
+struct RteDeclaration {
+  bool capability = false, extension = false, executionMode = false;
+  std::uint32_t entryPoints = 0, modesOnEntryPoints = 0;
+};
+
+// What a module declares about RoundingModeRTE, read from its words: OpCapability RoundingModeRTE (17, 4467),
+// OpExtension "SPV_KHR_float_controls" (10) and OpExecutionMode %entry RoundingModeRTE 32 (16, 4462, 32).
+RteDeclaration rteDeclaration(const std::uint32_t* words, std::size_t bytes) {
+  RteDeclaration d;
+  const std::size_t n = bytes / 4;
+  std::vector<std::uint32_t> entries, modes;
+  for (std::size_t at = 5; at < n;) {
+    const std::uint32_t count = words[at] >> 16, op = words[at] & 0xffffu;
+    if (count == 0 || at + count > n) {
+      ADD_FAILURE() << "malformed SPIR-V at word " << at;
+      return d;
+    }
+    if (op == 17 && count == 2 && words[at + 1] == 4467) d.capability = true;
+    if (op == 10) {
+      std::string name(reinterpret_cast<const char*>(&words[at + 1]), 4 * (count - 1));
+      if (std::string(name.c_str()) == "SPV_KHR_float_controls") d.extension = true;
+    }
+    if (op == 15 && count >= 3) entries.push_back(words[at + 2]);
+    if (op == 16 && count == 4 && words[at + 2] == 4462 && words[at + 3] == 32) {
+      d.executionMode = true;
+      modes.push_back(words[at + 1]);
+    }
+    at += count;
+  }
+  d.entryPoints = static_cast<std::uint32_t>(entries.size());
+  for (std::uint32_t e : entries) {
+    if (std::find(modes.begin(), modes.end(), e) != modes.end()) ++d.modesOnEntryPoints;
+  }
+  return d;
+}
+
+// The same facts from spirv-dis's text, so the check does not rest on this file's reading of the words alone.
+std::string disassemble(const std::uint32_t* words, std::size_t bytes, const std::string& name) {
+  const std::string path = fmt::format("/tmp/radiance_rte_{}_{}.spv", ::getpid(), name);
+  {
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(words), static_cast<std::streamsize>(bytes));
+  }
+  std::string text;
+  if (FILE* p = ::popen(("spirv-dis --raw-id " + path + " 2>&1").c_str(), "r")) {
+    char buf[4096];
+    while (std::size_t got = std::fread(buf, 1, sizeof buf, p)) text.append(buf, got);
+    if (::pclose(p) != 0) text = "spirv-dis failed: " + text;
+  }
+  std::remove(path.c_str());
+  return text;
+}
+
+struct EmbeddedKernel {
+  const char* name;
+  const std::uint32_t* words;
+  std::size_t bytes;
+  bool rte;  // must declare RoundingModeRTE 32 (else must not)
+};
+
+}  // namespace
+
+TEST(GpuSpirv, StrictAndPhysicsKernelsDeclareRoundingModeRteAndOthersDoNot) {
+  const EmbeddedKernel kernels[] = {
+      {"PhysicsStrict", kSpvPhysicsStrict, sizeof kSpvPhysicsStrict, true},
+      {"PhysicsFast", kSpvPhysicsFast, sizeof kSpvPhysicsFast, true},
+      {"PhysicsFastNoRte", kSpvPhysicsFastNoRte, sizeof kSpvPhysicsFastNoRte, false},
+      {"ShapesStrict", kSpvShapesStrict, sizeof kSpvShapesStrict, true},
+      {"RenderStrict", kSpvRenderStrict, sizeof kSpvRenderStrict, true},
+      {"BloomDownStrict", kSpvBloomDownStrict, sizeof kSpvBloomDownStrict, true},
+      {"BloomBlurXStrict", kSpvBloomBlurXStrict, sizeof kSpvBloomBlurXStrict, true},
+      {"BloomBlurYStrict", kSpvBloomBlurYStrict, sizeof kSpvBloomBlurYStrict, true},
+      {"CompositeStrict", kSpvCompositeStrict, sizeof kSpvCompositeStrict, true},
+      {"ExactCheck", kSpvExactCheck, sizeof kSpvExactCheck, true},
+      {"ShapesFast", kSpvShapesFast, sizeof kSpvShapesFast, false},
+      {"RenderFast", kSpvRenderFast, sizeof kSpvRenderFast, false},
+      {"BloomDownFast", kSpvBloomDownFast, sizeof kSpvBloomDownFast, false},
+      {"BloomBlurXFast", kSpvBloomBlurXFast, sizeof kSpvBloomBlurXFast, false},
+      {"BloomBlurYFast", kSpvBloomBlurYFast, sizeof kSpvBloomBlurYFast, false},
+      {"CompositeFast", kSpvCompositeFast, sizeof kSpvCompositeFast, false},
+  };
+  for (const EmbeddedKernel& k : kernels) {
+    SCOPED_TRACE(k.name);
+    const RteDeclaration d = rteDeclaration(k.words, k.bytes);
+    EXPECT_GE(d.entryPoints, 1u);
+    EXPECT_EQ(d.capability, k.rte);
+    EXPECT_EQ(d.executionMode, k.rte);
+    EXPECT_EQ(d.modesOnEntryPoints, k.rte ? d.entryPoints : 0u) << "every entry point declares it, or none";
+    // SPIR-V 1.3 (glslang --target-env vulkan1.1): the capability needs the extension.
+    EXPECT_EQ(k.words[1], 0x00010300u);
+    EXPECT_EQ(d.extension, k.rte);
+
+    const std::string text = disassemble(k.words, k.bytes, k.name);
+    ASSERT_NE(text.find("OpCapability Shader"), std::string::npos) << text.substr(0, 400);
+    EXPECT_EQ(text.find("OpCapability RoundingModeRTE") != std::string::npos, k.rte);
+    EXPECT_EQ(text.find("OpExtension \"SPV_KHR_float_controls\"") != std::string::npos, k.rte);
+    EXPECT_EQ(text.find("RoundingModeRTE 32") != std::string::npos, k.rte);
+  }
+}
+
+TEST(GpuStrict, ADeviceWithoutRoundingModeRteIsRefusedWithExit3) {
+  render_gpu::DeviceInfo d;
+  d.name = "Imaginary GPU";
+  d.floatControlsKnown = true;
+  d.roundingModeRteFloat32 = false;
+  const Status refused = render_gpu::strictModeAllowed(d);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().exit, Exit::Environment);
+  EXPECT_EQ(static_cast<int>(refused.error().exit), 3);
+  EXPECT_NE(refused.error().message.find("Imaginary GPU"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("shaderRoundingModeRTEFloat32"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("strict"), std::string::npos) << refused.error().message;
+  d.floatControlsKnown = false;  // a 1.1 device without VK_KHR_shader_float_controls: nothing guaranteed either
+  EXPECT_FALSE(render_gpu::strictModeAllowed(d).ok());
+  d.floatControlsKnown = true;
+  d.roundingModeRteFloat32 = true;
+  EXPECT_TRUE(render_gpu::strictModeAllowed(d).ok());
+}
+
+TEST(GpuCli, DevicesShowsRoundingRte) {
+  std::string out;
+  FILE* p = ::popen((test::radianceBinary() + " devices").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[4096];
+  while (std::size_t got = std::fread(buf, 1, sizeof buf, p)) out.append(buf, got);
+  ASSERT_EQ(::pclose(p), 0) << out;
+  auto all = render_gpu::listDevices();
+  ASSERT_TRUE(all.ok());
+  for (const auto& d : *all) {
+    EXPECT_NE(out.find(fmt::format("rounding RTE: {}", d.roundingModeRteFloat32 ? "yes" : "no")), std::string::npos) << out;
+  }
+}
+
 }  // namespace rad

@@ -34,6 +34,9 @@ Exit runDevices(bool asJson) {
   for (const auto& d : *devices) {
     fmt::print("[{}] {} ({}), Vulkan {}, driver {} {}\n", d.index, d.name, d.type, d.apiVersion, d.driverName, d.driverInfo);
     fmt::print("    uuid {}, subgroup {}, timestamps {}\n", d.uuid, d.subgroupSize, d.timestamps ? "yes" : "no");
+    // Strict mode needs it (render_gpu::strictModeAllowed): its kernels declare RoundingModeRTE 32.
+    fmt::print("    rounding RTE: {}{}\n", d.roundingModeRteFloat32 ? "yes" : "no",
+               d.roundingModeRteFloat32 ? "" : " (strict mode refused on this device)");
     if (d.floatControlsKnown) {
       fmt::print("    float32: denorm preserve {}, denorm flush {}, RTE {}, signed-zero/inf/nan preserve {}\n",
                  d.denormPreserveFloat32, d.denormFlushToZeroFloat32, d.roundingModeRteFloat32,
