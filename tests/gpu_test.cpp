@@ -238,6 +238,24 @@ TEST_F(Gpu, TimingOnlyFramesCarryCountsAndTimeButNoImages) {
   }
 }
 
+// The physical device of `instance` whose UUID (32 hex digits, as DeviceInfo::uuid) is `uuid`; null when none.
+VkPhysicalDevice physicalDeviceWithUuid(VkInstance instance, const std::string& uuid) {
+  std::uint32_t n = 0;
+  vkEnumeratePhysicalDevices(instance, &n, nullptr);
+  std::vector<VkPhysicalDevice> physical(n);
+  vkEnumeratePhysicalDevices(instance, &n, physical.data());
+  for (VkPhysicalDevice p : physical) {
+    VkPhysicalDeviceIDProperties id{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES};
+    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    props.pNext = &id;
+    vkGetPhysicalDeviceProperties2(p, &props);
+    std::string u;
+    for (std::uint8_t byte : id.deviceUUID) u += fmt::format("{:02x}", byte);
+    if (u == uuid) return p;
+  }
+  return VK_NULL_HANDLE;
+}
+
 // The float controls the device list reports must be the driver's own answer: asked here independently, straight
 // from Vulkan, for the device the renderer chose (matched by UUID).
 TEST_F(Gpu, DeviceIsListedWithFloatControls) {
@@ -254,25 +272,17 @@ TEST_F(Gpu, DeviceIsListedWithFloatControls) {
   ci.pApplicationInfo = &app;
   VkInstance instance = VK_NULL_HANDLE;
   ASSERT_EQ(vkCreateInstance(&ci, nullptr, &instance), VK_SUCCESS);
-  std::uint32_t n = 0;
-  vkEnumeratePhysicalDevices(instance, &n, nullptr);
-  std::vector<VkPhysicalDevice> physical(n);
-  vkEnumeratePhysicalDevices(instance, &n, physical.data());
-  bool found = false;
-  for (VkPhysicalDevice p : physical) {
-    VkPhysicalDeviceFloatControlsProperties fc{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FLOAT_CONTROLS_PROPERTIES};
-    VkPhysicalDeviceIDProperties id{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES};
-    id.pNext = &fc;
+  VkPhysicalDevice p = physicalDeviceWithUuid(instance, chosen.uuid);
+  const bool found = p != VK_NULL_HANDLE;
+  VkPhysicalDeviceFloatControlsProperties fc{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FLOAT_CONTROLS_PROPERTIES};
+  if (found) {
     VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
-    props.pNext = &id;
+    props.pNext = &fc;
     vkGetPhysicalDeviceProperties2(p, &props);
-    std::string uuid;
-    for (std::uint8_t byte : id.deviceUUID) uuid += fmt::format("{:02x}", byte);
-    if (uuid != chosen.uuid) continue;
-    found = true;
-    const bool known = props.properties.apiVersion >= VK_API_VERSION_1_2;
-    ASSERT_EQ(chosen.floatControlsKnown, known);
-    if (!known) continue;
+    // Core from Vulkan 1.2 (below it, VK_KHR_shader_float_controls answers the same query).
+    ASSERT_TRUE(chosen.floatControlsKnown || props.properties.apiVersion < VK_API_VERSION_1_2);
+  }
+  if (found && chosen.floatControlsKnown) {
     EXPECT_EQ(chosen.denormPreserveFloat32, fc.shaderDenormPreserveFloat32 == VK_TRUE);
     EXPECT_EQ(chosen.denormFlushToZeroFloat32, fc.shaderDenormFlushToZeroFloat32 == VK_TRUE);
     EXPECT_EQ(chosen.roundingModeRteFloat32, fc.shaderRoundingModeRTEFloat32 == VK_TRUE);
@@ -373,20 +383,7 @@ TEST_F(Gpu, ExactDivisionAndSquareRootKernelMatchesTheCpu) {
     ASSERT_EQ(create(instance, &mi, nullptr, &messenger), VK_SUCCESS);
   }
 
-  std::uint32_t n = 0;
-  vkEnumeratePhysicalDevices(instance, &n, nullptr);
-  std::vector<VkPhysicalDevice> physical(n);
-  vkEnumeratePhysicalDevices(instance, &n, physical.data());
-  VkPhysicalDevice pd = VK_NULL_HANDLE;
-  for (VkPhysicalDevice p : physical) {
-    VkPhysicalDeviceIDProperties id{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES};
-    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
-    props.pNext = &id;
-    vkGetPhysicalDeviceProperties2(p, &props);
-    std::string u;
-    for (std::uint8_t byte : id.deviceUUID) u += fmt::format("{:02x}", byte);
-    if (u == uuid) pd = p;
-  }
+  VkPhysicalDevice pd = physicalDeviceWithUuid(instance, uuid);
   ASSERT_NE(pd, VK_NULL_HANDLE);
   std::uint32_t nq = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(pd, &nq, nullptr);
