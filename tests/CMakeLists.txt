@@ -51,6 +51,7 @@ add_test(NAME glsl.SharedHeadersHaveNoSwizzles
   COMMAND sh -c "! grep -nE '[.](xyz|xy|yz|xz|zw|xyzw|rgb|rgba|rg)[^a-zA-Z0-9_]' ${PROJECT_SOURCE_DIR}/shade/*.h")
 
 add_subdirectory(play)
+add_subdirectory(report)
 
 if(RADIANCE_BENCHMARKS)
   add_subdirectory(bench)

@@ -5,6 +5,8 @@
 #include "cli.h"
 #include "tools/play/play.h"
 
+namespace rad::cli { void addReportCommand(CLI::App& app, Runner& run); }  // tools/cmd_report.cpp
+
 int main(int argc, char** argv) {
   using namespace rad;
   CLI::App app{"Radiance: a deterministic SDF-raymarching GPU benchmark with a bit-exact CPU reference.\n"
@@ -21,6 +23,7 @@ int main(int argc, char** argv) {
   cli::addBenchCommands(app, run);
   cli::addAccuracyCommand(app, run);
   cli::addPlayCommand(app, run);
+  cli::addReportCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

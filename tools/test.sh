@@ -5,7 +5,7 @@
 #      UndefinedBehaviorSanitizer; every CTest test again, which checks the golden hashes and renders: a clang -O1
 #      build must reproduce gcc -O3's bits
 #   3. both binaries verify every shipped trace and must print the same final hashes
-#   4. the libFuzzer targets, about a minute in all
+#   4. the libFuzzer targets (trace, script, bug report), 30 s each
 set -euo pipefail
 RADIANCE_ROOT=$(cd "$(dirname "$0")/.." && pwd)
 source "$RADIANCE_ROOT/tools/deps.sh"
@@ -44,7 +44,7 @@ for t in bench_2:2000 hard/twelve_balls:250; do
 done
 
 echo "== 4/4 fuzzing (${FUZZ_SECONDS}s per target)"
-for target in trace script; do
+for target in trace script report; do
   corpus=$(mktemp -d)
   cp tests/fuzz/corpus/"$target"/* "$corpus"/
   log=$(mktemp)

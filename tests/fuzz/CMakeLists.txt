@@ -9,3 +9,7 @@ foreach(target fuzz_trace fuzz_script)
   target_link_libraries(${target} PRIVATE radiance_replay radiance_flags PkgConfig::XXHASH)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The bug-report reader (tools/report): container, manifest, embedded trace, PNGs.
+add_executable(fuzz_report fuzz_report.cpp)
+target_link_libraries(fuzz_report PRIVATE radiance_report radiance_flags PkgConfig::XXHASH)
+target_link_options(fuzz_report PRIVATE -fsanitize=fuzzer)

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# tests/report/report_cli_test.sh RADIANCE OUT TRACES — `radiance report` end to end on the default Vulkan device
+# (lavapipe in CI), at 64x36 over three frames of test_short:
+#   1. create -> check reproduces exactly (exit 0) in strict mode and in fast mode; info and info --json
+#   2. the fast report checked in strict mode: exit 1, every frame named "reporter differs from the reference"
+#   3. bad input: truncated, foreign (a trace, text), newer version, flipped byte, missing file -> exit 2 with one line;
+#      create into a missing folder -> exit 2 and nothing written
+#   4. the check's page in headless Chromium: no script error, every frame and image present; screenshot in OUT
+set -euo pipefail
+radiance=$1
+out=$2
+traces=$3
+rm -rf "$out"
+mkdir -p "$out"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+status() { set +e; "$@" >"$out/last.out" 2>"$out/last.err"; echo $?; set -e; }
+trace="$traces/test_short.rtrace"
+common=(--trace "$trace" --frames 10:50:20 --size 64x36)
+
+# ---- 1. reproduces exactly ----------------------------------------------------------------------------------------
+s=$(status "$radiance" report create "${common[@]}" --mode strict --with-reference --note "strict on lavapipe" -o "$out/strict.rreport")
+[ "$s" = 0 ] || { cat "$out/last.err"; fail "create strict exits $s"; }
+s=$(status "$radiance" report check "$out/strict.rreport" -o "$out/strict-page")
+[ "$s" = 0 ] || { cat "$out/last.out" "$out/last.err"; fail "check of a strict report exits $s, expected 0"; }
+grep -q 'REPRODUCED exactly (3 frames)' "$out/last.out" || fail "strict check does not say reproduced"
+[ "$(grep -c ': all agree$' "$out/last.out")" = 3 ] || fail "strict check: three frames should agree"
+echo "strict: create -> check exit 0, 3 frames agree"
+
+s=$(status "$radiance" report create "${common[@]}" --mode fast -o "$out/fast.rreport")
+[ "$s" = 0 ] || { cat "$out/last.err"; fail "create fast exits $s"; }
+s=$(status "$radiance" report check "$out/fast.rreport")
+[ "$s" = 0 ] || { cat "$out/last.out" "$out/last.err"; fail "check of a fast report exits $s, expected 0"; }
+grep -q 'fast mode' "$out/last.out" || fail "the fast report was not checked in fast mode"
+echo "fast: create -> check exit 0 (the reporter's own device hashes)"
+
+s=$(status "$radiance" report info "$out/strict.rreport")
+[ "$s" = 0 ] || fail "info exits $s"
+grep -q 'note      strict on lavapipe' "$out/last.out" || fail "info lacks the note"
+grep -q '50 of 300 ticks kept' "$out/last.out" || fail "info: the trace was not cut at the last frame"
+s=$(status "$radiance" report info "$out/strict.rreport" --json)
+[ "$s" = 0 ] || fail "info --json exits $s"
+python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); assert j["format"]=="radiance-report" and len(j["frames"])==3 and j["device"]["uuid"] and j["settings"]["mode"]=="strict" and j["frames"][0]["reference"]["hdr_differing_pixels"]==0, j' "$out/last.out" ||
+  fail "info --json is not what the report holds"
+echo "info: text and JSON"
+
+# ---- 2. made in fast, checked in strict ---------------------------------------------------------------------------
+s=$(status "$radiance" report check "$out/fast.rreport" --mode strict -o "$out/fast-page")
+[ "$s" = 1 ] || { cat "$out/last.out" "$out/last.err"; fail "a fast report checked strict exits $s, expected 1"; }
+for t in 10 30 50; do
+  grep -q "tick    $t: reporter differs from the reference" "$out/last.out" || { cat "$out/last.out"; fail "tick $t not named"; }
+done
+grep -q 'DIFFERS (3 of 3 frames)' "$out/last.out" || fail "the summary does not count three frames"
+echo "fast report checked strict: exit 1, ticks 10, 30, 50 named"
+
+# ---- 3. bad input -------------------------------------------------------------------------------------------------
+refused() {  # file, expected text
+  local s
+  s=$(status "$radiance" report check "$1")
+  [ "$s" = 2 ] || { cat "$out/last.err"; fail "$1: exit $s, expected 2"; }
+  [ "$(wc -l <"$out/last.err")" = 1 ] || { cat "$out/last.err"; fail "$1: not one line"; }
+  grep -q "$2" "$out/last.err" || { cat "$out/last.err"; fail "$1: message lacks '$2'"; }
+  s=$(status "$radiance" report info "$1")
+  [ "$s" = 2 ] || fail "info $1: exit $s, expected 2"
+}
+size=$(stat -c %s "$out/strict.rreport")
+for n in 0 7 39 40 100 $((size / 2)) $((size - 1)); do
+  head -c "$n" "$out/strict.rreport" >"$out/cut_$n.rreport"
+  refused "$out/cut_$n.rreport" "truncated\|empty\|claims\|checksum"
+done
+refused "$trace" "this is a trace"
+echo "just some text, long enough to fill a header and then some more" >"$out/text.rreport"
+refused "$out/text.rreport" "not a Radiance bug report"
+cp "$out/strict.rreport" "$out/newer.rreport"
+printf '\x02' | dd of="$out/newer.rreport" bs=1 seek=12 conv=notrunc status=none
+refused "$out/newer.rreport" "newer than this build reads"
+cp "$out/strict.rreport" "$out/flipped.rreport"
+printf '\x5a' | dd of="$out/flipped.rreport" bs=1 seek=$((size / 2)) conv=notrunc status=none
+refused "$out/flipped.rreport" "checksum mismatch"
+refused "$out/missing.rreport" "cannot open"
+s=$(status "$radiance" report create "${common[@]}" -o "$out/no/such/dir/x.rreport")
+[ "$s" = 2 ] || fail "create into a missing folder exits $s"
+[ ! -e "$out/no" ] || fail "create left something behind"
+s=$(status "$radiance" report create "${common[@]}" --frames 400 -o "$out/past.rreport")
+[ "$s" = 2 ] && [ ! -e "$out/past.rreport" ] || fail "a frame past the trace's end: exit $s"
+echo "bad input: 7 truncations, a trace, text, a newer version, a flipped byte, a missing file: exit 2, one line each"
+
+# ---- 4. the page in Chromium --------------------------------------------------------------------------------------
+chromium=$(command -v chromium || command -v chromium-browser || true)
+[ -n "$chromium" ] || fail "chromium is not installed (tools/test.sh installs Debian's chromium)"
+browser() { "$chromium" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run \
+  --disable-background-networking --hide-scrollbars --enable-logging=stderr "$@"; }
+for page in strict fast; do
+  html="$out/$page-page/check.html"
+  [ -s "$html" ] || fail "$page: no page written"
+  grep -q 'src="http\|src="//\|href="http' "$html" && fail "$page: the page loads something from the network"
+  browser --virtual-time-budget=5000 --dump-dom "file://$html" >"$out/$page.dom" 2>"$out/$page.console" ||
+    fail "chromium could not load $html"
+  if grep -E 'Uncaught|SyntaxError|ReferenceError|TypeError' "$out/$page.console"; then fail "$page: script error"; fi
+  grep -q '<div id="errors" hidden="">' "$out/$page.dom" || fail "$page: the page reported an error"
+  grep -q 'data-ready="yes"' "$out/$page.dom" || fail "$page: the page script did not run"
+  grep -q 'data-frames="3"' "$out/$page.dom" || fail "$page: not three frames"
+  [ "$(grep -o 'data:image/png;base64' "$out/$page.dom" | wc -l)" = 15 ] || fail "$page: expected 15 images"
+  browser --window-size=1300,1500 --virtual-time-budget=5000 --screenshot="$out/$page.png" "file://$html" 2>/dev/null ||
+    fail "$page: no screenshot"
+  [ "$(stat -c %s "$out/$page.png")" -gt 20000 ] || fail "$page: the screenshot is blank"
+done
+grep -q 'data-differing="0"' "$out/strict.dom" || fail "strict page: frames marked differing"
+grep -q 'data-differing="3"' "$out/fast.dom" || fail "fast-checked-strict page: three frames should be marked"
+echo "pages: no script error, 3 frames and 15 images each; screenshots $out/strict.png, $out/fast.png"

@@ -1,0 +1,214 @@
+// tools/cmd_report.cpp — `radiance report create|check|info`: bug reports (issue 14; tools/report/report.h,
+// docs/REPORT_FORMAT.md). This file only parses options, opens the renderers and prints; the library does the rest.
+//
+// Exit status: 0 reproduced exactly (check) / written (create) / read (info); 1 something differs (a desync, a frame
+// that differs); 2 a damaged, foreign or newer file, or bad usage; 3 no Vulkan device.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli.h"
+#include "render_args.h"
+#include "render_gpu/render_gpu.h"
+#include "tools/report/report.h"
+
+namespace rad::cli {
+namespace {
+
+report::Device deviceOf(const render_gpu::DeviceInfo& d) {
+  report::Device r;
+  r.name = d.name;
+  r.type = d.type;
+  r.driver = d.driverName;
+  r.driverInfo = d.driverInfo;
+  r.vulkan = d.apiVersion;
+  r.driverVersion = d.driverVersion;
+  r.uuid = d.uuid;
+  r.vendorId = d.vendorId;
+  r.deviceId = d.deviceId;
+  r.floatControlsKnown = d.floatControlsKnown;
+  r.denormPreserveFloat32 = d.denormPreserveFloat32;
+  r.denormFlushToZeroFloat32 = d.denormFlushToZeroFloat32;
+  r.roundingModeRteFloat32 = d.roundingModeRteFloat32;
+  r.signedZeroInfNanPreserveFloat32 = d.signedZeroInfNanPreserveFloat32;
+  return r;
+}
+
+std::optional<report::Device> deviceOf(const frame::Renderer& r) {
+  if (const auto* gpu = dynamic_cast<const render_gpu::GpuRenderer*>(&r)) return deviceOf(gpu->device());
+  return std::nullopt;
+}
+
+void progress(std::uint32_t tick, const char* what) {
+  std::fprintf(stderr, "  %-10s tick %u\n", what, tick);
+}
+
+// ---- create ------------------------------------------------------------------------------------------------------
+
+struct CreateArgs {
+  RenderArgs render;
+  std::string note;
+  bool withReference = false;
+  std::string output;
+};
+
+Exit runCreate(const CreateArgs& a) {
+  if (std::filesystem::is_directory(a.output)) return report(badInput(fmt::format("{}: is a directory; -o names the report file", a.output)));
+  auto job = prepareRenderJob(a.render);
+  if (!job) return report(job.error());
+  auto renderer = makeRenderer(a.render.backend, a.render.device);
+  if (!renderer) return report(renderer.error());
+  std::unique_ptr<frame::Renderer> reference;
+  if (a.withReference) {
+    auto cpu = makeRenderer("cpu", "");
+    if (!cpu) return report(cpu.error());
+    reference = std::move(*cpu);
+  }
+  InterruptWatch watch;
+  report::CreateOptions o;
+  o.frames = job->frames;
+  o.options = job->options;
+  o.backend = a.render.backend;
+  o.device = deviceOf(**renderer);
+  o.note = a.note;
+  o.traceName = std::filesystem::path(a.render.trace).filename().string();
+  o.build = currentBuild();
+  o.stop = watch.stop();
+  o.progress = progress;
+  auto made = report::createReport(o, job->trace, **renderer, reference.get());
+  if (!made) return report(made.error());
+  const std::vector<std::uint8_t> bytes = report::encodeReport(*made);
+  if (auto s = replay::writeFileAtomically(a.output, bytes); !s) return report(s.error());
+  std::fputs(report::infoText(*made, a.output, bytes.size()).c_str(), stdout);
+  fmt::print("wrote {} ({} bytes)\n", a.output, bytes.size());
+  return Exit::Ok;
+}
+
+// ---- check -------------------------------------------------------------------------------------------------------
+
+struct CheckArgs {
+  std::string file;
+  std::string device;
+  std::string mode;  // empty: the report's
+  unsigned threads = 0;
+  std::string output;
+};
+
+Exit runCheck(const CheckArgs& a) {
+  auto rep = report::readReportFile(a.file);
+  if (!rep) return report(rep.error());
+  if (!a.output.empty()) {
+    if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
+  }
+  auto gpu = makeRenderer("gpu", a.device);
+  if (!gpu) return report(gpu.error());
+  auto cpu = makeRenderer("cpu", "");
+  if (!cpu) return report(cpu.error());
+  InterruptWatch watch;
+  report::CheckOptions o;
+  if (!a.mode.empty()) o.mode = a.mode == "fast" ? frame::Accuracy::Fast : frame::Accuracy::Strict;
+  o.threads = a.threads;
+  o.keepImages = !a.output.empty();
+  o.stop = watch.stop();
+  o.progress = progress;
+  auto checked = report::checkReport(*rep, **gpu, deviceOf(**gpu), **cpu, o);
+  if (!checked) return report(checked.error());
+  const report::CheckResult& c = *checked;
+  if (c.desync) {
+    std::fprintf(stderr, "radiance: %s: embedded trace DESYNC, %s\n", a.file.c_str(), replay::describe(*c.desync).c_str());
+    return Exit::CheckFailed;
+  }
+  fmt::print("{}: trace verified ({} ticks, {} keyframes); {} frames at {}x{}, {} mode\n", a.file, c.verify.ticksChecked,
+             c.verify.keyframesChecked, c.frames.size(), rep->options.width, rep->options.height,
+             frame::accuracyName(c.mode));
+  fmt::print("  reporter:  {}\n  local GPU: {}\n  reference: {}\n", rep->renderer, c.localRenderer, c.referenceRenderer);
+  std::size_t differing = 0;
+  for (const report::FrameCheck& f : c.frames) {
+    const bool ok = f.verdict == report::Verdict::AllAgree;
+    differing += ok ? 0 : 1;
+    std::string detail;
+    if (!ok) {
+      detail = fmt::format(":\n      reporter vs reference: HDR differs in {} of {} 16x16 tiles, display in {} of {} pixels "
+                           "(max {} levels), primary rays {}; reporter vs local GPU: {} display pixels\n"
+                           "      local GPU vs reference: {} pixels differ (HDR), max {} ulp, primary rays {}",
+                           f.reporterVsReferenceTiles, f.tiles, f.reporterVsReferencePixels, f.pixels,
+                           f.reporterVsReferenceMaxLevels, f.reporterRaysDiffer ? "differ" : "agree", f.reporterVsLocalPixels,
+                           f.local.hdrDifferingPixels, f.local.hdrMaxUlp,
+                           f.local.stepsDiffering + f.local.materialDiffering + f.local.depthDiffering > 0 ? "differ" : "agree");
+    }
+    const auto& recorded = rep->frames[static_cast<std::size_t>(&f - c.frames.data())].reference;
+    if (!ok && recorded) {
+      detail += fmt::format("\n      the reporter's own comparison (--with-reference): {} pixels differ (HDR), max {} ulp, "
+                            "{} on the display, primary rays {}",
+                            recorded->hdrDifferingPixels, recorded->hdrMaxUlp, recorded->displayDifferingPixels,
+                            recorded->stepsDiffering + recorded->materialDiffering + recorded->depthDiffering > 0 ? "differ" : "agree");
+    }
+    fmt::print("  tick {:>5}: {}{}\n", f.tick, report::verdictText(f.verdict), detail);
+  }
+  if (!a.output.empty()) {
+    auto page = report::checkPage(*rep, c, a.file);
+    if (!page) return report(page.error());
+    const std::string path = a.output + "/check.html";
+    if (auto s = writeTextFile(path, *page); !s) return report(s.error());
+    fmt::print("page: {}\n", path);
+  }
+  if (c.reproduced()) {
+    fmt::print("{}: REPRODUCED exactly ({} frames)\n", a.file, c.frames.size());
+    return Exit::Ok;
+  }
+  fmt::print("{}: DIFFERS ({} of {} frames)\n", a.file, differing, c.frames.size());
+  return Exit::CheckFailed;
+}
+
+// ---- info --------------------------------------------------------------------------------------------------------
+
+Exit runInfo(const std::string& file, bool asJson) {
+  auto rep = report::readReportFile(file);
+  if (!rep) return report(rep.error());
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(file, ec);
+  const std::string text = asJson ? report::infoJson(*rep, file, ec ? 0 : bytes) : report::infoText(*rep, file, ec ? 0 : bytes);
+  std::fputs(text.c_str(), stdout);
+  return Exit::Ok;
+}
+
+}  // namespace
+
+void addReportCommand(CLI::App& app, Runner& run) {
+  CLI::App* rep = app.add_subcommand("report", "Bug reports: one file with the trace, settings, device, hashes and "
+                                               "images; checked on any machine");
+  rep->require_subcommand(1);
+  {
+    auto a = std::make_shared<CreateArgs>();
+    a->render.backend = "gpu";
+    CLI::App* cmd = rep->add_subcommand("create", "Render frames of a trace and write them with everything needed to "
+                                                  "reproduce them into one .rreport file");
+    addRenderOptions(cmd, a->render);
+    addBackendOptions(cmd, a->render);
+    cmd->add_option("--note", a->note, "What the reporter saw");
+    cmd->add_flag("--with-reference", a->withReference, "Also render on the CPU reference and record the comparison");
+    cmd->add_option("-o,--output", a->output, "The report file (.rreport)")->required();
+    cmd->callback([&run, a] { run = [a] { return runCreate(*a); }; });
+  }
+  {
+    auto a = std::make_shared<CheckArgs>();
+    CLI::App* cmd = rep->add_subcommand("check", "Verify a report's trace, re-render its frames on this machine's GPU "
+                                                 "and the CPU reference, and say which agree (exit 0: reproduced exactly)");
+    cmd->add_option("file", a->file, "Report file (.rreport)")->required();
+    cmd->add_option("--device", a->device, "GPU device: index, name or UUID (see `radiance devices`)");
+    cmd->add_option("--mode", a->mode, "Render the local GPU in this mode instead of the report's (strict or fast)")
+        ->check(CLI::IsMember({"strict", "fast"}));
+    cmd->add_option("--threads", a->threads, "CPU reference threads (0: every core)");
+    cmd->add_option("-o,--output", a->output, "Write check.html (one offline page) into this directory");
+    cmd->callback([&run, a] { run = [a] { return runCheck(*a); }; });
+  }
+  {
+    auto file = std::make_shared<std::string>();
+    auto asJson = std::make_shared<bool>(false);
+    CLI::App* cmd = rep->add_subcommand("info", "What a report holds, without rendering");
+    cmd->add_option("file", *file, "Report file (.rreport)")->required();
+    cmd->add_flag("--json", *asJson, "Print JSON");
+    cmd->callback([&run, file, asJson] { run = [file, asJson] { return runInfo(*file, *asJson); }; });
+  }
+}
+
+}  // namespace rad::cli
