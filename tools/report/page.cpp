@@ -112,12 +112,14 @@ Result<std::string> checkPage(const Report& r, const CheckResult& c, std::string
                         ok ? "ok" : "bad", f.tick, escape(verdictText(f.verdict)), f.tick, escape(verdictText(f.verdict)));
     rows += fmt::format("<p class=\"meta\">reporter = local GPU: {} · reporter = reference: {} · local GPU = reference: "
                         "{} · reporter vs reference: HDR differs in {} of {} 16x16 tiles, {} of {} pixels differ on the display (max {} levels), primary rays "
-                        "{} · local GPU vs reference: {} pixels differ (HDR), max {} ulp, primary rays {} in {} pixels</p>\n",
+                        "{} · local GPU vs reference: {} pixels differ (HDR), max {} ulp, primary rays {}</p>\n",
                         yesNo(f.reporterEqualsLocal), yesNo(f.reporterEqualsReference), yesNo(f.localEqualsReference),
                         f.reporterVsReferenceTiles, f.tiles, f.reporterVsReferencePixels, f.pixels, f.reporterVsReferenceMaxLevels,
                         f.reporterRaysDiffer ? "differ" : "agree", f.local.hdrDifferingPixels, f.local.hdrMaxUlp,
-                        f.local.stepsDiffering + f.local.materialDiffering + f.local.depthDiffering > 0 ? "differ" : "agree",
-                        std::max({f.local.stepsDiffering, f.local.materialDiffering, f.local.depthDiffering}));
+                        f.local.stepsDiffering + f.local.materialDiffering + f.local.depthDiffering > 0
+                            ? fmt::format("differ in {} pixels", std::max({f.local.stepsDiffering, f.local.materialDiffering,
+                                                                           f.local.depthDiffering}))
+                            : std::string("agree"));
     const std::pair<const std::vector<std::uint8_t>*, std::string> pictures[] = {
         {&f.reporterImage, "reporter (" + r.renderer + ")"},
         {&f.localImage, "local GPU (" + c.localRenderer + ", " + std::string(frame::accuracyName(c.mode)) + ")"},
