@@ -96,13 +96,13 @@ struct CheckArgs {
 Exit runCheck(const CheckArgs& a) {
   auto rep = report::readReportFile(a.file);
   if (!rep) return report(rep.error());
-  if (!a.output.empty()) {
-    if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
-  }
   auto gpu = makeRenderer("gpu", a.device);
   if (!gpu) return report(gpu.error());
   auto cpu = makeRenderer("cpu", "");
   if (!cpu) return report(cpu.error());
+  if (!a.output.empty()) {  // before rendering, so that an unwritable folder is known at once
+    if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
+  }
   InterruptWatch watch;
   report::CheckOptions o;
   if (!a.mode.empty()) o.mode = a.mode == "fast" ? frame::Accuracy::Fast : frame::Accuracy::Strict;

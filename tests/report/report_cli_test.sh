@@ -4,7 +4,7 @@
 #   1. create -> check reproduces exactly (exit 0) in strict mode and in fast mode; info and info --json
 #   2. the fast report checked in strict mode: exit 1, every frame named "reporter differs from the reference"
 #   3. bad input: truncated, foreign (a trace, text), newer version, flipped byte, missing file -> exit 2 with one line;
-#      create into a missing folder -> exit 2 and nothing written
+#      create into a missing folder -> exit 2 and nothing written; no Vulkan driver -> exit 3
 #   4. the check's page in headless Chromium: no script error, every frame and image present; screenshot in OUT
 set -euo pipefail
 radiance=$1
@@ -83,6 +83,11 @@ s=$(status "$radiance" report create "${common[@]}" -o "$out/no/such/dir/x.rrepo
 s=$(status "$radiance" report create "${common[@]}" --frames 400 -o "$out/past.rreport")
 [ "$s" = 2 ] && [ ! -e "$out/past.rreport" ] || fail "a frame past the trace's end: exit $s"
 echo "bad input: 7 truncations, a trace, text, a newer version, a flipped byte, a missing file: exit 2, one line each"
+s=$(status env VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json "$radiance" report check "$out/strict.rreport" -o "$out/nodev")
+[ "$s" = 3 ] || { cat "$out/last.err"; fail "check without a Vulkan driver exits $s, expected 3"; }
+[ "$(wc -l <"$out/last.err")" = 1 ] || fail "no device: not one line"
+[ ! -e "$out/nodev" ] || fail "no device: something was written"
+echo "no Vulkan driver: exit 3, one line, no page"
 
 # ---- 4. the page in Chromium --------------------------------------------------------------------------------------
 chromium=$(command -v chromium || command -v chromium-browser || true)
