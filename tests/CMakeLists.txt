@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp exact_test.cpp bench_test.cpp)
+add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp exact_test.cpp bench_test.cpp
+  reference_test.cpp)
 target_link_libraries(radiance_tests PRIVATE radiance_bench radiance_replay radiance_render_cpu radiance_flags fmt::fmt
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(radiance_tests PRIVATE
@@ -40,6 +41,17 @@ set_tests_properties(gpu.Suite PROPERTIES TIMEOUT 1200)
 add_test(NAME bench.QuickRunAndReportInBrowser
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/report)
 set_tests_properties(bench.QuickRunAndReportInBrowser PROPERTIES TIMEOUT 900)
+# The deterministic benchmark (strict frames against traces/reference/): the default device and the CPU against the
+# shipped 24x14 list, lists for other settings not applied, a corrupted list failing at its tick; and the quick preset
+# itself on the default device against the shipped quick list (slow: about three minutes on lavapipe).
+add_test(NAME bench.StrictFramesAgainstReferenceLists
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_bench_test.sh $<TARGET_FILE:radiance> ${PROJECT_SOURCE_DIR}/traces
+          ${CMAKE_CURRENT_BINARY_DIR}/strict_bench)
+set_tests_properties(bench.StrictFramesAgainstReferenceLists PROPERTIES TIMEOUT 600)
+add_test(NAME bench.StrictQuickPresetAgainstShippedList
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/strict_bench_test.sh $<TARGET_FILE:radiance> ${PROJECT_SOURCE_DIR}/traces
+          ${CMAKE_CURRENT_BINARY_DIR}/strict_quick quick)
+set_tests_properties(bench.StrictQuickPresetAgainstShippedList PROPERTIES TIMEOUT 900 LABELS slow)
 
 # The shared shading headers must stay valid GLSL (compiled through a tiny compute shader that includes them all)
 # and keep to the common subset's rules (no swizzles).

@@ -33,6 +33,7 @@ struct BenchArgs {
   std::string mode;  // empty: fast on the GPU; the CPU reference renders strict only
   std::string effects = "all";
   std::string traces = "traces";
+  std::string writeReference;  // strict: write the run's frame hashes as a reference list (tools/bench/reference.h)
   std::string output = kDefaultOutputRoot;
 };
 
@@ -118,6 +119,7 @@ void printSummary(const bench::BenchResult& r, const std::string& reportPath) {
       if (!v.identical()) fmt::print("Verification: run {} tick {} DIFFERS from the CPU reference\n", v.run, v.tick);
     }
   }
+  for (const std::string& line : bench::referenceSummary(r)) fmt::print("Verification: {}\n", line);
   fmt::print("SCORE: {:.0f}{}  ({:.1f} s)\n", r.scored.overall.score, r.complete ? "" : " (incomplete)", r.wallSeconds);
   fmt::print("Report: {}\n", reportPath);
 }
@@ -133,6 +135,9 @@ Status writeResults(const bench::BenchResult& r, const std::string& dir, std::st
 Exit runBench(const BenchArgs& a) {
   auto settings = settingsFrom(a);
   if (!settings) return report(settings.error());
+  if (!a.writeReference.empty() && !bench::hashesFrames(*settings)) {
+    return report(badInput("--write-reference needs --mode strict (fast frames are not exact)"));
+  }
   if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
   bench::Environment env;
   const replay::BuildInfo build = currentBuild();
@@ -173,7 +178,15 @@ Exit runBench(const BenchArgs& a) {
   std::string reportPath;
   if (auto s = writeResults(*result, a.output, reportPath); !s) return report(s.error());
   printSummary(*result, reportPath);
-  return result->complete && result->verified() ? Exit::Ok : Exit::CheckFailed;
+  if (!a.writeReference.empty()) {  // the generator: a GPU's frames are cross-checked on the CPU reference first
+    auto list = bench::makeReferenceList(*result, traces, *reference,
+                                         {[&](const bench::Progress& p) { progress(p); }, nullptr}, a.backend == "gpu");
+    progress.finish();
+    if (!list) return report(list.error());
+    if (auto s = writeTextFile(a.writeReference, *list); !s) return report(s.error());
+    fmt::print("Reference list: {} ({} frames)\n", a.writeReference, result->frameHashes.size());
+  }
+  return result->complete && (result->verified() || !a.writeReference.empty()) ? Exit::Ok : Exit::CheckFailed;
 }
 
 // ---- score -------------------------------------------------------------------------------------------------------
@@ -254,6 +267,9 @@ void addBenchCommands(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"all", "needed"}))
       ->capture_default_str();
   cmd->add_option("--traces", args->traces, "Directory holding bench_warmup.rtrace and bench_1..4.rtrace")->capture_default_str();
+  cmd->add_option("--write-reference", args->writeReference,
+                  "Strict mode: write every frame's hashes as a reference list to FILE (the GPU's cross-checked on "
+                  "the CPU reference, one frame in 50); ships as traces/reference/strict_<W>x<H>_debris<D>_steps<S>.hashes");
   cmd->add_option("-o,--output", args->output, "Output directory for the JSON, CSV and HTML files (created if missing)")
       ->capture_default_str();
   cmd->callback([&run, args] { run = [args] { return runBench(*args); }; });

@@ -10,7 +10,7 @@ add_custom_command(OUTPUT ${report_js_h}
   COMMENT "Embedding the report's charting library"
   VERBATIM)
 
-radiance_component(NAME bench FOLDER tools/bench PUBLIC_HEADERS bench.h
-  SOURCES score.cpp telemetry_csv.cpp protocol.cpp results.cpp accuracy.cpp ${report_js_h}
+radiance_component(NAME bench FOLDER tools/bench PUBLIC_HEADERS bench.h reference.h
+  SOURCES score.cpp telemetry_csv.cpp protocol.cpp results.cpp accuracy.cpp reference.cpp ${report_js_h}
   DEPENDS base frame replay PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 target_include_directories(radiance_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

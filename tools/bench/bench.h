@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "frame/frame.h"
+#include "reference.h"  // the deterministic benchmark: strict frame hashes and the reference lists
 
 namespace rad::bench {
 
@@ -127,12 +128,14 @@ struct BenchResult {
   std::vector<TraceInfo> traces;
   std::vector<Sample> samples;
   std::vector<Verification> verifications;
+  std::vector<FrameHash> frameHashes;  // strict mode: every measured frame (reference.h)
+  ReferenceCheck reference;            // strict mode: those hashes against the shipped list for these settings
   Scored scored;
   bool complete = true;       // false when stopped early (Ctrl-C): what was measured is kept
   bool rescored = false;      // re-scored from a telemetry file: settings other than the size are unknown
   std::string started;        // local time, "2026-12-13 10:15:00"
   double wallSeconds = 0.0;
-  bool verified() const;      // every verification identical and at least one ran
+  bool verified() const;      // every verification identical and at least one ran; the reference list agrees
 };
 
 struct RunHooks {

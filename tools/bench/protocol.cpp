@@ -73,7 +73,8 @@ Status checkSettings(const Settings& s) {
 }
 
 bool BenchResult::verified() const {
-  if (verifications.empty()) return false;
+  if (!reference.agrees()) return false;
+  if (verifications.empty()) return reference.state == ReferenceCheck::State::Compared && reference.compared > 0;
   for (const Verification& v : verifications) {
     if (!v.identical()) return false;
   }
@@ -267,7 +268,7 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
   options.steps = settings.steps;
   options.accuracy = settings.accuracy;
   options.savings = settings.savings;
-  options.images = false;
+  options.images = hashesFrames(settings);  // strict: every frame read back and hashed (reference.h)
 
   // Warm-up: pipelines built, caches and clocks up; nothing recorded.
   const std::uint32_t warmupLast = std::min(settings.warmupTicks, warmup->trace.meta.ticks);
@@ -281,7 +282,10 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
     const frame::FrameSet frames = runFrames(settings.frameStep, trace.meta.ticks, settings.frameStep);
     RunRecorder recorder(r, settings.frameStep, result.samples);
     auto measured = renderTimed(renderer, trace, frames, options, hooks, fmt::format("run {}/{}", r, settings.runs),
-                                [&](const frame::Frame& f) { recorder.add(f); });
+                                [&](const frame::Frame& f) {
+                                  recorder.add(f);
+                                  recordFrameHash(result, r, f);
+                                });
     if (!measured) return measured.error();
     result.complete = *measured;
     if (!result.complete || settings.verifyFrames == 0) continue;
@@ -289,6 +293,7 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
     if (!verified) return verified.error();
     result.complete = *verified;
   }
+  result.reference = checkReference(result, tracesDir);
   result.scored = scoreSamples(result.samples, settings.width, settings.height);
   result.wallSeconds = secondsSince(began);
   return result;

@@ -2,6 +2,7 @@
 //
 //   JSON ............. settings, environment, traces, per-run and overall statistics, score, verification
 //   Report ........... tables rendered here (readable without script); charts drawn by Chart.js, inlined
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 
 #include "bench.h"
 #include "html.h"
+#include "reference_json.h"
 
 namespace rad::bench {
 namespace {
@@ -42,6 +44,7 @@ std::vector<std::string> warnings(const BenchResult& r) {
                               r.scored.overall.outliers, r.scored.overall.samples,
                               100.0 * static_cast<double>(r.scored.overall.outliers) / static_cast<double>(r.scored.overall.samples)));
   }
+  if (!r.reference.agrees()) out.push_back("Strict frames: " + referenceSummary(r).front());
   for (const Verification& v : r.verifications) {
     if (!v.identical()) {
       out.push_back(fmt::format("Run {} tick {}: the strict frame differs from the CPU reference (HDR/display hash {} vs {}).",
@@ -54,7 +57,9 @@ std::vector<std::string> warnings(const BenchResult& r) {
 std::string verificationText(const BenchResult& r) {
   if (r.rescored) return "re-scored telemetry: verification is not part of the file";
   if (r.verifications.empty()) return "not verified (no strict frames were checked)";
-  if (r.verified()) return fmt::format("verified ({} strict frames identical to the CPU reference)", r.verifications.size());
+  if (std::all_of(r.verifications.begin(), r.verifications.end(), [](const Verification& v) { return v.identical(); })) {
+    return fmt::format("verified ({} strict frames identical to the CPU reference)", r.verifications.size());
+  }
   std::string ticks;
   for (const Verification& v : r.verifications) {
     if (!v.identical()) ticks += fmt::format("{}run {} tick {}", ticks.empty() ? "" : ", ", v.run, v.tick);
@@ -107,7 +112,7 @@ json resultObject(const BenchResult& r) {
       {"runs", runs},
       {"stability", r.scored.stability},
       {"warnings", warnings(r)},
-      {"verification", {{"verified", r.verified()}, {"summary", verificationText(r)}, {"frames", checks}}},
+      {"verification", {{"verified", r.verified()}, {"summary", verificationText(r) + referenceText(r)}, {"frames", checks}}},
   };
 }
 
@@ -239,7 +244,11 @@ std::string chartBlock(const char* id, const char* title, bool tall) {
 
 }  // namespace
 
-std::string resultJson(const BenchResult& r) { return resultObject(r).dump(2) + "\n"; }
+std::string resultJson(const BenchResult& r) {
+  json o = resultObject(r);
+  if (hashesFrames(r.settings)) o["strict_frames"] = referenceJson(r);  // every frame's hashes (reference.h)
+  return o.dump(2) + "\n";
+}
 
 std::string reportHtml(const BenchResult& r) {
   const json result = resultObject(r);
@@ -292,7 +301,7 @@ std::string reportHtml(const BenchResult& r) {
                       "<div class=\"cfg\">{}</div></div>\n",
                       r.complete ? "" : " (incomplete)", num(r.scored.overall.score, 0),
                       num(r.scored.overall.cleanedAvgFps, 2), num(r.scored.stability, 3), r.verified() || r.rescored ? "ok" : "bad",
-                      escapeHtml(verificationText(r)), config);
+                      escapeHtml(verificationText(r) + referenceText(r)), config);
   page += warningsHtml;
   page += "<h2>Statistics</h2>\n<table><thead><tr><th></th><th>samples</th><th>avg FPS</th><th>median</th><th>min</th>"
           "<th>max</th><th>cleaned min</th><th>cleaned max</th><th>outliers</th><th>1 % low</th><th>0.1 % low</th>"
