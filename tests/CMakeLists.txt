@@ -37,9 +37,9 @@ target_include_directories(radiance_gpu_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR
 add_test(NAME gpu.Suite COMMAND radiance_gpu_tests)
 set_tests_properties(gpu.Suite PROPERTIES TIMEOUT 1200)
 
-# The benchmark end to end on the default device, and its report in headless Chromium (screenshots in report/).
+# The benchmark end to end on the default device, and its report in headless Chromium (screenshots in bench_report/; tests/report/ is the bug-report suite).
 add_test(NAME bench.QuickRunAndReportInBrowser
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/report)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/bench_report)
 set_tests_properties(bench.QuickRunAndReportInBrowser PROPERTIES TIMEOUT 900)
 # The deterministic benchmark (strict frames against traces/reference/): the default device and the CPU against the
 # shipped 24x14 list, lists for other settings not applied, a corrupted list failing at its tick; and the quick preset

@@ -22,7 +22,9 @@ echo "== 2/4 clang Debug -O1 + ASan/UBSan (-Werror)"
 CXX=clang++ radiance_build build-ci-clang -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DRADIANCE_WERROR=ON \
   -DRADIANCE_SANITIZE=ON \
   -DRADIANCE_FUZZ=ON -DRADIANCE_BENCHMARKS=OFF
-ctest --test-dir build-ci-clang -j"$jobs" --output-on-failure --timeout 900
+# Tests labelled `slow` (whole presets on lavapipe: the same shader work, only the host code is sanitized) run in the
+# gcc build alone.
+ctest --test-dir build-ci-clang -j"$jobs" --output-on-failure --timeout 900 -LE slow
 
 echo "== 3/4 same sim hashes and same rendered bits from both builds"
 for t in traces/*.rtrace traces/hard/*.rtrace; do
