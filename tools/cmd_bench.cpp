@@ -15,6 +15,7 @@
 #include <iterator>
 
 #include "tools/bench/bench.h"
+#include "tools/play/play.h"
 #include "cli.h"
 #include "render_cpu/render_cpu.h"
 #include "render_gpu/render_gpu.h"
@@ -85,7 +86,42 @@ class ProgressLine {
   std::chrono::steady_clock::time_point last_{};
 };
 
-void printSummary(const bench::BenchResult& r, const std::string& reportPath) {
+}  // namespace
+
+// ---- Shared with the play window's benchmark (declared in tools/play/play.h) ---------------------------------------
+
+std::unique_ptr<frame::Renderer> makeBenchReference() { return render_cpu::makeCpuRenderer(); }
+
+bench::Environment benchEnvironment(const render_gpu::DeviceInfo* gpu) {
+  bench::Environment env;
+  const replay::BuildInfo build = currentBuild();
+  env.build = fmt::format("radiance {} ({}, {})", build.version, build.compiler, build.buildType);
+  env.machine = build.machine;
+  if (gpu != nullptr) {
+    env.device = gpu->name;
+    env.driver = fmt::format("{} {}", gpu->driverName, gpu->driverInfo);
+    env.vulkanVersion = gpu->apiVersion;
+  } else {
+    env.device = build.machine;
+    env.driver = "CPU reference (oneTBB)";
+  }
+  return env;
+}
+
+void setBenchEnvironment(bench::BenchResult& r, const bench::Environment& env) {
+  r.environment.device = env.device;
+  r.environment.driver = env.driver;
+  r.environment.vulkanVersion = env.vulkanVersion;
+  r.environment.build = env.build;
+  r.environment.machine = env.machine;
+}
+
+std::string benchTracesDir(const std::string& requested) {
+  if (requested == "traces" && !std::filesystem::exists("traces/bench_1.rtrace")) return RADIANCE_SOURCE_TRACES;
+  return requested;
+}
+
+void printBenchSummary(const bench::BenchResult& r, const std::string& reportPath) {
   const bench::Settings& s = r.settings;
   fmt::print("\nRadiance benchmark — {} preset: {}x{}, {} debris, {} steps, {} run{}, {} mode, effects {}{}\n", s.preset,
              s.width, s.height, s.debris, s.steps, s.runs, s.runs == 1 ? "" : "s", frame::accuracyName(s.accuracy),
@@ -124,13 +160,15 @@ void printSummary(const bench::BenchResult& r, const std::string& reportPath) {
   fmt::print("Report: {}\n", reportPath);
 }
 
-Status writeResults(const bench::BenchResult& r, const std::string& dir, std::string& reportPath) {
+Status writeBenchResults(const bench::BenchResult& r, const std::string& dir, std::string& reportPath) {
   const std::string base = dir + "/" + bench::resultBaseName(r);
   if (auto s = writeTextFile(base + ".json", bench::resultJson(r)); !s) return s;
   if (auto s = writeTextFile(base + ".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)); !s) return s;
   reportPath = base + ".html";
   return writeTextFile(reportPath, bench::reportHtml(r));
 }
+
+namespace {
 
 Exit runBench(const BenchArgs& a) {
   auto settings = settingsFrom(a);
@@ -140,44 +178,32 @@ Exit runBench(const BenchArgs& a) {
   }
   if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
   bench::Environment env;
-  const replay::BuildInfo build = currentBuild();
-  env.build = fmt::format("radiance {} ({}, {})", build.version, build.compiler, build.buildType);
-  env.machine = build.machine;
   std::unique_ptr<frame::Renderer> renderer;
   if (a.backend == "gpu") {
     auto gpu = render_gpu::makeGpuRenderer({a.device});
     if (!gpu) return report(gpu.error());
-    const render_gpu::DeviceInfo& d = (*gpu)->device();
-    env.device = d.name;
-    env.driver = fmt::format("{} {}", d.driverName, d.driverInfo);
-    env.vulkanVersion = d.apiVersion;
+    env = benchEnvironment(&(*gpu)->device());
     renderer = std::move(*gpu);
   } else {
     if (!a.device.empty()) return report(badInput("--device applies to the gpu back end only"));
     renderer = render_cpu::makeCpuRenderer();
-    env.device = build.machine;
-    env.driver = "CPU reference (oneTBB)";
+    env = benchEnvironment(nullptr);
   }
-  std::unique_ptr<frame::Renderer> reference = render_cpu::makeCpuRenderer();
+  std::unique_ptr<frame::Renderer> reference = makeBenchReference();
 
   ProgressLine progress;
   auto interrupt = std::make_unique<InterruptWatch>();
   bench::RunHooks hooks{[&](const bench::Progress& p) { progress(p); }, interrupt->stop()};
-  std::string traces = a.traces;
-  if (traces == "traces" && !std::filesystem::exists("traces/bench_1.rtrace")) traces = RADIANCE_SOURCE_TRACES;
+  const std::string traces = benchTracesDir(a.traces);
   auto result = bench::runBenchmark(*settings, traces, *renderer, *reference, hooks);
   interrupt.reset();
   progress.finish();
   if (!result) return report(result.error());
-  result->environment.device = env.device;
-  result->environment.driver = env.driver;
-  result->environment.vulkanVersion = env.vulkanVersion;
-  result->environment.build = env.build;
-  result->environment.machine = env.machine;
+  setBenchEnvironment(*result, env);
 
   std::string reportPath;
-  if (auto s = writeResults(*result, a.output, reportPath); !s) return report(s.error());
-  printSummary(*result, reportPath);
+  if (auto s = writeBenchResults(*result, a.output, reportPath); !s) return report(s.error());
+  printBenchSummary(*result, reportPath);
   if (!a.writeReference.empty()) {  // the generator: a GPU's frames are cross-checked on the CPU reference first
     auto list = bench::makeReferenceList(*result, traces, *reference,
                                          {[&](const bench::Progress& p) { progress(p); }, nullptr}, a.backend == "gpu");

@@ -7,3 +7,17 @@ add_test(NAME play.WindowHeadlessAndTraces
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/play_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/out
           $<TARGET_FILE:play_trace_inputs>)
 set_tests_properties(play.WindowHeadlessAndTraces PROPERTIES TIMEOUT 600)
+
+# The action table walked: every key has a Mission Control control, every control a key or its reason.
+add_executable(play_actions_test actions_test.cpp)
+target_link_libraries(play_actions_test PRIVATE radiance_play radiance_flags)
+add_test(NAME play.ActionTable COMMAND play_actions_test)
+
+# Mission Control under Xvfb, driven by xdotool clicks at the positions from --ui-layout: panel controls into the
+# trace, the config file, and a benchmark from the window against `radiance bench` (tests/play/mission_control_test.sh).
+add_test(NAME play.MissionControl
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mission_control_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/mc
+          $<TARGET_FILE:play_trace_inputs> $<TARGET_FILE:play_actions_test>)
+# Two benchmarks of 400 frames at 96x54 (the window's and `radiance bench`'s): minutes on lavapipe, more when the
+# machine is shared (17.5 min measured with a load average of 7 on 2 cores).
+set_tests_properties(play.MissionControl PROPERTIES TIMEOUT 1800)

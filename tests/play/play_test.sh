@@ -17,6 +17,7 @@ mkdir -p "$out"
 cd "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 export RADIANCE_VK_VALIDATION=1
+export XDG_CONFIG_HOME="$PWD/config"  # Mission Control keeps its state here, not in the user's ~/.config
 start=$(date +%s)
 for tool in Xvfb xdotool compare; do command -v $tool >/dev/null || fail "$tool is not installed (tools/test.sh installs it)"; done
 

@@ -144,8 +144,11 @@ struct RunHooks {
 };
 
 // Runs the protocol with `renderer` (the back end measured) and `reference` (the CPU reference for the verification).
+// `onSample` (the play window's live sample score) sees every telemetry sample of a measured run as it completes,
+// exactly as the result will hold it; it changes nothing measured.
 Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tracesDir, frame::Renderer& renderer,
-                                 frame::Renderer& reference, const RunHooks& hooks);
+                                 frame::Renderer& reference, const RunHooks& hooks,
+                                 const std::function<void(const Sample&)>& onSample = {});
 
 // ---- Results -----------------------------------------------------------------------------------------------------
 

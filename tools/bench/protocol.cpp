@@ -173,8 +173,9 @@ namespace {
 // when the GPU says, not when the host notices).
 class RunRecorder {
  public:
-  RunRecorder(std::uint32_t run, std::uint32_t frameStep, std::vector<Sample>& out)
-      : run_(run), framesPerSample_(kTicksPerSample / frameStep), out_(out) {}
+  RunRecorder(std::uint32_t run, std::uint32_t frameStep, std::vector<Sample>& out,
+              const std::function<void(const Sample&)>& onSample)
+      : run_(run), framesPerSample_(kTicksPerSample / frameStep), out_(out), onSample_(onSample) {}
 
   void add(const frame::Frame& f) {
     if (!started_) {
@@ -193,6 +194,7 @@ class RunRecorder {
     s.balls = f.counts.balls;
     s.frames = frames_;
     out_.push_back(s);
+    if (onSample_) onSample_(s);
     windowStart_ = f.finishedMs;
     frames_ = 0;
     gpuMs_ = 0.0;
@@ -201,6 +203,7 @@ class RunRecorder {
  private:
   std::uint32_t run_, framesPerSample_;
   std::vector<Sample>& out_;
+  const std::function<void(const Sample&)>& onSample_;
   bool started_ = false;
   double windowStart_ = 0.0;
   std::uint32_t frames_ = 0;
@@ -244,7 +247,8 @@ Result<bool> verifyRun(const Settings& s, std::uint32_t run, const replay::Trace
 }  // namespace
 
 Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tracesDir, frame::Renderer& renderer,
-                                 frame::Renderer& reference, const RunHooks& hooks) {
+                                 frame::Renderer& reference, const RunHooks& hooks,
+                                 const std::function<void(const Sample&)>& onSample) {
   if (auto s = checkSettings(settings); !s) return s.error();
   BenchResult result;
   result.settings = settings;
@@ -280,7 +284,7 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
   for (std::uint32_t r = 1; r <= settings.runs && result.complete; ++r) {
     const replay::Trace& trace = runs[r - 1].trace;
     const frame::FrameSet frames = runFrames(settings.frameStep, trace.meta.ticks, settings.frameStep);
-    RunRecorder recorder(r, settings.frameStep, result.samples);
+    RunRecorder recorder(r, settings.frameStep, result.samples, onSample);
     auto measured = renderTimed(renderer, trace, frames, options, hooks, fmt::format("run {}/{}", r, settings.runs),
                                 [&](const frame::Frame& f) {
                                   recorder.add(f);

@@ -11,13 +11,13 @@ namespace rad::cli {
 namespace {
 
 struct PlayArgs {
-  std::string size = "480p";
+  std::string size;  // empty: 480p
   std::string window;
   std::uint32_t debris = sim::kDefaultDebrisCap;
   std::uint32_t level = 0;
   std::optional<std::uint64_t> seed;
   bool autoplay = false;
-  std::string vsync = "off";
+  std::string vsync;  // empty: the config file's, else off
   std::string mode = "fast";
   std::string effects = "needed";
   std::string device;
@@ -29,14 +29,19 @@ struct PlayArgs {
   std::string script;
   std::optional<std::uint32_t> quitAfterTicks;
   std::vector<std::string> screenshots;
+  std::string uiLayout;
+  std::string output = kDefaultOutputRoot;
+  std::string traces = "traces";
+  std::string config;  // empty: $XDG_CONFIG_HOME/radiance/mission_control.json
+  bool noConfig = false;
 };
 
 Result<play::SessionOptions> prepare(const PlayArgs& a) {
   play::SessionOptions o;
-  auto vsync = play::parseVsync(a.vsync);
+  auto vsync = play::parseVsync(a.vsync.empty() ? "off" : a.vsync);
   if (!vsync) return vsync.error();
   o.vsync = *vsync;
-  auto size = frame::parseSize(a.size);
+  auto size = frame::parseSize(a.size.empty() ? "480p" : a.size);
   if (!size) return size.error();
   o.render.width = size->width;
   o.render.height = size->height;
@@ -72,6 +77,23 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
   }
   o.device = a.device;
   o.hud = !a.noHud;
+  o.uiLayoutPath = a.uiLayout;
+  o.benchOutput = a.output;
+  o.benchTraces = a.traces;
+  // Mission Control's own state: read at start (a damaged file is ignored with a warning), written at the end of a
+  // live session. The command line wins over it.
+  if (!a.noConfig && a.trace.empty()) {
+    o.configPath = a.config.empty() ? play::defaultConfigPath() : a.config;
+    const play::McConfig c = play::readConfig(o.configPath);
+    o.panel = c.panel;
+    o.benchChoice = c.bench;
+    if (a.vsync.empty() && c.vsync) o.vsync = *c.vsync;
+    // The window as it was left, for a plain `radiance play`; --size or --window say what they mean.
+    if (a.window.empty() && a.size.empty() && c.windowWidth && c.windowHeight) {
+      o.windowWidth = *c.windowWidth;
+      o.windowHeight = *c.windowHeight;
+    }
+  }
   o.quitAfterTicks = a.quitAfterTicks;
   for (const std::string& spec : a.screenshots) {
     const std::size_t colon = spec.find(':');
@@ -159,6 +181,14 @@ void addPlayCommand(CLI::App& app, Runner& run) {
       ->check(CLI::Range(0u, replay::kMaxTicks));
   cmd->add_option("--screenshot", a->screenshots, "TICK:FILE.png: the presented frame at that tick, as the window "
                                                   "shows it (repeatable; that tick is always rendered)");
+  cmd->add_option("--ui-layout", a->uiLayout, "Write every Mission Control control's rectangle here as JSON "
+                                             "({label: [x, y, w, h]} in window pixels), rewritten when it changes");
+  cmd->add_option("-o,--output", a->output, "Where Mission Control's benchmark writes its JSON, CSV and HTML files")
+      ->capture_default_str();
+  cmd->add_option("--traces", a->traces, "Directory holding the benchmark's canonical traces")->capture_default_str();
+  cmd->add_option("--config", a->config, "Mission Control's state file (default "
+                                         "$XDG_CONFIG_HOME/radiance/mission_control.json, else ~/.config/radiance/)");
+  cmd->add_flag("--no-config", a->noConfig, "Neither read nor write Mission Control's state file");
   cmd->callback([&run, a] { run = [a] { return runPlay(*a); }; });
 }
 

@@ -10,15 +10,31 @@
 namespace rad::play {
 namespace {
 constexpr double kGraphSeconds = 5.0;
+constexpr double kHistorySeconds = 10.0;  // Mission Control's graphs
 constexpr double kFpsSeconds = 1.0;
 }  // namespace
 
 void Hud::addFrame(double gpuMs) {
   const auto now = std::chrono::steady_clock::now();
   samples_.push_back({now, gpuMs});
-  while (!samples_.empty() && std::chrono::duration<double>(now - samples_.front().at).count() > kGraphSeconds) {
+  while (!samples_.empty() && std::chrono::duration<double>(now - samples_.front().at).count() > kHistorySeconds) {
     samples_.pop_front();
   }
+}
+
+std::vector<float> Hud::fpsGraph() const {
+  std::vector<float> v;
+  for (std::size_t i = 1; i < samples_.size(); ++i) {
+    const double dt = std::chrono::duration<double>(samples_[i].at - samples_[i - 1].at).count();
+    v.push_back(dt > 0.0 ? static_cast<float>(1.0 / dt) : 0.0f);
+  }
+  return v;
+}
+
+std::vector<float> Hud::gpuGraph() const {
+  std::vector<float> v;
+  for (const Sample& s : samples_) v.push_back(static_cast<float>(s.gpuMs));
+  return v;
 }
 
 double Hud::fps() const {
@@ -50,7 +66,10 @@ void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys) 
     ImGui::Text("%.1f FPS   GPU %.2f ms", fps(), gpuMs());
     std::vector<float> ms;
     ms.reserve(samples_.size());
-    for (const Sample& s : samples_) ms.push_back(static_cast<float>(s.gpuMs));
+    const auto newest = samples_.empty() ? std::chrono::steady_clock::now() : samples_.back().at;
+    for (const Sample& s : samples_) {
+      if (std::chrono::duration<double>(newest - s.at).count() <= kGraphSeconds) ms.push_back(static_cast<float>(s.gpuMs));
+    }
     const float top = ms.empty() ? 1.0f : std::max(1.0f, *std::max_element(ms.begin(), ms.end()) * 1.2f);
     ImGui::TextDisabled("GPU ms, last %.0f s (top %.1f)", kGraphSeconds, static_cast<double>(top));
     ImGui::PlotLines("##gpu", ms.data(), static_cast<int>(ms.size()), 0, nullptr, 0.0f, top, ImVec2(220, 36));
@@ -80,7 +99,7 @@ void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys) 
     }
     ImGui::Text("%s", in.device.c_str());
     if (!in.traceFile.empty()) ImGui::Text("trace %s", in.traceFile.c_str());
-    ImGui::TextDisabled("F1: keys");
+    ImGui::TextDisabled(in.watching ? "F1: keys" : "F1: keys   Tab: Mission Control");
   }
   ImGui::End();
   if (!showKeys) return;
@@ -92,6 +111,7 @@ void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys) 
     ImGui::Separator();
     if (ImGui::BeginTable("keys", 2)) {
       for (const Binding& b : keys) {
+        if (b.key == 0) continue;  // a Mission Control control without a key
         ImGui::TableNextRow();
         ImGui::TableSetColumnIndex(0);
         ImGui::TextUnformatted(b.keys);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "actions.h"
 #include "presenter.h"
@@ -37,6 +38,9 @@ class Hud {
   void addFrame(double gpuMs);
   double fps() const;
   double gpuMs() const { return samples_.empty() ? 0.0 : samples_.back().gpuMs; }
+  // Per frame over the last 10 s (Mission Control's graphs): FPS (from the interval to the frame before), GPU ms.
+  std::vector<float> fpsGraph() const;
+  std::vector<float> gpuGraph() const;
   // Between ImGui::NewFrame and ImGui::Render.
   void draw(const HudInfo& info, std::span<const Binding> keys, bool showKeys) const;
 

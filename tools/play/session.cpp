@@ -6,12 +6,14 @@
 #include <GLFW/glfw3.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
 #include "tools/cli.h"
 #include "tools/images.h"
 #include "render_gpu/render_gpu.h"
+#include "tools/play/play.h"
 
 namespace rad::play {
 
@@ -20,34 +22,77 @@ namespace rad::play {
 PlaySource::PlaySource(Presenter& presenter, const SessionOptions& options, const std::atomic<bool>* interrupted)
     : presenter_(presenter), options_(options), interrupted_(interrupted), quitAt_(options.quitAfterTicks) {}
 
-bool PlaySource::poll(std::vector<Action>& rest) {
+bool PlaySource::poll(std::vector<Command>& rest) {
   if (GLFWwindow* w = presenter_.window()) {
     glfwPollEvents();
     if (glfwWindowShouldClose(w)) return false;
   }
   if (interrupted_ != nullptr && interrupted_->load()) return false;
+  // Keys and the panel's clicks: the same Commands, from the same rows of the action table.
+  std::vector<Command> commands;
   if (keyboard_) {
+    const std::span<const Binding> table = options_.watch ? watchBindings() : liveBindings();
     for (Action a : keyboard_->takePresses()) {
-      switch (a) {
-        case Action::Quit: return false;
-        case Action::Pause:
-          paused_ = !paused_;
-          break;
-        case Action::KeyMap: showKeys_ = !showKeys_; break;
-        case Action::CycleVsync: {
-          const Vsync now = presenter_.state().requested;
-          presenter_.setVsync(now == Vsync::Off ? Vsync::On : now == Vsync::On ? Vsync::Triple : Vsync::Off);
-          break;
-        }
-        case Action::NativeResolution:
-          native_ = !native_;
-          restart_ = true;
-          break;
-        default: rest.push_back(a);
+      const Binding* b = bindingFor(table, a);
+      commands.push_back(b != nullptr ? commandFor(*b) : Command{a});
+    }
+  }
+  commands.insert(commands.end(), posted_.begin(), posted_.end());
+  posted_.clear();
+  for (const Command& c : commands) {
+    switch (c.action) {
+      case Action::Quit: return false;
+      case Action::Pause:
+        paused_ = !paused_;
+        break;
+      case Action::KeyMap: showKeys_ = !showKeys_; break;
+      case Action::CycleVsync: {
+        const Vsync now = presenter_.state().requested;
+        presenter_.setVsync(now == Vsync::Off ? Vsync::On : now == Vsync::On ? Vsync::Triple : Vsync::Off);
+        break;
       }
+      case Action::SetVsync: presenter_.setVsync(static_cast<Vsync>(std::clamp(static_cast<int>(c.value), 0, 2))); break;
+      case Action::NativeResolution:
+        native_ = !native_;
+        restart_ = true;
+        break;
+      case Action::SetSize: {
+        const auto i = static_cast<std::size_t>(std::clamp(static_cast<int>(c.value), 0, 4));
+        sizeChoice_ = std::array<std::uint32_t, 2>{kSizeChoices[i][0], kSizeChoices[i][1]};
+        native_ = false;
+        restart_ = true;
+        break;
+      }
+      case Action::SetMode:
+        accuracy_ = c.value != 0.0f ? frame::Accuracy::Strict : frame::Accuracy::Fast;
+        restart_ = true;
+        break;
+      case Action::SetEffects:
+        savings_ = frame::savingsOf(c.value != 0.0f ? "all" : "needed");
+        restart_ = true;
+        break;
+      case Action::StartBenchmark:
+        if (mc_ != nullptr) {
+          bench_ = true;
+          restart_ = true;
+          mcHandle(c);
+        }
+        break;
+      case Action::TogglePanel:
+      case Action::OpenBenchDialog:
+      case Action::CloseBenchDialog:
+      case Action::OpenReport:
+      case Action::CloseResults:
+        mcHandle(c);
+        break;
+      default: rest.push_back(c);
     }
   }
   return true;
+}
+
+void PlaySource::mcHandle(const Command& c) {
+  if (mc_ != nullptr) mc_->handle(c);
 }
 
 std::uint32_t PlaySource::ticksDue(double rate) {
@@ -137,6 +182,10 @@ Exit runSession(SessionOptions& o) {
   }
 
   Hud hud;
+  MissionControl mc(o.panel && o.hud, o.uiLayoutPath, o.benchChoice);
+  if (live != nullptr && o.hud) live->setMissionControl(&mc);
+  std::vector<std::uint8_t> lastImage;  // shown under the benchmark's progress view
+  std::uint32_t lastWidth = 0, lastHeight = 0;
   std::deque<GameSnapshot> snapshots;
   std::map<std::uint32_t, std::string> shotsLeft = o.screenshots;
   frame::RenderOptions options = o.render;
@@ -190,12 +239,33 @@ Exit runSession(SessionOptions& o) {
       info.traceFile = o.recordPath;
     }
     const bool showKeys = source->showKeys();
-    auto drawHud = [&] { hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys); };
+    PanelInfo panel;
+    const bool drawPanel = live != nullptr && o.hud;
+    if (drawPanel) {
+      panel.hud = info;
+      panel.fps = hud.fps();
+      panel.gpuMs = hud.gpuMs();
+      panel.fpsGraph = hud.fpsGraph();
+      panel.gpuGraph = hud.gpuGraph();
+      panel.accuracy = options.accuracy;
+      panel.effectsAll = options.savings == frame::savingsOf("all");
+      panel.native = source->nativeResolution();
+    }
+    auto drawHud = [&] {
+      hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys);
+      if (drawPanel) mc.drawLive(panel, [&](const Command& c) { source->post(c); });
+    };
     std::vector<std::uint8_t> shot;
     std::uint32_t sw = 0, sh = 0;
     auto wanted = shotsLeft.find(f.tick);
     const bool take = wanted != shotsLeft.end();
     if (auto s = p.present(f.display.data(), f.width, f.height, drawHud, take ? &shot : nullptr, &sw, &sh); !s) return s;
+    if (drawPanel) {
+      mc.endFrame();
+      lastImage.assign(f.display.begin(), f.display.end());
+      lastWidth = f.width;
+      lastHeight = f.height;
+    }
     if (take) {
       if (auto s = images::writePng(wanted->second, sw, sh, 3, shot); !s) return s;
       std::fprintf(stderr, "radiance: play: screenshot of tick %u (%ux%u) written to %s\n", f.tick, sw, sh,
@@ -218,7 +288,21 @@ Exit runSession(SessionOptions& o) {
   for (;;) {
     rendered = (*renderer)->renderFrames(recorder, options, sink);
     if (!rendered || !source->restartRequested()) break;
-    // P: the window's native resolution, or back to the requested size.
+    if (source->benchmarkRequested()) {
+      // Mission Control's "Start": the benchmark in the window, then the game goes on where it was.
+      BenchOutcome outcome = runWindowBenchmark(p, **renderer, (*renderer)->device(), source->keyboard(), mc,
+                                                mc.choice(), cli::benchTracesDir(o.benchTraces), o.benchOutput,
+                                                lastImage, lastWidth, lastHeight, interrupt.stop());
+      mc.setOutcome(std::move(outcome));
+      source->benchmarkDone();
+    }
+    // P: the window's native resolution, or back to the requested size; the panel's size, mode and effects.
+    if (source->sizeChoice()) {
+      o.render.width = (*source->sizeChoice())[0];
+      o.render.height = (*source->sizeChoice())[1];
+    }
+    if (source->accuracyChoice()) options.accuracy = *source->accuracyChoice();
+    if (source->savingsChoice()) options.savings = *source->savingsChoice();
     std::uint32_t w = o.render.width, h = o.render.height;
     if (source->nativeResolution()) {
       p.nativeSize(w, h);
@@ -240,6 +324,21 @@ Exit runSession(SessionOptions& o) {
              "upload {:.2f} ms, record+submit {:.2f} ms, waiting for an image {:.2f} ms; validation messages: {}\n",
              frames, seconds, fps, frames ? uploadMs / static_cast<double>(frames) : 0.0,
              frames ? recordMs / static_cast<double>(frames) : 0.0, frames ? waitMs / static_cast<double>(frames) : 0.0, p.validationMessages() + (*renderer)->validationMessages());
+  if (!o.configPath.empty() && live != nullptr) {
+    McConfig cfg;
+    cfg.panel = mc.panelShown();
+    cfg.vsync = p.state().requested;
+    std::uint32_t ww = 0, wh = 0;
+    p.nativeSize(ww, wh);
+    if (ww >= 64 && wh >= 36) {
+      cfg.windowWidth = ww;
+      cfg.windowHeight = wh;
+    }
+    cfg.bench = mc.choice();
+    if (auto s = writeConfig(o.configPath, cfg); !s) {
+      std::fprintf(stderr, "radiance: play: warning: %s\n", s.error().message.c_str());
+    }
+  }
   for (const auto& [tick, path] : shotsLeft) {
     std::fprintf(stderr, "radiance: play: no screenshot of tick %u (%s): the session ended before it\n", tick, path.c_str());
   }

@@ -6,6 +6,7 @@
 // stall is dropped: time, never determinism); every rendered frame shows the latest state; a tick that a
 // screenshot or --quit-after-ticks names is always rendered (stepping stops there for that frame).
 #pragma once
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <deque>
@@ -17,6 +18,7 @@
 #include "actions.h"
 #include "frame/frame.h"
 #include "hud.h"
+#include "mission_control.h"
 #include "presenter.h"
 
 namespace rad::play {
@@ -37,6 +39,13 @@ struct SessionOptions {
   std::map<std::uint32_t, std::string> screenshots;  // tick -> PNG path
   std::optional<replay::Trace> watch;    // watch mode
   std::string watchPath;
+  // Mission Control.
+  bool panel = true;                     // shown at start (Tab toggles; --no-hud hides it with the HUD)
+  std::string uiLayoutPath;              // --ui-layout: control rectangles as JSON, rewritten when they change
+  std::string configPath;                // Mission Control's own state (empty: none kept)
+  std::string benchOutput;               // where the window's benchmark writes its three files
+  std::string benchTraces = "traces";
+  BenchChoice benchChoice;               // the dialog's last settings (from the config file)
 };
 
 // Runs a session; the exit status of the `play` command.
@@ -56,11 +65,23 @@ class PlaySource : public frame::FrameSource {
   bool paused() const { return paused_; }
   bool showKeys() const { return showKeys_; }
   bool nativeResolution() const { return native_; }
+  // Mission Control: controls post the Command of their row of the action table, as keys do.
+  void post(const Command& c) { posted_.push_back(c); }
+  void setMissionControl(MissionControl* mc) { mc_ = mc; }
+  Keyboard* keyboard() { return keyboard_.get(); }
+  // Render options the panel asked for (size, mode, effects), applied at the restart.
+  std::optional<std::array<std::uint32_t, 2>> sizeChoice() const { return sizeChoice_; }
+  std::optional<frame::Accuracy> accuracyChoice() const { return accuracy_; }
+  std::optional<std::uint32_t> savingsChoice() const { return savings_; }
+  // After an End: "Start" in the benchmark dialog (the session runs it, then restarts the game).
+  bool benchmarkRequested() const { return bench_; }
+  void benchmarkDone() { bench_ = false; }
 
  protected:
-  // Polls the window; false when the session ends (Q, window closed, Ctrl-C). Window actions are handled here,
-  // the rest returned.
-  bool poll(std::vector<Action>& rest);
+  // Polls the window; false when the session ends (Q, window closed, Ctrl-C). Keys and posted controls become
+  // Commands; window and Mission Control actions are handled here, the rest returned.
+  bool poll(std::vector<Command>& rest);
+  void mcHandle(const Command& c);
   // Ticks due on the clock at `rate` ticks per second of wall time (0 while paused), at most kMaxCatchUpTicks.
   std::uint32_t ticksDue(double rate);
   // `n` ticks from the current tick, cut so that a screenshot tick or the quit tick is rendered.
@@ -78,6 +99,12 @@ class PlaySource : public frame::FrameSource {
   bool showKeys_ = false;
   bool native_ = false;
   std::optional<std::uint32_t> quitAt_;
+  std::deque<Command> posted_;
+  MissionControl* mc_ = nullptr;
+  std::optional<std::array<std::uint32_t, 2>> sizeChoice_;
+  std::optional<frame::Accuracy> accuracy_;
+  std::optional<std::uint32_t> savings_;
+  bool bench_ = false;
 
  private:
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
@@ -100,6 +127,7 @@ class LiveSource final : public PlaySource {
   std::vector<replay::RenderEvent> events_;
   replay::RenderSettings initial_, settings_;
   std::deque<std::uint16_t> pressed_;  // button presses waiting for their tick, oldest first
+  std::uint16_t panelHeld_ = 0;        // paddle buttons held down in the panel since the last tick
   std::size_t nextScriptEvent_ = 0;
 };
 

@@ -32,14 +32,14 @@ Result<frame::Advance> WatchSource::advance(const frame::TickHook& onTick) {
     jumpPending_ = false;
     return frame::Advance::Jump;
   }
-  std::vector<Action> presses;
+  std::vector<Command> presses;
   if (!poll(presses) || restart_) return frame::Advance::End;
   if (atQuitTick()) return frame::Advance::End;
   std::uint32_t single = 0;
   const std::int64_t now = state_.game.tick;
-  for (Action a : presses) {
+  for (const Command& c : presses) {
     Status s = success();
-    switch (a) {
+    switch (c.action) {
       case Action::StepOne: paused_ = true; ++single; break;
       case Action::Back1s: s = seek(now - sim::kTicksPerSecond); break;
       case Action::Forward1s: s = seek(now + sim::kTicksPerSecond); break;
