@@ -18,6 +18,13 @@ add_test(NAME play.ActionTable COMMAND play_actions_test)
 add_test(NAME play.MissionControl
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mission_control_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/mc
           $<TARGET_FILE:play_trace_inputs> $<TARGET_FILE:play_actions_test>)
-# Two benchmarks of 400 frames at 96x54 (the window's and `radiance bench`'s): minutes on lavapipe, more when the
-# machine is shared (17.5 min measured with a load average of 7 on 2 cores).
+# Two benchmarks of 400 frames at 24x14 (the window's and `radiance bench`'s): about 90 s on 2 cores with lavapipe.
 set_tests_properties(play.MissionControl PROPERTIES TIMEOUT 1800)
+
+# In the sanitized build a window session ends with LeakSanitizer reporting 112 bytes in two allocations made inside
+# Mesa's X11 presentation code, a module the Vulkan loader has unloaded by exit (so LeakSanitizer can neither name nor
+# suppress it). Leak detection is off for the two window tests there; every other ASan and UBSan check stays on, and
+# the GPU suite and the bug-report tests keep leak detection.
+if(RADIANCE_SANITIZE)
+  set_tests_properties(play.WindowHeadlessAndTraces play.MissionControl PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
