@@ -79,7 +79,9 @@ SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, u
     r.steps = r.steps + 1u;
     PRECISE vec3 p = ro + rd * t;
     float h = mapOpaque(p, shadowCap(res, t)).d;
-    res = min(res, sdiv(SHADOW_K * h, t));
+    if (quotientMayLower(SHADOW_K * h, t, res)) {
+      res = min(res, sdiv(SHADOW_K * h, t));
+    }
     t = t + min(max(h, SHADOW_MIN_STEP), SHADOW_MAX_STEP);
     if (res < 0.001f || t > maxDist) {
       break;

@@ -3,7 +3,8 @@
 //   Exact helpers .... dot3, length3, normalize3, fract1: explicit left-to-right sums (GLSL's dot()/length() may fuse
 //                      or reorder internally, so the shared code never calls them)
 //   Division, sqrt ... sdiv, ssqrt: correctly rounded. C++ uses the IEEE instructions; the GPU's strict variant
-//                      swaps in emulations (render_gpu), its fast variant the native approximations.
+//                      swaps in emulations (render_gpu), its fast variant the native approximations;
+//                      exactArithmetic() says which, so that strict code may rely on their monotonicity.
 //   Polynomials ...... sinCos: own polynomial instead of the library's sin/cos, identical on every device
 //   Hashing .......... per-pixel jitter from an integer hash of the pixel and frame (no stateful RNG)
 //   Denormals ........ ftz(): values that could feed a subnormal are flushed to 0 at the few places that need it;
@@ -26,11 +27,13 @@ SHADE_FN vec3 ftz3(vec3 v) {
 #ifdef __cplusplus
 SHADE_FN float sdiv(float a, float b) { return a / b; }
 SHADE_FN float ssqrt(float x) { return std::sqrt(x); }
+SHADE_FN bool exactArithmetic() { return true; }
 #else
 // Defined by the kernel before this header is included: strict kernels bind them to correctly rounded emulations,
 // fast kernels to native division and sqrt.
 float sdiv(float a, float b);
 float ssqrt(float x);
+bool exactArithmetic();  // true in strict kernels: sdiv and ssqrt are correctly rounded (hence monotone)
 #endif
 
 SHADE_FN float dot3(vec3 a, vec3 b) {

@@ -3,7 +3,7 @@
 //
 // The scene is read only through the accessors that shade/contract.h declares and each host defines.
 //
-//   Primitives ....... sdBox, sdRoundBox, sdTumbledBox, sphere distance
+//   Primitives ....... the parts of each object's distance (boxes from nearest.h), the tumbled cube's frame
 //   Scene ............ mapOpaque (everything that casts shadows), mapScene (plus the balls, which are lights)
 //   Materials ........ ids carried with the distance of the nearest object
 #ifndef RADIANCE_SHADE_SCENE_H
@@ -12,56 +12,32 @@
 #include "shapes.h"
 #include "debris.h"
 #include "math.h"
+#include "nearest.h"
 
 SHADE_BEGIN
 
 SHADE_CONST float BRICK_ROUNDING = 0.12f;
-
-
-
-struct SceneHit {
-  float d;
-  uint material;
-  uint index;  // brick slot, debris entry or ball entry; 0 otherwise
-};
-
-SHADE_FN SceneHit makeHit(float d, uint material, uint index) {
-  SceneHit h;
-  h.d = d;
-  h.material = material;
-  h.index = index;
-  return h;
-}
+SHADE_CONST float PADDLE_ROUNDING = 0.2f;
 
 // ---- Primitives --------------------------------------------------------------------------------------------------
 
-// Exact distance to an axis-aligned box of half extents b centred at the origin.
-SHADE_FN float sdBox(vec3 p, vec3 b) {
-  PRECISE vec3 q = abs(p) - b;
-  vec3 outside = ftz3(max(q, vec3(0.0f)));
-  PRECISE float inside = min(max(q.x, max(q.y, q.z)), 0.0f);
-  PRECISE float d = length3(outside) + inside;
-  return d;
-}
-
-SHADE_FN float sdRoundBox(vec3 p, vec3 b, float r) {
-  PRECISE float d = sdBox(p, b - vec3(r)) - r;
-  return d;
-}
-
-// A cube tumbled about z by angle a and then about x by angle b (cosines and sines precomputed per particle).
-SHADE_FN float sdTumbledBox(vec3 p, DebrisShape s) {
+// A cube tumbled about z by angle a and then about x by angle b (cosines and sines precomputed per particle), in the
+// cube's own frame.
+SHADE_FN vec3 tumbledPoint(vec3 p, DebrisShape s) {
   PRECISE vec3 q = p - vec3(s.center.x, s.center.y, s.center.z);
   PRECISE float x1 = q.x * s.rotation.x - q.y * s.rotation.y;
   PRECISE float y1 = q.x * s.rotation.y + q.y * s.rotation.x;
   PRECISE float y2 = y1 * s.rotation.z - q.z * s.rotation.w;
   PRECISE float z2 = y1 * s.rotation.w + q.z * s.rotation.z;
-  return sdBox(vec3(x1, y2, z2), vec3(s.center.w));
+  return vec3(x1, y2, z2);
 }
 
-SHADE_FN float sdSphere(vec3 p, vec3 c, float r) {
-  PRECISE float d = length3(ftz3(p - c)) - r;
-  return d;
+SHADE_FN BoxParts brickParts(Brick b, vec3 p) {
+  return roundBoxParts(p - vec3(b.x, b.y, 0.0f), vec3(BRICK_HALF_X, BRICK_HALF_Y, BRICK_HALF_Z), BRICK_ROUNDING);
+}
+
+SHADE_FN BoxParts debrisParts(DebrisShape s, vec3 p) {
+  return boxParts(tumbledPoint(p, s), vec3(s.center.w));
 }
 
 // ---- Scene -------------------------------------------------------------------------------------------------------
@@ -71,11 +47,21 @@ SHADE_FN SceneHit mapArena(vec3 p) {
   SceneHit h = makeHit(p.y - ARENA_FLOOR_Y, MAT_FLOOR, 0u);
   PRECISE float wallX = ARENA_HALF_WIDTH + 0.6f;
   PRECISE float wallY = 1.35f;
-  float left = sdBox(p - vec3(-wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
-  float right = sdBox(p - vec3(wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
-  float ceiling = sdBox(p - vec3(0.0f, ARENA_CEILING_Y + 0.6f, 0.0f), vec3(ARENA_HALF_WIDTH + 1.2f, 0.6f, 3.0f));
-  float back = sdBox(p - vec3(0.0f, wallY, -ARENA_HALF_DEPTH - 0.4f), vec3(ARENA_HALF_WIDTH, 15.85f, 0.4f));
-  float walls = min(min(left, right), min(ceiling, back));
+  BoxParts left = boxParts(p - vec3(-wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
+  BoxParts right = boxParts(p - vec3(wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
+  BoxParts ceiling = boxParts(p - vec3(0.0f, ARENA_CEILING_Y + 0.6f, 0.0f), vec3(ARENA_HALF_WIDTH + 1.2f, 0.6f, 3.0f));
+  BoxParts back = boxParts(p - vec3(0.0f, wallY, -ARENA_HALF_DEPTH - 0.4f), vec3(ARENA_HALF_WIDTH, 15.85f, 0.4f));
+  if (exactArithmetic()) {  // one material, one index: the nearest wall needs no tie rule, only the smallest key
+    float key = min(min(boxKey(left), boxKey(right)), min(boxKey(ceiling), boxKey(back)));
+    if (key <= 0.0f || key < rootBound(h.d, 0.0f)) {
+      float walls = distanceOfKey(key, 0.0f);
+      if (walls < h.d) {
+        h = makeHit(walls, MAT_WALL, 0u);
+      }
+    }
+    return h;
+  }
+  float walls = min(min(boxDistance(left), boxDistance(right)), min(boxDistance(ceiling), boxDistance(back)));
   if (walls < h.d) {
     h = makeHit(walls, MAT_WALL, 0u);
   }
@@ -191,7 +177,7 @@ SHADE_FN GridQuery queryDebrisGrid(vec3 p, float best, uint debrisCount) {
 SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
   Brick b = sceneBrick(i);
   if (b.hits != 0u && (!sceneCulling() || brickMayBeNearer(b, p, h.d))) {
-    float d = sdRoundBox(p - vec3(b.x, b.y, 0.0f), vec3(BRICK_HALF_X, BRICK_HALF_Y, BRICK_HALF_Z), BRICK_ROUNDING);
+    PRECISE float d = boxDistance(brickParts(b, p)) - BRICK_ROUNDING;
     if (d < h.d) {
       h = makeHit(d, MAT_BRICK, i);
     }
@@ -202,7 +188,7 @@ SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
 SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
   DebrisShape s = sceneDebris(i);
   if (!sceneCulling() || debrisMayBeNearer(s, p, h.d)) {
-    float d = sdTumbledBox(p, s);
+    float d = boxDistance(debrisParts(s, p));
     if (d < h.d) {
       h = makeHit(d, MAT_DEBRIS, i);
     }
@@ -210,13 +196,46 @@ SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
   return h;
 }
 
+// Strict kernels' groups of eight (see groupNearest): a culled or gone object gets NO_KEY. Culling tests against the
+// nearest before the group, which culls no more than the object-by-object fold would.
+SHADE_FN float brickKey(vec3 p, uint i, float best) {
+  Brick b = sceneBrick(i);
+  if (b.hits == 0u || (sceneCulling() && !brickMayBeNearer(b, p, best))) {
+    return NO_KEY;
+  }
+  return boxKey(brickParts(b, p));
+}
+
+SHADE_FN float debrisKey(vec3 p, uint i, float best) {
+  DebrisShape s = sceneDebris(i);
+  if (sceneCulling() && !debrisMayBeNearer(s, p, best)) {
+    return NO_KEY;
+  }
+  return boxKey(debrisParts(s, p));
+}
+
+SHADE_FN SceneHit nearestBrickOfGroup(SceneHit h, vec3 p, uint first) {
+  return groupNearest(h, brickKey(p, first, h.d), brickKey(p, first + 1u, h.d), brickKey(p, first + 2u, h.d), brickKey(p, first + 3u, h.d),
+                      brickKey(p, first + 4u, h.d), brickKey(p, first + 5u, h.d), brickKey(p, first + 6u, h.d), brickKey(p, first + 7u, h.d),
+                      BRICK_ROUNDING, MAT_BRICK, first);
+}
+
+SHADE_FN SceneHit nearestDebrisOfGroup(SceneHit h, vec3 p, uint first) {
+  return groupNearest(h, debrisKey(p, first, h.d), debrisKey(p, first + 1u, h.d), debrisKey(p, first + 2u, h.d), debrisKey(p, first + 3u, h.d),
+                      debrisKey(p, first + 4u, h.d), debrisKey(p, first + 5u, h.d), debrisKey(p, first + 6u, h.d), debrisKey(p, first + 7u, h.d),
+                      0.0f, MAT_DEBRIS, first);
+}
+
 // The grid visits debris out of index order: a tie goes to the lower index, as the in-order loop would have it.
 SHADE_FN SceneHit nearerDebrisAnyOrder(SceneHit h, vec3 p, uint i) {
   DebrisShape s = sceneDebris(i);
   if (debrisMayBeNearer(s, p, h.d)) {
-    float d = sdTumbledBox(p, s);
-    if (d < h.d || (d == h.d && h.material == MAT_DEBRIS && i < h.index)) {
-      h = makeHit(d, MAT_DEBRIS, i);
+    BoxParts parts = debrisParts(s, p);
+    if (rootMayMatter(parts.outside2, h.d, 0.0f)) {  // r == 0: a skipped cube is strictly farther, never a tie
+      float d = boxDistance(parts);
+      if (d < h.d || (d == h.d && h.material == MAT_DEBRIS && i < h.index)) {
+        h = makeHit(d, MAT_DEBRIS, i);
+      }
     }
   }
   return h;
@@ -224,9 +243,13 @@ SHADE_FN SceneHit nearerDebrisAnyOrder(SceneHit h, vec3 p, uint i) {
 
 SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
   SceneBall b = sceneBall(i);
-  float d = sdSphere(p, vec3(b.pos.x, b.pos.y, b.pos.z), b.pos.w);
-  if (d < h.d) {
-    h = makeHit(d, MAT_BALL, i);
+  vec3 v = ftz3(p - vec3(b.pos.x, b.pos.y, b.pos.z));
+  PRECISE float k = dot3(v, v);
+  if (rootMayMatter(k, h.d, b.pos.w)) {
+    PRECISE float d = ssqrt(k) - b.pos.w;  // sdSphere, with the squared distance kept
+    if (d < h.d) {
+      h = makeHit(d, MAT_BALL, i);
+    }
   }
   return h;
 }
@@ -245,9 +268,13 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
   FrameParams f = sceneFrame();
   SceneHit h = mapArena(p);
   PRECISE vec3 paddleP = p - vec3(f.paddle.x, f.paddle.y, 0.0f);
-  float paddle = sdRoundBox(paddleP, vec3(f.paddle.z, f.paddle.w, PADDLE_HALF_DEPTH), 0.2f);
-  if (paddle < h.d) {
-    h = makeHit(paddle, MAT_PADDLE, 0u);
+  vec3 paddleHalf = vec3(f.paddle.z, f.paddle.w, PADDLE_HALF_DEPTH);
+  BoxParts paddleParts = roundBoxParts(paddleP, paddleHalf, PADDLE_ROUNDING);
+  if (rootMayMatter(paddleParts.outside2, h.d, PADDLE_ROUNDING)) {
+    PRECISE float paddle = boxDistance(paddleParts) - PADDLE_ROUNDING;  // sdRoundBox, with the parts kept
+    if (paddle < h.d) {
+      h = makeHit(paddle, MAT_PADDLE, 0u);
+    }
   }
   bool cull = sceneCulling();
   if (cull && cap < h.d) {
@@ -255,6 +282,10 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
   }
   for (uint i = 0u; i < BRICK_SLOTS; i += 8u) {
     if (cull && !brickGroupMayBeNearer(i / 8u, p, h.d)) {
+      continue;
+    }
+    if (exactArithmetic()) {
+      h = nearestBrickOfGroup(h, p, i);
       continue;
     }
     h = nearerBrick(h, p, i);
@@ -285,6 +316,10 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
   uint i = 0u;
   for (; i + 8u <= f.debrisCount; i += 8u) {
     if (cull && !debrisGroupMayBeNearer(i / 8u, p, h.d)) {
+      continue;
+    }
+    if (exactArithmetic()) {
+      h = nearestDebrisOfGroup(h, p, i);
       continue;
     }
     h = nearerDebris(h, p, i);
