@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "bytes.h"
+#include "chunks.h"
 #include "replay.h"
 
 namespace rad::replay {
@@ -27,33 +28,18 @@ namespace {
 constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'R', 'T', 'R', '\r', '\n', 0x1a, '\n'};
 constexpr std::uint32_t kByteOrderMark = 0x0A0B0C0Du;
 constexpr std::size_t kHeaderSize = 48;
-constexpr std::size_t kChunkHeadSize = 16;
-constexpr std::size_t kChunkTailSize = 8;
 constexpr std::size_t kTickHashBytes = 8 + 2 * sim::kPartCount;
 constexpr std::size_t kRenderEventBytes = 4 + 1 + 4;
 constexpr std::size_t kIndexEntryBytes = 4 + 8 + 8 + 4;
 constexpr std::size_t kMaxMetadataBytes = 64 * 1024;
 constexpr std::size_t kMaxStateBytes = 2048 + 4 + sizeof(sim::Particle) * sim::kMaxDebrisCap;
 
-constexpr std::uint32_t fourcc(const char (&s)[5]) {
-  return std::uint32_t(std::uint8_t(s[0])) | std::uint32_t(std::uint8_t(s[1])) << 8 |
-         std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
-}
 constexpr std::uint32_t kMeta = fourcc("META");
 constexpr std::uint32_t kInputs = fourcc("INPT");
 constexpr std::uint32_t kHashes = fourcc("HASH");
 constexpr std::uint32_t kEvents = fourcc("RSET");
 constexpr std::uint32_t kKeyframe = fourcc("KEYF");
 constexpr std::uint32_t kIndex = fourcc("INDX");
-
-std::string fourccText(std::uint32_t v) {
-  std::string s;
-  for (int i = 0; i < 4; ++i) {
-    const auto c = static_cast<char>((v >> (8 * i)) & 0xffu);
-    s += (c >= 0x20 && c < 0x7f) ? c : '?';
-  }
-  return s;
-}
 
 // ---- Encode ------------------------------------------------------------------------------------------------------
 
@@ -105,13 +91,8 @@ struct ChunkRecord {
 
 void writeChunk(ByteWriter& w, std::vector<ChunkRecord>& index, std::uint32_t type, std::span<const std::uint8_t> payload,
                 std::uint32_t tick = 0) {
-  const std::size_t start = w.size();
-  index.push_back({type, start, payload.size(), tick});
-  w.u32(type);
-  w.u32(0);  // reserved
-  w.u64(payload.size());
-  w.bytes(payload);
-  w.u64(XXH3_64bits(w.data().data() + start, w.size() - start));
+  index.push_back({type, w.size(), payload.size(), tick});
+  appendChunk(w.data(), type, payload);
 }
 
 }  // namespace
@@ -203,13 +184,6 @@ class Decoder {
   }
 
  private:
-  struct Chunk {
-    std::uint32_t type;
-    std::size_t offset;  // of the chunk head
-    std::span<const std::uint8_t> payload;
-    std::size_t payloadOffset() const { return offset + kChunkHeadSize; }
-  };
-
   template <typename... Args>
   Error fail(std::size_t offset, fmt::format_string<Args...> f, Args&&... args) const {
     return badInput(fmt::format("{}: {} (at byte {})", name_, fmt::format(f, std::forward<Args>(args)...), offset));
@@ -262,28 +236,9 @@ class Decoder {
   }
 
   Status scanChunks() {
-    std::size_t at = kHeaderSize;
-    while (at < bytes_.size()) {
-      if (chunks_.size() >= chunkCount_) return fail(at, "more chunks than the {} the header declares", chunkCount_);
-      ByteReader r(bytes_.subspan(at), at);
-      const std::uint32_t type = r.u32();
-      const std::uint32_t reserved = r.u32();
-      const std::uint64_t length = r.u64();
-      if (r.failed()) return fail(at, "truncated chunk header");
-      if (reserved != 0) return fail(at + 4, "chunk '{}' has non-zero reserved field", fourccText(type));
-      if (length > r.remaining() || r.remaining() - length < kChunkTailSize) {
-        return fail(at, "chunk '{}' claims {} bytes but only {} remain", fourccText(type), length,
-                    r.remaining() > kChunkTailSize ? r.remaining() - kChunkTailSize : 0);
-      }
-      const auto payload = r.take(static_cast<std::size_t>(length));
-      const std::uint64_t checksum = r.u64();
-      const std::size_t end = r.offset();
-      if (checksum != XXH3_64bits(bytes_.data() + at, end - kChunkTailSize - at)) {
-        return fail(at, "checksum mismatch in chunk '{}' (the file is damaged)", fourccText(type));
-      }
-      chunks_.push_back({type, at, payload});
-      at = end;
-    }
+    ChunkScan scan = replay::scanChunks(bytes_, kHeaderSize, chunkCount_);
+    if (!scan.ok()) return fail(scan.errorAt, "{}", scan.error);
+    chunks_ = std::move(scan.chunks);
     if (chunks_.size() != chunkCount_) {
       return fail(bytes_.size(), "header declares {} chunks, file holds {}", chunkCount_, chunks_.size());
     }

@@ -16,11 +16,18 @@
 #include <iterator>
 
 #include "internal.h"
+#include "replay/chunks.h"
 
 namespace rad::report {
 namespace {
 
 using nlohmann::json;
+using replay::appendChunk;
+using replay::Chunk;
+using replay::ChunkScan;
+using replay::fourcc;
+using replay::fourccText;
+using replay::scanChunks;
 
 // ---- Layout ------------------------------------------------------------------------------------------------------
 
@@ -28,51 +35,19 @@ constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'R', 'R', 'P', '\r', '\n',
 constexpr std::array<std::uint8_t, 4> kTraceMagicStart = {0x89, 'R', 'T', 'R'};
 constexpr std::uint32_t kByteOrderMark = 0x0A0B0C0Du;
 constexpr std::size_t kHeaderSize = 40;
-constexpr std::size_t kChunkHeadSize = 16;
-constexpr std::size_t kChunkTailSize = 8;
 constexpr std::size_t kMaxManifestBytes = 1024 * 1024;
 constexpr std::size_t kMaxFrames = 4096;
 
-constexpr std::uint32_t fourcc(const char (&s)[5]) {
-  return std::uint32_t(std::uint8_t(s[0])) | std::uint32_t(std::uint8_t(s[1])) << 8 |
-         std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
-}
 constexpr std::uint32_t kManifest = fourcc("RMAN");
 constexpr std::uint32_t kTraceChunk = fourcc("TRCE");
 constexpr std::uint32_t kFrame = fourcc("FRAM");
 
-std::string fourccText(std::uint32_t v) {
-  std::string s;
-  for (int i = 0; i < 4; ++i) {
-    const auto c = static_cast<char>((v >> (8 * i)) & 0xffu);
-    s += (c >= 0x20 && c < 0x7f) ? c : '?';
-  }
-  return s;
-}
-
-void putLe(std::vector<std::uint8_t>& out, std::uint64_t v, int n) {
-  for (int i = 0; i < n; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
 std::uint64_t getLe(const std::uint8_t* p, int n) {
   std::uint64_t v = 0;
   for (int i = 0; i < n; ++i) v |= std::uint64_t{p[i]} << (8 * i);
   return v;
 }
-void append(std::vector<std::uint8_t>& out, std::span<const std::uint8_t> b) {
-  if (b.empty()) return;
-  const std::size_t at = out.size();
-  out.resize(at + b.size());
-  std::memcpy(out.data() + at, b.data(), b.size());
-}
 
-void writeChunk(std::vector<std::uint8_t>& out, std::uint32_t type, std::span<const std::uint8_t> payload) {
-  const std::size_t start = out.size();
-  putLe(out, type, 4);
-  putLe(out, 0, 4);
-  putLe(out, payload.size(), 8);
-  append(out, payload);
-  putLe(out, XXH3_64bits(out.data() + start, out.size() - start), 8);
-}
 
 // ---- Manifest ----------------------------------------------------------------------------------------------------
 
@@ -325,8 +300,8 @@ std::vector<std::uint8_t> encodeReport(const Report& r) {
   setLe(12, kReportVersion, 2);
   setLe(20, 2 + r.frames.size(), 4);  // reserved (14), flags (16), size (24) and checksum (32) follow below
   const std::string manifest = manifestObject(r).dump();
-  writeChunk(out, kManifest, {reinterpret_cast<const std::uint8_t*>(manifest.data()), manifest.size()});
-  writeChunk(out, kTraceChunk, replay::encodeTrace(r.trace));
+  appendChunk(out, kManifest, {reinterpret_cast<const std::uint8_t*>(manifest.data()), manifest.size()});
+  appendChunk(out, kTraceChunk, replay::encodeTrace(r.trace));
   for (const FrameRecord& f : r.frames) {
     const std::size_t tiles = tileCount(r.options.width, r.options.height);  // always this many (0 where unknown)
     std::vector<std::uint8_t> payload(4 + f.png.size() + 4 * tiles);
@@ -336,7 +311,7 @@ std::vector<std::uint8_t> encodeReport(const Report& r) {
     set32(0, f.tick);
     if (!f.png.empty()) std::memcpy(payload.data() + 4, f.png.data(), f.png.size());
     for (std::size_t i = 0; i < tiles && i < f.hdrTiles.size(); ++i) set32(4 + f.png.size() + 4 * i, f.hdrTiles[i]);
-    writeChunk(out, kFrame, payload);
+    appendChunk(out, kFrame, payload);
   }
   setLe(24, out.size(), 8);
   setLe(32, XXH3_64bits(out.data(), kHeaderSize - 8), 8);
@@ -382,31 +357,15 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
   if (chunkCount < 3 || chunkCount > kMaxFrames + 2) return fail(20, fmt::format("chunk count {} is impossible", chunkCount));
 
   // ---- chunks
-  struct Chunk {
-    std::uint32_t type;
-    std::size_t offset;
-    std::span<const std::uint8_t> payload;
-  };
-  std::vector<Chunk> chunks;
-  std::size_t at = kHeaderSize;
-  while (at < b.size()) {
-    if (chunks.size() >= chunkCount) return fail(at, fmt::format("more chunks than the {} the header declares", chunkCount));
-    if (b.size() - at < kChunkHeadSize + kChunkTailSize) return fail(at, "truncated chunk");
-    const auto type = static_cast<std::uint32_t>(getLe(b.data() + at, 4));
-    if (getLe(b.data() + at + 4, 4) != 0) return fail(at + 4, fmt::format("chunk '{}' has a non-zero reserved field", fourccText(type)));
-    const std::uint64_t length = getLe(b.data() + at + 8, 8);
-    const std::size_t room = b.size() - at - kChunkHeadSize - kChunkTailSize;
-    if (length > room) return fail(at, fmt::format("chunk '{}' claims {} bytes but only {} remain", fourccText(type), length, room));
-    const std::size_t end = at + kChunkHeadSize + static_cast<std::size_t>(length);
-    if (getLe(b.data() + end, 8) != XXH3_64bits(b.data() + at, end - at)) {
-      return fail(at, fmt::format("checksum mismatch in chunk '{}' (the file is damaged)", fourccText(type)));
+  ChunkScan scan = scanChunks(b, kHeaderSize, chunkCount);
+  if (!scan.ok()) return fail(scan.errorAt, scan.error);
+  const std::vector<Chunk>& chunks = scan.chunks;
+  for (std::size_t i = 0; i < chunks.size(); ++i) {
+    const std::uint32_t expected = i == 0 ? kManifest : i == 1 ? kTraceChunk : kFrame;
+    if (chunks[i].type != expected) {
+      return fail(chunks[i].offset, fmt::format("chunk '{}' where '{}' belongs (order: RMAN, TRCE, FRAM...)",
+                                                fourccText(chunks[i].type), fourccText(expected)));
     }
-    const std::uint32_t expected = chunks.empty() ? kManifest : chunks.size() == 1 ? kTraceChunk : kFrame;
-    if (type != expected) {
-      return fail(at, fmt::format("chunk '{}' where '{}' belongs (order: RMAN, TRCE, FRAM...)", fourccText(type), fourccText(expected)));
-    }
-    chunks.push_back({type, at, b.subspan(at + kChunkHeadSize, static_cast<std::size_t>(length))});
-    at = end + kChunkTailSize;
   }
   if (chunks.size() != chunkCount) return fail(b.size(), fmt::format("header declares {} chunks, file holds {}", chunkCount, chunks.size()));
 

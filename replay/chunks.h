@@ -1,0 +1,51 @@
+// replay/chunks.h — the chunk framing that both of Radiance's containers use (.rtrace, docs/TRACE_FORMAT.md, and
+// .rreport, docs/REPORT_FORMAT.md): a 16-byte head (four-character type, a reserved zero word, the payload length as
+// a 64-bit little-endian integer), the payload, and the XXH3-64 of head and payload. One writer and one defensive
+// reader serve both, so a damaged chunk reads the same way, with the same words, in either file.
+#ifndef RADIANCE_REPLAY_CHUNKS_H
+#define RADIANCE_REPLAY_CHUNKS_H
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace rad::replay {
+
+inline constexpr std::size_t kChunkHeadSize = 16;
+inline constexpr std::size_t kChunkTailSize = 8;
+
+// A chunk type from its four letters, stored little-endian (so the file shows them in order).
+constexpr std::uint32_t fourcc(const char (&s)[5]) {
+  return std::uint32_t(std::uint8_t(s[0])) | std::uint32_t(std::uint8_t(s[1])) << 8 |
+         std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
+}
+
+// The four letters for messages; bytes that are not printable ASCII show as '?'.
+std::string fourccText(std::uint32_t type);
+
+// Appends one framed chunk to `out`.
+void appendChunk(std::vector<std::uint8_t>& out, std::uint32_t type, std::span<const std::uint8_t> payload);
+
+struct Chunk {
+  std::uint32_t type;
+  std::size_t offset;  // of its head, in the file
+  std::span<const std::uint8_t> payload;
+  std::size_t payloadOffset() const { return offset + kChunkHeadSize; }
+};
+
+// The chunks from byte `at` to the end of `file`, each one checked before it is trusted: a complete head, a zero
+// reserved word, a length within the bytes left, and its checksum. On the first failure `error` says what, in words,
+// and `errorAt` at which byte; `chunks` holds those read before it.
+struct ChunkScan {
+  std::vector<Chunk> chunks;
+  std::string error;
+  std::size_t errorAt = 0;
+  bool ok() const { return error.empty(); }
+};
+ChunkScan scanChunks(std::span<const std::uint8_t> file, std::size_t at, std::size_t maxChunks);
+
+}  // namespace rad::replay
+
+#endif
