@@ -16,6 +16,23 @@ inline constexpr std::uint32_t kMaxShadowSteps = 160;   // soft-shadow budget, a
 inline constexpr float kHitEpsilon = 0.001f;            // a primary ray hits below this scene distance
 inline constexpr std::uint32_t kReferenceRaySteps = 1024;  // the accuracy sweep's reference
 
+// ---- The accuracy sweep's timing (radiance accuracy) --------------------------------------------------------------
+// Settings are timed in interleaved rounds (every setting of a knob once per round, ABC ABC ...) so that a machine
+// that drifts (clocks, a neighbour's load) drifts for every setting alike. At least kAccuracyMinRounds rounds; then
+// more until every setting's interquartile range is at most kAccuracyTargetSpread of its median, or
+// kAccuracyTimeLimitS seconds of rounds have passed for the knob, or kAccuracyMaxRounds rounds ran.
+inline constexpr std::uint32_t kAccuracyMinRounds = 3;
+inline constexpr std::uint32_t kAccuracyMaxRounds = 20;
+inline constexpr std::uint32_t kAccuracyRoundsLimit = 100;  // what --max-repeats accepts
+inline constexpr double kAccuracyTargetSpread = 0.05;     // IQR / median
+inline constexpr std::uint32_t kAccuracySpreadRounds = 3;  // the spread is judged from this many rounds on
+inline constexpr double kAccuracyTimeLimitS = 30.0;       // per knob: the default sweep takes minutes on lavapipe
+inline constexpr double kAccuracyMaxTimeLimitS = 86400.0;
+// An error a viewer cannot see: 99 % of the pixels within one 8-bit level of the reference in every frame (an
+// off-by-one is a rounding difference).
+inline constexpr double kInvisibleShare = 0.99;
+inline constexpr int kInvisibleLevels = 1;
+
 // ---- Frame sizes -------------------------------------------------------------------------------------------------
 inline constexpr std::uint32_t kDefaultWidth = 854;  // 480p
 inline constexpr std::uint32_t kDefaultHeight = 480;

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(radiance_tests sim_test.cpp trace_test.cpp cli_test.cpp render_test.cpp exact_test.cpp bench_test.cpp
-  reference_test.cpp)
+  reference_test.cpp accuracy_test.cpp)
 target_link_libraries(radiance_tests PRIVATE radiance_bench radiance_replay radiance_render_cpu radiance_flags fmt::fmt
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(radiance_tests PRIVATE

@@ -1,6 +1,7 @@
 // tools/cmd_accuracy.cpp — `radiance accuracy`: what accuracy costs in time. Sweeps one knob at a time (march steps,
-// shadow steps, hit epsilon, strict/fast, debris for cost) over frames of a trace and writes accuracy.json and
-// accuracy.html (error against time, the reference beside a cheap setting and their difference).
+// shadow steps, hit epsilon, strict/fast, debris for cost, the savings) over frames of a trace, timing each knob's
+// settings in interleaved rounds, and writes accuracy.json and accuracy.html (the verdicts, error against time with
+// the Pareto frontier, error and time per knob, the reference beside the frontier's knee).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,7 +21,7 @@ struct AccuracyArgs {
   std::string size = "128x72";
   std::string knobs = "all";
   std::string mode;
-  std::uint32_t repeats = 3;
+  bench::TimingPlan timing;
   std::uint32_t debris = 0;  // 0: the trace's own cap
   std::string backend = "gpu";
   std::string device;
@@ -64,12 +65,32 @@ Result<std::vector<std::string>> splitKnobs(const std::string& list) {
 void printSavings(const std::vector<bench::AccuracyPoint>& points) {
   const auto full = std::find_if(points.begin(), points.end(),
                                  [](const bench::AccuracyPoint& p) { return p.knob == "effects" && p.value == 0.0; });
-  if (full == points.end() || full->msPerFrame <= 0.0) return;
+  if (full == points.end() || full->ms.median <= 0.0) return;
   for (const bench::AccuracyPoint& p : points) {
-    if (p.knob != "effects" || &p == &*full || p.msPerFrame <= 0.0) continue;
-    const double saved = full->msPerFrame - p.msPerFrame;
-    fmt::print("{:<28} {} {:>9.2f} ms/frame of {:.2f}: {:.2f}x the speed\n", p.label, saved >= 0.0 ? "saves" : "costs",
-               std::abs(saved), full->msPerFrame, full->msPerFrame / p.msPerFrame);
+    if (p.knob != "effects" || &p == &*full || p.ms.median <= 0.0) continue;
+    const double saved = full->ms.median - p.ms.median;
+    const char* noise = bench::indistinguishable(p.ms, full->ms) ? " (within the spread)" : "";
+    fmt::print("{:<28} {} {:>9.2f} ms/frame of {:.2f}: {:.2f}x the speed{}\n", p.label, saved >= 0.0 ? "saves" : "costs",
+               std::abs(saved), full->ms.median, full->ms.median / p.ms.median, noise);
+  }
+}
+
+// Every setting: time (median, min-max, IQR / median, rounds) and error, then the savings and one verdict per knob.
+void printTable(const bench::AccuracyReport& r) {
+  fmt::print("{:<28} {:>10} {:>17} {:>6} {:>4} {:>12} {:>10} {:>4} {:>8} {:>9} {:>9}\n", "setting", "ms/frame",
+             "min-max", "IQR%", "rnd", "HDR mean|e|", "disp mean", "P99", "disp max", "> 1 lvl", "PSNR dB");
+  for (const bench::AccuracyPoint& p : r.points) {
+    const bench::TimeSpread& t = p.ms;
+    const std::string times = fmt::format("{:<28} {:>10.2f} {:>17} {:>5.1f}% {:>4}", p.label, t.median,
+                                          fmt::format("{:.2f}-{:.2f}", t.min, t.max), 100.0 * t.spread(), t.ms.size());
+    if (p.costOnly) {
+      fmt::print("{}   (cost only)\n", times);
+      continue;
+    }
+    const bench::ImageError& e = p.error;
+    fmt::print("{} {:>12.3g} {:>10.3f} {:>4} {:>8} {:>8.2f}% {:>9}\n", times, e.hdrMeanAbs, e.displayMeanLevels,
+               e.displayP99Levels, e.displayMaxLevels, 100.0 * e.shareOverOneLevel,
+               std::isfinite(e.psnr) ? fmt::format("{:.1f}", e.psnr) : "identical");
   }
 }
 
@@ -88,7 +109,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   if (!frames) return report(frames.error());
   auto size = frame::parseSize(a.size);
   if (!size) return report(size.error());
-  if (a.repeats < 1 || a.repeats > 100) return report(badInput("--repeats must be 1..100"));
+  if (auto s = bench::checkTimingPlan(a.timing); !s) return report(s.error());
   auto renderer = makeRenderer(a.backend, a.device);
   if (!renderer) return report(renderer.error());
   auto reference = makeRenderer("cpu", "");
@@ -99,7 +120,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   config.width = size->width;
   config.height = size->height;
   config.ticks = frames->ticks;
-  config.repeats = a.repeats;
+  config.timing = a.timing;
   config.knobs = *knobs;
   // The CPU renders strict only; a GPU's everyday mode is fast.
   const std::string mode = a.mode.empty() ? (a.backend == "cpu" ? "strict" : "fast") : a.mode;
@@ -126,19 +147,9 @@ Exit runAccuracy(const AccuracyArgs& a) {
   if (auto s = writeTextFile(a.output + "/accuracy.json", bench::accuracyJson(*result)); !s) return report(s.error());
   if (auto s = writeTextFile(a.output + "/accuracy.html", bench::accuracyHtml(*result, encoded)); !s) return report(s.error());
 
-  fmt::print("{:<22} {:>10} {:>12} {:>10} {:>8} {:>9} {:>9}\n", "setting", "ms/frame", "HDR mean|e|", "disp mean",
-             "disp max", "> 1 lvl", "PSNR dB");
-  for (const bench::AccuracyPoint& p : result->points) {
-    if (p.costOnly) {
-      fmt::print("{:<22} {:>10.2f}   (cost only)\n", p.label, p.msPerFrame);
-      continue;
-    }
-    const bench::ImageError& e = p.error;
-    fmt::print("{:<22} {:>10.2f} {:>12.3g} {:>10.3f} {:>8} {:>8.2f}% {:>9}\n", p.label, p.msPerFrame, e.hdrMeanAbs,
-               e.displayMeanLevels, e.displayMaxLevels, 100.0 * e.shareOverOneLevel,
-               std::isfinite(e.psnr) ? fmt::format("{:.1f}", e.psnr) : "identical");
-  }
+  printTable(*result);
   printSavings(result->points);
+  for (const bench::KnobSummary& k : bench::summarizeAccuracy(*result).knobs) fmt::print("{}\n", k.verdict);
   const std::string ref = result->referenceMs > 0.0
                               ? fmt::format("reference (CPU, {} steps, strict): {:.0f} ms/frame", limits::kReferenceRaySteps, result->referenceMs)
                               : std::string("no reference needed for these knobs (debris is cost only; effects compare with \"effects all\")");
@@ -164,7 +175,17 @@ void addAccuracyCommand(CLI::App& app, Runner& run) {
       ->check(CLI::Range(limits::kMinDebrisCap, limits::kMaxDebrisCap));
   cmd->add_option("--mode", args->mode, "Mode of every setting but the mode knob's (default: fast on the GPU, strict on the CPU)")
       ->check(CLI::IsMember({"strict", "fast"}));
-  cmd->add_option("--repeats", args->repeats, "Renders per setting; the time is their median")->capture_default_str();
+  cmd->add_option("--repeats", args->timing.minRounds,
+                  "Timed rounds at least: each round renders every setting of a knob once, in turn (ABC ABC ...), "
+                  "after one untimed pass per setting; the time is the median of the rounds")
+      ->capture_default_str();
+  cmd->add_option("--max-repeats", args->timing.maxRounds, "Timed rounds at most")->capture_default_str();
+  cmd->add_option("--target-spread", args->timing.targetSpread,
+                  "Stop adding rounds once every setting's interquartile range is at most this share of its median")
+      ->capture_default_str();
+  cmd->add_option("--time-limit", args->timing.timeLimitS,
+                  "Seconds of timed rounds per knob after which no round is added (0: exactly --repeats rounds)")
+      ->capture_default_str();
   cmd->add_option("--backend", args->backend, "gpu or cpu")->check(CLI::IsMember({"cpu", "gpu"}))->capture_default_str();
   cmd->add_option("--device", args->device, "GPU device: index, name or UUID");
   cmd->add_option("-o,--output", args->output, "Output directory for accuracy.json and accuracy.html (created if missing)")

@@ -11,6 +11,7 @@ add_custom_command(OUTPUT ${report_js_h}
   VERBATIM)
 
 radiance_component(NAME bench FOLDER tools/bench PUBLIC_HEADERS bench.h reference.h
-  SOURCES score.cpp telemetry_csv.cpp protocol.cpp results.cpp accuracy.cpp reference.cpp ${report_js_h}
+  SOURCES score.cpp telemetry_csv.cpp protocol.cpp results.cpp accuracy.cpp accuracy_page.cpp interleave.cpp
+  reference.cpp ${report_js_h}
   DEPENDS base frame replay PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 target_include_directories(radiance_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

@@ -168,29 +168,77 @@ struct ImageError {
   double hdrMeanAbs = 0.0, hdrMaxAbs = 0.0;
   double displayMeanLevels = 0.0;
   int displayMaxLevels = 0;
+  int displayP99Levels = 0;        // 99th percentile over the pixels of a pixel's worst channel (nearest rank)
   double shareOverOneLevel = 0.0;  // display pixels with a channel off by more than one level
   double psnr = 0.0;
   std::uint64_t nonFinite = 0;
 };
 ImageError imageError(const frame::Frame& reference, const frame::Frame& test);
+// Whether a viewer could not see the error: 99 % of the pixels within one level (limits::kInvisibleShare/Levels).
+bool invisible(const ImageError& e);
+
+// ---- Interleaved timing (the accuracy sweep's clock discipline) ----
+
+// How long to keep timing a knob's settings (defaults in base/limits.h, "The accuracy sweep's timing").
+struct TimingPlan {
+  std::uint32_t minRounds = limits::kAccuracyMinRounds;
+  std::uint32_t maxRounds = limits::kAccuracyMaxRounds;
+  double targetSpread = limits::kAccuracyTargetSpread;  // IQR / median
+  double timeLimitS = limits::kAccuracyTimeLimitS;       // of timed rounds, per knob; checked after each round
+};
+Status checkTimingPlan(const TimingPlan& plan);
+
+// One setting's timed rounds: every round's time and their quartiles (percentile(), linear between ranks).
+struct TimeSpread {
+  std::vector<double> ms;  // in the order measured
+  double min = 0.0, q1 = 0.0, median = 0.0, q3 = 0.0, max = 0.0;
+  double spread() const { return median > 0.0 ? (q3 - q1) / median : 0.0; }  // IQR / median
+};
+TimeSpread spreadOf(std::vector<double> ms);
+// Two settings whose interquartile ranges overlap: the difference of their medians is within the noise, so neither
+// may be called the faster.
+bool indistinguishable(const TimeSpread& a, const TimeSpread& b);
+
+enum class Pass { WarmUp, Timed };
+// Renders setting `setting` once and returns its time in ms (ignored for a warm-up), or nullopt when stopped (Ctrl-C).
+using TimePass = std::function<Result<std::optional<double>>(std::size_t setting, Pass pass)>;
+
+struct Interleaved {
+  std::vector<TimeSpread> settings;  // one per setting, in the order given
+  std::uint32_t rounds = 0;          // complete rounds
+  std::string stoppedBy;             // "spread", "time limit", "max rounds", "stopped"
+  bool complete = true;              // false when stopped (Ctrl-C)
+};
+// Times `settings` settings: one untimed pass of each (0, 1, 2 ...), then timed rounds in the same order (0 1 2, 0 1 2
+// ...) until the plan says stop; `nowSeconds` is the clock the time limit is read from (a fake one in the tests).
+Result<Interleaved> timeInterleaved(std::size_t settings, const TimingPlan& plan, const TimePass& pass,
+                                    const std::function<double()>& nowSeconds);
+
+// ---- The sweep ----
 
 struct AccuracyConfig {
   std::uint32_t width = 128, height = 72;
   std::vector<std::uint32_t> ticks;           // frames of the trace
-  std::uint32_t repeats = 3;                  // timing: the median of this many renders
-  std::vector<std::string> knobs;             // steps, shadow-steps, epsilon, mode, debris
+  TimingPlan timing;
+  std::vector<std::string> knobs;             // steps, shadow-steps, epsilon, mode, debris, effects
   frame::Accuracy baseMode = frame::Accuracy::Fast;  // every setting but the swept one stays at the default
-  std::string cheapLabel = "steps 16";        // the setting whose image is shown beside the reference
 };
 std::vector<std::string> accuracyKnobs();
 
 struct AccuracyPoint {
   std::string knob, label;
-  double value = 0.0;
+  double value = 0.0;                // the setting (what its knob's x axis is ordered by)
   bool costOnly = false;             // debris: a different scene, so no error is measured
-  double msPerFrame = 0.0;           // mean over the frames of each frame's median time
-  std::vector<double> msRepeats;     // every repeat's mean time per frame
-  ImageError error;                  // mean over the frames (max for the maxima, min PSNR)
+  bool isDefault = false;            // the setting every other knob's sweep uses
+  TimeSpread ms;                     // per round: the mean time per frame (GPU timestamps, or the CPU's render time)
+  ImageError error;                  // mean over the frames (max for the maxima and the P99, min PSNR)
+};
+
+// How a knob's timing ended.
+struct KnobTiming {
+  std::string knob;
+  std::uint32_t rounds = 0;
+  std::string stoppedBy;
 };
 
 struct Picture {
@@ -203,7 +251,8 @@ struct AccuracyReport {
   AccuracyConfig config;
   std::string traceName, backend, reference, started;
   std::vector<AccuracyPoint> points;
-  std::vector<Picture> pictures;     // reference, the cheap setting, their difference (x8)
+  std::vector<KnobTiming> timings;
+  std::vector<Picture> pictures;     // the reference; the frontier's knee and its difference (x8); the next cheaper
   double referenceMs = 0.0;
   double wallSeconds = 0.0;
   bool complete = true;
@@ -211,6 +260,26 @@ struct AccuracyReport {
 
 Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const replay::Trace& trace,
                                         frame::Renderer& renderer, frame::Renderer& reference, const RunHooks& hooks);
+
+// ---- What the page says (computed here, so that it is tested; the page's script only draws it) ----
+
+struct KnobSummary {
+  std::string knob;
+  std::vector<std::size_t> order;            // indices into the report's points, ordered by setting (never by time)
+  std::optional<std::size_t> defaultPoint;
+  std::optional<std::size_t> cheapestInvisible;  // the fastest setting of the knob whose error cannot be seen
+  std::string verdict;                       // one line in words
+};
+struct AccuracySummary {
+  // Settings with an error against the reference (not debris, not effects) that no other such setting beats on
+  // both error and time (median), by time ascending.
+  std::vector<std::size_t> frontier;
+  std::optional<std::size_t> knee;         // the cheapest frontier setting whose error cannot be seen
+  std::optional<std::size_t> nextCheaper;  // the frontier setting just cheaper than the knee (its error shows)
+  std::vector<KnobSummary> knobs;          // in the order of the report's knobs
+};
+AccuracySummary summarizeAccuracy(const AccuracyReport& r);
+
 std::string accuracyJson(const AccuracyReport& r);
 // `pngBase64[i]` is pictures[i] encoded (the caller owns image encoding).
 std::string accuracyHtml(const AccuracyReport& r, std::span<const std::string> pngBase64);
