@@ -41,6 +41,14 @@ set_tests_properties(gpu.Suite PROPERTIES TIMEOUT 1200)
 add_test(NAME bench.QuickRunAndReportInBrowser
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/bench_report)
 set_tests_properties(bench.QuickRunAndReportInBrowser PROPERTIES TIMEOUT 900)
+# The accuracy sweep end to end on the default device (bad timing options, a small sweep), its page and the made-up
+# sweep's page (tests/accuracy_fixture.h: known frontier and order, 854x480 pictures) in headless Chromium.
+add_executable(accuracy_page_fixture accuracy_page_fixture.cpp)
+target_link_libraries(accuracy_page_fixture PRIVATE radiance_bench radiance_cli radiance_replay radiance_flags fmt::fmt)
+add_test(NAME accuracy.SweepAndPageInBrowser
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_page_test.sh $<TARGET_FILE:radiance> $<TARGET_FILE:accuracy_page_fixture>
+          ${PROJECT_SOURCE_DIR}/traces ${CMAKE_CURRENT_BINARY_DIR}/accuracy_page)
+set_tests_properties(accuracy.SweepAndPageInBrowser PROPERTIES TIMEOUT 600)
 # The deterministic benchmark (strict frames against traces/reference/): the default device and the CPU against the
 # shipped 24x14 list, lists for other settings not applied, a corrupted list failing at its tick; and the quick preset
 # itself on the default device against the shipped quick list (slow: about three minutes on lavapipe).

@@ -97,7 +97,7 @@ TEST(AccuracySummary, VerdictsInWordsFromTheNumbers) {
             "% of the default's time (141 ms against 198 ms)");
   // The default is the only invisible epsilon; the cheaper 0.01 overlaps it in time: no ranking, said so.
   EXPECT_EQ(knob(s, "epsilon").verdict,
-            "hit epsilon: epsilon 0.001 is the most accurate setting measured and the cheapest invisible one, and it is the "
+            "hit epsilon: epsilon 0.001 is the cheapest invisible setting (none measured is more accurate), and it is the "
             "default; cheaper settings are not measurably faster (epsilon 0.01 takes 190 ms, within the spread)");
   EXPECT_EQ(knob(s, "mode").verdict,
             "mode: strict takes 4.6x the time of fast (900 ms against 197 ms); mean error 0.01 against 0.1 levels");

@@ -7,8 +7,7 @@
 #      re-scored and reported; the outliers are the expected rows
 #   3. both reports load in Chromium without a script error, draw four charts with a size, and mark as many outliers
 #      as the JSON names; screenshots are saved in OUT
-#   4. a small accuracy sweep: the error falls as the march steps rise, every saving leaves the image identical and
-#      prints what it saves, and the page draws one chart per knob
+# (The accuracy sweep and its page: tests/accuracy_page_test.sh.)
 set -euo pipefail
 radiance=$1
 out=$2
@@ -92,20 +91,3 @@ check_report() {
 quick_outliers=$(grep -o '"outliers": [0-9][0-9]*' "$json" | head -1 | grep -o '[0-9]*$')
 check_report "$html" quick "$quick_outliers"
 check_report "$out/known.html" known 5
-
-# ---- 4. the accuracy sweep ---------------------------------------------------------------------------------------
-"$radiance" accuracy --trace "$(dirname "$0")/../traces/bench_2.rtrace" --knobs steps,debris,effects --repeats 1 --frames 1500 --size 32x18 -o "$out/accuracy" >"$out/accuracy.log" 2>&1 ||
-  { cat "$out/accuracy.log"; fail "accuracy"; }
-err() { grep -E "^$1 " "$out/accuracy.log" | awk '{print $5}'; }  # display mean (levels)
-awk -v a="$(err 'steps 8')" -v b="$(err 'steps 72')" 'BEGIN { exit !(a > b) }' ||
-  fail "8 steps should be less accurate than 72: $(err 'steps 8') vs $(err 'steps 72') levels"
-grep -q '"cost_only": true' "$out/accuracy/accuracy.json" || fail "the debris knob should be cost only"
-browser --virtual-time-budget=10000 --dump-dom "file://$out/accuracy/accuracy.html" >"$out/accuracy.dom" 2>"$out/accuracy.console"
-grep -q '<div id="errors" hidden="">' "$out/accuracy.dom" || fail "the accuracy page reported an error"
-[ "$(grep -E '^(effects all|cull objects only|skip bloom only|effects needed)' "$out/accuracy.log" | grep -c ' identical$')" = 4 ] ||
-  fail "every effects setting should render the image of effects all"
-[ "$(grep -cE ' (saves|costs) .* the speed$' "$out/accuracy.log")" = 3 ] || fail "the effects knob should print what each saving saves"
-grep -q '<body data-charts="3">' "$out/accuracy.dom" || fail "the accuracy page did not draw its three charts"
-[ "$(grep -o 'data-rendered="yes"' "$out/accuracy.dom" | wc -l)" = 3 ] || fail "an accuracy chart has no size"
-[ "$(grep -o 'data:image/png;base64' "$out/accuracy.dom" | wc -l)" = 3 ] || fail "the accuracy page lacks its three images"
-echo "accuracy sweep: 8 steps $(err 'steps 8') levels, 72 steps $(err 'steps 72'); savings identical; page draws 3 charts and 3 images"

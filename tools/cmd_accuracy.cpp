@@ -28,21 +28,6 @@ struct AccuracyArgs {
   std::string output = std::string(kDefaultOutputRoot) + "/accuracy";
 };
 
-std::string base64(std::span<const std::uint8_t> bytes) {
-  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::uint32_t b0 = bytes[i], b1 = i + 1 < bytes.size() ? bytes[i + 1] : 0u, b2 = i + 2 < bytes.size() ? bytes[i + 2] : 0u;
-    const std::uint32_t v = b0 << 16 | b1 << 8 | b2;
-    out += kDigits[v >> 18 & 63];
-    out += kDigits[v >> 12 & 63];
-    out += i + 1 < bytes.size() ? kDigits[v >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
-  }
-  return out;
-}
-
 Result<std::vector<std::string>> splitKnobs(const std::string& list) {
   if (list == "all") return bench::accuracyKnobs();
   std::vector<std::string> out;
@@ -142,7 +127,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   for (const bench::Picture& p : result->pictures) {
     auto png = images::encodePng(p.width, p.height, 3, p.rgb);
     if (!png) return report(png.error());
-    encoded.push_back(base64(*png));
+    encoded.push_back(images::base64(*png));
   }
   if (auto s = writeTextFile(a.output + "/accuracy.json", bench::accuracyJson(*result)); !s) return report(s.error());
   if (auto s = writeTextFile(a.output + "/accuracy.html", bench::accuracyHtml(*result, encoded)); !s) return report(s.error());

@@ -18,5 +18,7 @@ Result<std::vector<std::uint8_t>> encodePng(std::uint32_t width, std::uint32_t h
                                             std::span<const std::uint8_t> pixels);
 Status writePng(const std::string& path, std::uint32_t width, std::uint32_t height, int channels,
                 std::span<const std::uint8_t> pixels);
+// Standard base64 with padding: PNGs inlined in a page as data: URLs.
+std::string base64(std::span<const std::uint8_t> bytes);
 
 }  // namespace rad::images

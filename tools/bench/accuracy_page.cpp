@@ -174,8 +174,9 @@ std::string errorKnobVerdict(const AccuracyReport& r, const KnobSummary& k) {
                        name, settingWords(*best), levelsText(errorOf(*best)), percentText(best->error.shareOverOneLevel));
   }
   const AccuracyPoint& chosen = r.points[*k.cheapestInvisible];
-  std::string line = &chosen == best
-                         ? fmt::format("{}: {} is the most accurate setting measured and the cheapest invisible one", name,
+  // Tied with the most accurate (several settings may match the reference exactly): no "within" to state.
+  std::string line = errorOf(chosen) <= errorOf(*best)
+                         ? fmt::format("{}: {} is the cheapest invisible setting (none measured is more accurate)", name,
                                        settingWords(chosen))
                          : fmt::format("{}: {} is within {} levels of {} and invisible (99 % of pixels within one level)",
                                        name, settingWords(chosen), levelsText(errorOf(chosen) - errorOf(*best)),
@@ -343,6 +344,7 @@ constexpr const char* kAccuracyScript = R"(
   // Zero error cannot sit on a log axis: it is drawn at the floor, whose tick reads 0.
   const floor = Math.pow(10, Math.floor(Math.log10(positive.length ? Math.min(...positive) / 2 : 1e-3)));
   const onLog = v => Math.max(v, floor);
+  const ceiling = values => Math.pow(10, Math.ceil(Math.log10(Math.max(...values.map(onLog), 1) * 1.01)));
   const levelTicks = v => v <= floor * 1.0001 ? '0' : String(+v.toPrecision(2));
   const ms = v => v >= 100 ? v.toFixed(0) : v >= 10 ? v.toFixed(1) : v.toFixed(2);
   const fixedWidth = s => { s.width = 72; };  // aligned panels: both y axes take the same width
@@ -393,7 +395,7 @@ constexpr const char* kAccuracyScript = R"(
     if (o.hLine) {
       const y = chart.scales.y.getPixelForValue(o.hLine.y);
       c.save(); c.strokeStyle = '#ff6b6b'; c.setLineDash([6, 4]); c.beginPath(); c.moveTo(a.left, y); c.lineTo(a.right, y); c.stroke();
-      c.fillStyle = '#ff9b9b'; c.font = '11px system-ui'; c.textAlign = 'right'; c.fillText(o.hLine.label, a.right - 4, y - 4); c.restore();
+      c.fillStyle = '#ff9b9b'; c.font = '11px system-ui'; c.textAlign = 'right'; c.fillText(o.hLine.label, a.right - 4, y + 13); c.restore();
     }
   }, afterDatasetsDraw(chart, args, o) {
     const c = chart.ctx, a = chart.chartArea;
@@ -452,10 +454,12 @@ constexpr const char* kAccuracyScript = R"(
     const p99 = points.map((p, i) => ({ x: xOf(knob, p, i), y: onLog(p.error.display_p99_levels), p }));
     const chart = new Chart(canvas, { type: 'line',
       data: { datasets: [
-        { label: 'mean display error', data: mean, borderColor: colours[knob], backgroundColor: points.map(p => p.invisible ? colours[knob] : 'transparent'), pointRadius: 5, pointBorderWidth: 2 },
-        { label: '99th percentile of pixels', data: p99, borderColor: '#d8dcf0', borderDash: [4, 3], backgroundColor: 'transparent', pointRadius: 3 } ] },
+        { label: 'mean display error', data: mean, borderColor: colours[knob], backgroundColor: points.map(p => p.invisible ? colours[knob] : 'transparent'),
+          pointRadius: 5, pointBorderWidth: 2, showLine: !categorical(knob) },
+        { label: '99th percentile of pixels', data: p99, borderColor: '#d8dcf0', borderDash: [4, 3], backgroundColor: 'transparent', pointRadius: 3,
+          showLine: !categorical(knob) } ] },
       options: { maintainAspectRatio: false, parsing: false, layout: { padding: { right: 12 } },
-        scales: { x: xScale(knob, points), y: { type: 'logarithmic', min: floor, afterFit: fixedWidth, ticks: { callback: levelTicks },
+        scales: { x: xScale(knob, points), y: { type: 'logarithmic', min: floor, max: ceiling(mean.concat(p99).map(e => e.y)), afterFit: fixedWidth, ticks: { callback: levelTicks },
                                                   title: { display: true, text: 'error (8-bit levels)' } } },
         plugins: { legend: { labels: { boxWidth: 14 } }, tooltip,
           marks: { bands: invisibleBands(knob, points), bandLabel: 'invisible: 99 % of pixels within one level',
@@ -467,7 +471,8 @@ constexpr const char* kAccuracyScript = R"(
     const xy = points.map((p, i) => ({ x: xOf(knob, p, i), y: p.ms.median, t: timeOf(p), p }));
     const chart = new Chart(canvas, { type: knob === 'effects' ? 'bar' : 'line',
       data: { datasets: [{ label: 'ms per frame: median; bars q1-q3, whiskers min-max', data: xy, borderColor: colours[knob],
-                           backgroundColor: knob === 'effects' ? 'rgba(127,224,192,0.35)' : colours[knob], pointRadius: 4, whiskers: 'y' }] },
+                           backgroundColor: knob === 'effects' ? 'rgba(127,224,192,0.35)' : colours[knob], pointRadius: 4, whiskers: 'y',
+                           showLine: !categorical(knob) }] },
       options: { maintainAspectRatio: false, parsing: false, layout: { padding: { right: 12 } },
         scales: { x: xScale(knob, points), y: { beginAtZero: true, afterFit: fixedWidth, title: { display: true, text: 'ms per frame' } } },
         plugins: { legend: { labels: { boxWidth: 14 } }, tooltip } } });
@@ -494,7 +499,7 @@ constexpr const char* kAccuracyScript = R"(
         scales: { x: { type: 'logarithmic', title: { display: true, text: 'ms per frame (median; whiskers min-max)' },
                        afterBuildTicks: axis => { axis.ticks = niceTicks(axis.min, axis.max).map(v => ({ value: v })); },
                        ticks: { callback: v => String(+(+v).toPrecision(3)) } },
-                  y: { type: 'logarithmic', min: floor, ticks: { callback: levelTicks }, title: { display: true, text: 'mean display error (8-bit levels; filled: invisible)' } } },
+                  y: { type: 'logarithmic', min: floor, max: ceiling(comparable.map(e => errorOf(e.p))), ticks: { callback: levelTicks }, title: { display: true, text: 'mean display error (8-bit levels; filled: invisible)' } } },
         plugins: { legend: { labels: { boxWidth: 14 } }, tooltip,
           zoom: { zoom: { wheel: { enabled: true }, drag: { enabled: true, modifierKey: 'shift' }, mode: 'xy' }, pan: { enabled: true, mode: 'xy' } } } } });
     done(canvas, chart, { frontier: frontier.map(e => e.p.setting).join('|'), defaults: String(defaults.length) });
@@ -597,13 +602,18 @@ std::string knobSections(const AccuracyReport& r, const AccuracySummary& s) {
   return out;
 }
 
+// Narrower pictures are shown enlarged in their column (at least 300 px wide on the page).
+constexpr std::uint32_t kPixelatedBelowWidth = 400;
+
 std::string picturesHtml(const AccuracyReport& r, std::span<const std::string> pngBase64) {
   std::string out;
   for (std::size_t i = 0; i < r.pictures.size() && i < pngBase64.size(); ++i) {
     // Scaled to their column (small frames up, pixelated; large ones down); a click shows one at full size.
+    const bool enlarged = r.pictures[i].width < kPixelatedBelowWidth;  // whole pixels when enlarged, smooth when shrunk
     out += fmt::format("<figure><img alt=\"{0}\" title=\"click: full size\" src=\"data:image/png;base64,{1}\" width=\"{2}\" "
-                       "height=\"{3}\"><figcaption>{0} ({2}x{3})</figcaption></figure>\n",
-                       escape(r.pictures[i].title), pngBase64[i], r.pictures[i].width, r.pictures[i].height);
+                       "height=\"{3}\"{4}><figcaption>{0} ({2}x{3})</figcaption></figure>\n",
+                       escape(r.pictures[i].title), pngBase64[i], r.pictures[i].width, r.pictures[i].height,
+                       enlarged ? " class=\"pixels\"" : "");
   }
   return out.empty() ? out : "<div class=\"pictures\">\n" + out + "</div>\n";
 }
@@ -612,9 +622,9 @@ std::string answer(const AccuracyReport& r, const AccuracySummary& s) {
   std::string out = "<ul class=\"verdicts\">\n";
   if (s.knee) {
     const AccuracyPoint& k = r.points[*s.knee];
-    out += fmt::format("<li><b>The cheapest setting measured whose error you cannot see: {}</b> ({:.2f} ms a frame, mean error "
+    out += fmt::format("<li><b>The cheapest setting measured whose error you cannot see: {}</b> ({} a frame, mean error "
                        "{} levels, {} of pixels off by more than one level){}.</li>\n",
-                       escape(k.label), k.ms.median, levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
+                       escape(k.label), msText(k.ms.median), levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
                        s.nextCheaper ? fmt::format("; the next cheaper on the frontier, {}, shows", escape(r.points[*s.nextCheaper].label))
                                      : std::string());
   } else if (!s.frontier.empty()) {
@@ -635,7 +645,7 @@ tr.visible td:last-child{color:#ff9b9b}tr.invisible td:last-child{color:#8cff5a}
 .chart{background:#11142a;border:1px solid #23284a;border-radius:8px;padding:10px;height:420px;position:relative;box-sizing:border-box}
 .chart.panel{height:250px;margin-top:6px}
 .pictures{display:grid;grid-template-columns:repeat(auto-fill,minmax(300px,1fr));gap:12px}
-figure{margin:0;min-width:0}figure img{display:block;width:100%;height:auto;max-width:100%;image-rendering:pixelated;border:1px solid #23284a;cursor:zoom-in}
+figure{margin:0;min-width:0}figure img{display:block;width:100%;height:auto;max-width:100%;border:1px solid #23284a;cursor:zoom-in}img.pixels{image-rendering:pixelated}
 figcaption{color:#9aa3d6;font-size:12px}
 #zoom{position:fixed;inset:0;background:rgba(5,6,12,0.92);overflow:auto;z-index:10;cursor:zoom-out}#zoom img{display:block;margin:auto;image-rendering:pixelated}
 #errors{white-space:pre-wrap;background:#401018;border:1px solid #ff6b6b;color:#ffb3b3;padding:8px})";
