@@ -22,6 +22,7 @@
 // Frontier by time: steps 8, steps 32, steps 48, epsilon 0.001, steps 1024, strict. Knee: steps 48; the next cheaper
 // on the frontier: steps 32.
 #pragma once
+#include <cmath>
 #include <initializer_list>
 #include <limits>
 #include <utility>
@@ -48,7 +49,7 @@ inline bench::AccuracyPoint syntheticPoint(const std::string& knob, const std::s
   p.error.displayMaxLevels = p99 + 10;
   p.error.shareOverOneLevel = p99 > 1 ? 0.04 : 0.004;
   p.error.hdrMeanAbs = meanLevels / 255.0;
-  p.error.psnr = meanLevels == 0.0 ? std::numeric_limits<double>::infinity() : 60.0 - 10.0 * meanLevels;
+  p.error.psnr = meanLevels == 0.0 ? std::numeric_limits<double>::infinity() : 50.0 - 10.0 * std::log10(1.0 + meanLevels);
   return p;
 }
 

@@ -135,7 +135,9 @@ const AccuracyPoint* mostAccurate(const AccuracyReport& r, const KnobSummary& k)
   const AccuracyPoint* best = nullptr;
   for (std::size_t i : k.order) {
     const AccuracyPoint& p = r.points[i];
-    if (!best || errorOf(p) < errorOf(*best) || (errorOf(p) == errorOf(*best) && p.ms.median < best->ms.median)) best = &p;
+    // Ties (several settings may match the reference exactly) go to the largest setting: for the step budgets, the
+    // most work, which is what "as good as it gets" is measured against.
+    if (!best || errorOf(p) <= errorOf(*best)) best = &p;
   }
   return best;
 }
@@ -339,6 +341,7 @@ constexpr const char* kAccuracyScript = R"(
   Chart.defaults.animation = false;
   const colours = { 'steps': '#35c8ff', 'shadow-steps': '#ffb020', 'epsilon': '#8cff5a', 'mode': '#ff5ca8', 'debris': '#c9a0ff', 'effects': '#7fe0c0' };
   const logKnobs = ['steps', 'shadow-steps', 'epsilon'];
+  const knobNames = { 'steps': 'ray steps', 'shadow-steps': 'shadow steps', 'epsilon': 'hit epsilon', 'debris': 'debris cap' };
   const errorOf = p => p.error ? p.error.display_mean_levels : 0;
   const positive = P.filter(p => p.error).flatMap(p => [p.error.display_mean_levels, p.error.display_p99_levels]).filter(v => v > 0);
   // Zero error cannot sit on a log axis: it is drawn at the floor, whose tick reads 0.
@@ -380,6 +383,9 @@ constexpr const char* kAccuracyScript = R"(
           c.stroke(); };
         line(t.min, t.max, 1);
         line(t.q1, t.q3, 4);
+        [t.min, t.max].forEach(v => { c.lineWidth = 1; c.beginPath();  // caps
+          if (horizontal) { c.moveTo(at(v), el.y - 4); c.lineTo(at(v), el.y + 4); } else { c.moveTo(el.x - 4, at(v)); c.lineTo(el.x + 4, at(v)); }
+          c.stroke(); });
         c.restore();
       });
     });
@@ -442,7 +448,7 @@ constexpr const char* kAccuracyScript = R"(
     const values = points.map(p => p.value);
     if (categorical(knob)) return { type: 'category', labels: points.map(p => p.setting), offset: true };
     const log = logKnobs.includes(knob);
-    const s = { type: log ? 'logarithmic' : 'linear', title: { display: true, text: knob === 'epsilon' ? 'hit epsilon' : knob },
+    const s = { type: log ? 'logarithmic' : 'linear', title: { display: true, text: knobNames[knob] || knob },
       afterBuildTicks: axis => { axis.ticks = values.map(v => ({ value: v })); },
       ticks: { callback: v => String(+(+v).toPrecision(4)) } };
     if (log) { s.min = Math.min(...values) / 1.25; s.max = Math.max(...values) * 1.25; }
@@ -474,7 +480,8 @@ constexpr const char* kAccuracyScript = R"(
                            backgroundColor: knob === 'effects' ? 'rgba(127,224,192,0.35)' : colours[knob], pointRadius: 4, whiskers: 'y',
                            showLine: !categorical(knob) }] },
       options: { maintainAspectRatio: false, parsing: false, layout: { padding: { right: 12 } },
-        scales: { x: xScale(knob, points), y: { beginAtZero: true, afterFit: fixedWidth, title: { display: true, text: 'ms per frame' } } },
+        scales: { x: xScale(knob, points), y: { beginAtZero: true, suggestedMax: Math.max(...points.map(p => p.ms.max)), afterFit: fixedWidth,
+                                                title: { display: true, text: 'ms per frame' } } },
         plugins: { legend: { labels: { boxWidth: 14 } }, tooltip } } });
     done(canvas, chart, { order: points.map(p => p.setting).join('|') });
   };
@@ -497,6 +504,7 @@ constexpr const char* kAccuracyScript = R"(
     const chart = new Chart(canvas, { type: 'scatter', data: { datasets },
       options: { maintainAspectRatio: false, parsing: false, layout: { padding: { right: 16 } },
         scales: { x: { type: 'logarithmic', title: { display: true, text: 'ms per frame (median; whiskers min-max)' },
+                       suggestedMin: Math.min(...comparable.map(e => e.p.ms.min)) / 1.05, suggestedMax: Math.max(...comparable.map(e => e.p.ms.max)) * 1.05,
                        afterBuildTicks: axis => { axis.ticks = niceTicks(axis.min, axis.max).map(v => ({ value: v })); },
                        ticks: { callback: v => String(+(+v).toPrecision(3)) } },
                   y: { type: 'logarithmic', min: floor, max: ceiling(comparable.map(e => errorOf(e.p))), ticks: { callback: levelTicks }, title: { display: true, text: 'mean display error (8-bit levels; filled: invisible)' } } },
@@ -545,6 +553,11 @@ std::string escape(const std::string& s) {
 
 std::string cell(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "identical"; }
 
+// "3 rounds; stopped by: time limit"
+std::string roundsText(const KnobTiming& t) {
+  return fmt::format("{} round{}; stopped by: {}", t.rounds, t.rounds == 1 ? "" : "s", escape(t.stoppedBy));
+}
+
 std::string knobTitle(const std::string& knob) {
   if (knob == "debris") return "debris (cost only: each cap is another scene)";
   if (knob == "effects") return "effects: time per frame (every image must equal effects all)";
@@ -560,12 +573,15 @@ std::string againstDefault(const AccuracyReport& r, const KnobSummary& k, const 
   return fmt::format("{:.0f} %", 100.0 * p.ms.median / def.ms.median);
 }
 
+// Four significant digits at most: the spread is rarely better than a percent.
+std::string msCell(double ms) { return ms >= 100.0 ? fmt::format("{:.0f}", ms) : fmt::format("{:.3g}", ms); }
+
 std::string tableRow(const AccuracyReport& r, const KnobSummary& k, const AccuracyPoint& p) {
   const TimeSpread& t = p.ms;
-  const std::string times = fmt::format("<td>{:.2f}</td><td>{:.2f}&ndash;{:.2f}</td><td>{:.1f} %</td><td>{}</td><td>{}</td>",
-                                        t.median, t.min, t.max, 100.0 * t.spread(), t.ms.size(), againstDefault(r, k, p));
+  const std::string times = fmt::format("<td>{}</td><td>{}&ndash;{}</td><td>{:.1f} %</td><td>{}</td>", msCell(t.median),
+                                        msCell(t.min), msCell(t.max), 100.0 * t.spread(), againstDefault(r, k, p));
   const std::string name = fmt::format("<th>{}{}</th>", escape(p.label), p.isDefault ? " <span class=\"tag\">default</span>" : "");
-  if (p.costOnly) return fmt::format("<tr>{}{}<td colspan=\"7\">cost only (a different scene)</td></tr>\n", name, times);
+  if (p.costOnly) return fmt::format("<tr>{}{}<td colspan=\"7\" class=\"note\">cost only (a different scene)</td></tr>\n", name, times);
   const ImageError& e = p.error;
   return fmt::format("<tr class=\"{}\">{}{}<td>{:.3g}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{:.2f} %</td><td>{}</td><td>{}</td></tr>\n",
                      invisible(e) ? "invisible" : "visible", name, times, e.hdrMeanAbs, e.displayMeanLevels,
@@ -576,11 +592,14 @@ std::string tableRow(const AccuracyReport& r, const KnobSummary& k, const Accura
 std::string settingsTable(const AccuracyReport& r, const AccuracySummary& s) {
   std::string rows;
   for (const KnobSummary& k : s.knobs) {
-    rows += fmt::format("<tr class=\"group\"><th colspan=\"13\">{}</th></tr>\n", escape(knobName(k.knob)));
+    const auto timing = std::find_if(r.timings.begin(), r.timings.end(), [&](const KnobTiming& t) { return t.knob == k.knob; });
+    const std::string rounds = timing == r.timings.end() ? std::string()
+                                                         : fmt::format(" <span class=\"meta\">({})</span>", roundsText(*timing));
+    rows += fmt::format("<tr class=\"group\"><th colspan=\"12\">{}{}</th></tr>\n", escape(knobName(k.knob)), rounds);
     for (std::size_t i : k.order) rows += tableRow(r, k, r.points[i]);
   }
   return "<div class=\"scroll\"><table><thead><tr><th>setting</th><th>ms/frame (median)</th><th>min&ndash;max</th>"
-         "<th>IQR / median</th><th>rounds</th><th>against the default</th><th>HDR mean |e|</th><th>display mean</th>"
+         "<th>IQR / median</th><th>against the default</th><th>HDR mean |e|</th><th>display mean</th>"
          "<th>P99</th><th>max</th><th>&gt; 1 level</th><th>PSNR (dB)</th><th>to the eye</th></tr></thead><tbody>\n" +
          rows + "</tbody></table></div>\n";
 }
@@ -591,10 +610,9 @@ std::string knobSections(const AccuracyReport& r, const AccuracySummary& s) {
     const auto timing = std::find_if(r.timings.begin(), r.timings.end(), [&](const KnobTiming& t) { return t.knob == k.knob; });
     const std::string rounds = timing == r.timings.end()
                                    ? std::string()
-                                   : fmt::format(" <span class=\"meta\">({} round{}; stopped by: {})</span>", timing->rounds,
-                                                 timing->rounds == 1 ? "" : "s",
-                                                 escape(timing->stoppedBy));
+                                   : fmt::format(" <span class=\"meta\">({})</span>", roundsText(*timing));
     out += fmt::format("<h2>{}</h2>\n<p class=\"verdict\">{}{}</p>\n", escape(knobTitle(k.knob)), escape(k.verdict), rounds);
+    if (k.order.empty()) continue;  // stopped before this knob was timed: nothing to draw
     const bool hasError = k.knob != "debris" && k.knob != "effects";
     if (hasError) out += fmt::format("<div class=\"chart panel\"><canvas data-chart=\"error\" data-knob=\"{}\"></canvas></div>\n", k.knob);
     out += fmt::format("<div class=\"chart panel\"><canvas data-chart=\"time\" data-knob=\"{}\"></canvas></div>\n", k.knob);
@@ -639,8 +657,8 @@ main{max-width:1200px;margin:0 auto;padding:24px;box-sizing:border-box}
 h1{margin:0;font-size:22px;color:#8fe9ff}h2{font-size:16px;margin:28px 0 4px;color:#b9c2ff}
 .verdicts{padding-left:20px}.verdicts li{margin:3px 0}.verdict{margin:0 0 8px}.meta,.meta span{color:#8088b8}
 .scroll{max-width:100%;overflow-x:auto}
-table{border-collapse:collapse;width:100%;font-variant-numeric:tabular-nums}th,td{padding:3px 7px;border-bottom:1px solid #23284a;text-align:right;white-space:nowrap}
-th:first-child{text-align:left}thead th{color:#9aa3d6;white-space:normal}tr.group th{text-align:left;color:#8fe9ff;padding-top:12px}
+table{border-collapse:collapse;width:100%;font-variant-numeric:tabular-nums}th,td{padding:3px 6px;border-bottom:1px solid #23284a;text-align:right;white-space:nowrap}td.note{text-align:left;color:#8088b8}
+th:first-child{text-align:left}thead th{color:#9aa3d6;white-space:normal}tr.group th{text-align:left;color:#8fe9ff;padding-top:12px}tr.group .meta{font-weight:normal;font-size:12px}
 tr.visible td:last-child{color:#ff9b9b}tr.invisible td:last-child{color:#8cff5a}.tag{color:#ffe45c;font-size:11px}
 .chart{background:#11142a;border:1px solid #23284a;border-radius:8px;padding:10px;height:420px;position:relative;box-sizing:border-box}
 .chart.panel{height:250px;margin-top:6px}
