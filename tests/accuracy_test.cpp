@@ -121,6 +121,12 @@ TEST(AccuracySummary, TimesWithinTheSpreadAreNotRanked) {
     if (p.knob == "effects") p.ms = spreadOf({150, 160, 400});
   }
   EXPECT_EQ(knob(summarizeAccuracy(r), "effects").verdict.rfind("effects: the savings save nothing measurable here", 0), 0u);
+  for (AccuracyPoint& p : r.points) {
+    if (p.knob == "debris") p.ms = spreadOf({90, 100, 120});
+  }
+  EXPECT_EQ(knob(summarizeAccuracy(r), "debris").verdict,
+            "debris: a frame costs 100 ms with debris 0 and 100 ms with debris 640 (each cap is another scene: cost only); "
+            "no cap costs measurably more than the next smaller one");
 }
 
 TEST(AccuracySummary, EffectsThatChangeTheImageAreNamed) {

@@ -214,11 +214,14 @@ std::string debrisVerdict(const AccuracyReport& r, const KnobSummary& k) {
   const AccuracyPoint& last = r.points[k.order.back()];
   std::string line = fmt::format("debris: a frame costs {} with {} and {} with {} (each cap is another scene: cost only)",
                                  msText(first.ms.median), first.label, msText(last.ms.median), last.label);
+  std::vector<std::string> ties;
   for (std::size_t n = 1; n < k.order.size(); ++n) {
     const AccuracyPoint& a = r.points[k.order[n - 1]];
     const AccuracyPoint& b = r.points[k.order[n]];
-    if (indistinguishable(a.ms, b.ms)) line += fmt::format("; {} and {} cost the same within the spread", a.label, b.label);
+    if (indistinguishable(a.ms, b.ms)) ties.push_back(fmt::format("{} and {}", a.label, b.label));
   }
+  if (!ties.empty() && ties.size() + 1 == k.order.size()) return line + "; no cap costs measurably more than the next smaller one";
+  if (!ties.empty()) line += fmt::format("; {} cost the same within the spread", fmt::join(ties, ", "));
   return line;
 }
 
@@ -490,7 +493,7 @@ constexpr const char* kAccuracyScript = R"(
     const comparable = P.map((p, i) => ({ p, i })).filter(e => e.p.error && e.p.knob !== 'effects');
     const at = e => ({ x: e.p.ms.median, y: onLog(errorOf(e.p)), t: timeOf(e.p), p: e.p });
     const knobs = [...new Set(comparable.map(e => e.p.knob))];
-    const datasets = knobs.map(k => ({ label: k, data: comparable.filter(e => e.p.knob === k).map(at), borderColor: colours[k],
+    const datasets = knobs.map(k => ({ label: knobNames[k] || k, data: comparable.filter(e => e.p.knob === k).map(at), borderColor: colours[k],
       backgroundColor: comparable.filter(e => e.p.knob === k).map(e => e.p.invisible ? colours[k] : 'transparent'),
       pointRadius: 4, pointBorderWidth: 2, showLine: false, whiskers: 'x' }));
     const frontier = data.frontier.map(i => ({ p: P[i], i }));
