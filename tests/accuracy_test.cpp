@@ -129,6 +129,20 @@ TEST(AccuracySummary, TimesWithinTheSpreadAreNotRanked) {
             "no cap costs measurably more than the next smaller one");
 }
 
+TEST(AccuracySummary, InvisibleSettingsAsFastAsTheChosenOneAreNamed) {
+  AccuracyReport r = test::syntheticSweep();
+  for (AccuracyPoint& p : r.points) {
+    if (p.label == "steps 1024") p.ms = spreadOf({130, 150, 250});  // median 150, but overlaps 48's 139.6..142.4
+  }
+  const AccuracySummary s = summarizeAccuracy(r);
+  EXPECT_EQ(knob(s, "steps").verdict,
+            "ray steps: 48 steps is within 0.5 levels of 1024 steps and invisible (99 % of pixels within one level), at 71 "
+            "% of the default's time (141 ms against 198 ms); 1024 steps is as fast within the spread");
+  const std::string page = accuracyHtml(r, {});
+  EXPECT_NE(page.find("The cheapest setting measured whose error you cannot see: steps 48</b> (141 ms a frame"), std::string::npos);
+  EXPECT_NE(page.find("; 1024 steps is as fast within the spread.</li>"), std::string::npos);
+}
+
 TEST(AccuracySummary, EffectsThatChangeTheImageAreNamed) {
   AccuracyReport r = test::syntheticSweep();
   r.points[r.points.size() - 2].error.psnr = 48.0;  // effects needed differing from effects all would be a bug
@@ -304,10 +318,13 @@ TEST(TimeSpread, QuartilesLinearBetweenRanks) {
   EXPECT_DOUBLE_EQ(t.max, 4.0);
   EXPECT_DOUBLE_EQ(t.spread(), 1.5 / 2.5);
   EXPECT_EQ(t.ms, (std::vector<double>{4, 1, 3, 2}));  // as measured
-  // Interquartile ranges 1.5..2.5 and 2.5..3.5 touch: the medians 2 and 3 cannot be ranked; 1.5..2.5 and 2.6..3.5 can.
-  EXPECT_TRUE(indistinguishable(spreadOf({1, 2, 3}), spreadOf({2, 3, 4})));
-  EXPECT_TRUE(indistinguishable(spreadOf({2, 3, 4}), spreadOf({1, 2, 3})));
-  EXPECT_FALSE(indistinguishable(spreadOf({1, 2, 3}), spreadOf({2.2, 3, 4})));
+  // Ranges 1..3 and 3..5 touch: the medians 2 and 4 cannot be ranked; 1..3 and 3.5..5 can. The IQRs of 1..3 and
+  // 2.2..4 (1.5..2.5 and 2.6..3.5) do not overlap, but their ranges do: not ranked.
+  EXPECT_TRUE(indistinguishable(spreadOf({1, 2, 3}), spreadOf({3, 4, 5})));
+  EXPECT_TRUE(indistinguishable(spreadOf({3, 4, 5}), spreadOf({1, 2, 3})));
+  EXPECT_FALSE(indistinguishable(spreadOf({1, 2, 3}), spreadOf({3.5, 4, 5})));
+  EXPECT_FALSE(indistinguishable(spreadOf({3.5, 4, 5}), spreadOf({1, 2, 3})));
+  EXPECT_TRUE(indistinguishable(spreadOf({1, 2, 3}), spreadOf({2.2, 3, 4})));
 }
 
 TEST(ImageErrorP99, NearestRankOfTheWorstChannel) {

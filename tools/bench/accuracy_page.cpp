@@ -8,6 +8,7 @@
 //   Page ............. accuracy.html: one offline file, the charting library inlined
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -165,6 +166,32 @@ std::string cheaperNote(const AccuracyReport& r, const KnobSummary& k, const Acc
                      percentText(cheaper->error.shareOverOneLevel));
 }
 
+// "a", "a and b", "a, b and c".
+std::string inWords(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i == 0 ? "" : i + 1 == items.size() ? " and " : ", ") + items[i];
+  return out;
+}
+
+// The other settings among `candidates` whose error cannot be seen either and whose times cannot be told from
+// `chosen`'s: which of them is "the cheapest" is then the noise's choice, and the verdict says so.
+std::vector<std::string> asFastAndInvisible(const AccuracyReport& r, const std::vector<std::size_t>& candidates,
+                                            const AccuracyPoint& chosen) {
+  std::vector<std::string> out;
+  for (std::size_t i : candidates) {
+    const AccuracyPoint& p = r.points[i];
+    if (&p != &chosen && againstReference(p) && invisible(p.error) && indistinguishable(p.ms, chosen.ms)) {
+      out.push_back(settingWords(p));
+    }
+  }
+  return out;
+}
+
+std::string asFastNote(const std::vector<std::string>& others) {
+  if (others.empty()) return "";
+  return fmt::format("; {} {} as fast within the spread", inWords(others), others.size() == 1 ? "is" : "are");
+}
+
 // Steps, shadow steps, epsilon: the cheapest setting whose error cannot be seen, against the most accurate and the
 // default.
 std::string errorKnobVerdict(const AccuracyReport& r, const KnobSummary& k) {
@@ -183,10 +210,13 @@ std::string errorKnobVerdict(const AccuracyReport& r, const KnobSummary& k) {
                          : fmt::format("{}: {} is within {} levels of {} and invisible (99 % of pixels within one level)",
                                        name, settingWords(chosen), levelsText(errorOf(chosen) - errorOf(*best)),
                                        settingWords(*best));
-  if (!k.defaultPoint) return line;
+  std::vector<std::size_t> others;  // the default's time is compared on its own
+  std::copy_if(k.order.begin(), k.order.end(), std::back_inserter(others), [&](std::size_t i) { return i != k.defaultPoint; });
+  const std::string asFast = asFastNote(asFastAndInvisible(r, others, chosen));
+  if (!k.defaultPoint) return line + asFast;
   const AccuracyPoint& def = r.points[*k.defaultPoint];
-  if (&def == &chosen) return line + ", and it is the default" + cheaperNote(r, k, chosen);
-  return line + ", " + timeAgainst(chosen, def, "the default's");
+  if (&def == &chosen) return line + ", and it is the default" + cheaperNote(r, k, chosen) + asFast;
+  return line + ", " + timeAgainst(chosen, def, "the default's") + asFast;
 }
 
 std::string modeVerdict(const AccuracyReport& r, const KnobSummary& k) {
@@ -643,11 +673,14 @@ std::string answer(const AccuracyReport& r, const AccuracySummary& s) {
   std::string out = "<ul class=\"verdicts\">\n";
   if (s.knee) {
     const AccuracyPoint& k = r.points[*s.knee];
+    std::vector<std::size_t> every(r.points.size());
+    std::iota(every.begin(), every.end(), std::size_t{0});
     out += fmt::format("<li><b>The cheapest setting measured whose error you cannot see: {}</b> ({} a frame, mean error "
-                       "{} levels, {} of pixels off by more than one level){}.</li>\n",
+                       "{} levels, {} of pixels off by more than one level){}{}.</li>\n",
                        escape(k.label), msText(k.ms.median), levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
                        s.nextCheaper ? fmt::format("; the next cheaper on the frontier, {}, shows", escape(r.points[*s.nextCheaper].label))
-                                     : std::string());
+                                     : std::string(),
+                       escape(asFastNote(asFastAndInvisible(r, every, k))));
   } else if (!s.frontier.empty()) {
     out += "<li><b>No setting measured keeps 99 % of pixels within one level of the reference.</b></li>\n";
   }

@@ -195,8 +195,9 @@ struct TimeSpread {
   double spread() const { return median > 0.0 ? (q3 - q1) / median : 0.0; }  // IQR / median
 };
 TimeSpread spreadOf(std::vector<double> ms);
-// Two settings whose interquartile ranges overlap: the difference of their medians is within the noise, so neither
-// may be called the faster.
+// Two settings whose ranges (min to max over their rounds: the page's whiskers) overlap: neither was faster in every
+// round than the other in every round, so neither may be called the faster. (The IQR decides how long to time; with
+// three rounds on a busy machine it is too narrow to rank by.)
 bool indistinguishable(const TimeSpread& a, const TimeSpread& b);
 
 enum class Pass { WarmUp, Timed };

@@ -39,7 +39,7 @@ TimeSpread spreadOf(std::vector<double> ms) {
   return t;
 }
 
-bool indistinguishable(const TimeSpread& a, const TimeSpread& b) { return a.q1 <= b.q3 && b.q1 <= a.q3; }
+bool indistinguishable(const TimeSpread& a, const TimeSpread& b) { return a.min <= b.max && b.min <= a.max; }
 
 namespace {
 
