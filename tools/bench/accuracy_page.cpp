@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench.h"
+#include "base/text.h"
 #include "html.h"
 
 namespace rad::bench {
@@ -572,23 +573,11 @@ constexpr const char* kAccuracyScript = R"(
 })();
 )";
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
-
 std::string cell(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "identical"; }
 
 // "3 rounds; stopped by: time limit"
 std::string roundsText(const KnobTiming& t) {
-  return fmt::format("{} round{}; stopped by: {}", t.rounds, t.rounds == 1 ? "" : "s", escape(t.stoppedBy));
+  return fmt::format("{} round{}; stopped by: {}", t.rounds, t.rounds == 1 ? "" : "s", escapeHtml(t.stoppedBy));
 }
 
 std::string knobTitle(const std::string& knob) {
@@ -613,7 +602,7 @@ std::string tableRow(const AccuracyReport& r, const KnobSummary& k, const Accura
   const TimeSpread& t = p.ms;
   const std::string times = fmt::format("<td>{}</td><td>{}&ndash;{}</td><td>{:.1f} %</td><td>{}</td>", msCell(t.median),
                                         msCell(t.min), msCell(t.max), 100.0 * t.spread(), againstDefault(r, k, p));
-  const std::string name = fmt::format("<th>{}{}</th>", escape(p.label), p.isDefault ? " <span class=\"tag\">default</span>" : "");
+  const std::string name = fmt::format("<th>{}{}</th>", escapeHtml(p.label), p.isDefault ? " <span class=\"tag\">default</span>" : "");
   if (p.costOnly) return fmt::format("<tr>{}{}<td colspan=\"7\" class=\"note\">cost only (a different scene)</td></tr>\n", name, times);
   const ImageError& e = p.error;
   return fmt::format("<tr class=\"{}\">{}{}<td>{:.3g}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{:.2f} %</td><td>{}</td><td>{}</td></tr>\n",
@@ -628,7 +617,7 @@ std::string settingsTable(const AccuracyReport& r, const AccuracySummary& s) {
     const auto timing = std::find_if(r.timings.begin(), r.timings.end(), [&](const KnobTiming& t) { return t.knob == k.knob; });
     const std::string rounds = timing == r.timings.end() ? std::string()
                                                          : fmt::format(" <span class=\"meta\">({})</span>", roundsText(*timing));
-    rows += fmt::format("<tr class=\"group\"><th colspan=\"12\">{}{}</th></tr>\n", escape(knobName(k.knob)), rounds);
+    rows += fmt::format("<tr class=\"group\"><th colspan=\"12\">{}{}</th></tr>\n", escapeHtml(knobName(k.knob)), rounds);
     for (std::size_t i : k.order) rows += tableRow(r, k, r.points[i]);
   }
   return "<div class=\"scroll\"><table><thead><tr><th>setting</th><th>ms/frame (median)</th><th>min&ndash;max</th>"
@@ -644,7 +633,7 @@ std::string knobSections(const AccuracyReport& r, const AccuracySummary& s) {
     const std::string rounds = timing == r.timings.end()
                                    ? std::string()
                                    : fmt::format(" <span class=\"meta\">({})</span>", roundsText(*timing));
-    out += fmt::format("<h2>{}</h2>\n<p class=\"verdict\">{}{}</p>\n", escape(knobTitle(k.knob)), escape(k.verdict), rounds);
+    out += fmt::format("<h2>{}</h2>\n<p class=\"verdict\">{}{}</p>\n", escapeHtml(knobTitle(k.knob)), escapeHtml(k.verdict), rounds);
     if (k.order.empty()) continue;  // stopped before this knob was timed: nothing to draw
     const bool hasError = k.knob != "debris" && k.knob != "effects";
     if (hasError) out += fmt::format("<div class=\"chart panel\"><canvas data-chart=\"error\" data-knob=\"{}\"></canvas></div>\n", k.knob);
@@ -663,7 +652,7 @@ std::string picturesHtml(const AccuracyReport& r, std::span<const std::string> p
     const bool enlarged = r.pictures[i].width < kPixelatedBelowWidth;  // whole pixels when enlarged, smooth when shrunk
     out += fmt::format("<figure><img alt=\"{0}\" title=\"click: full size\" src=\"data:image/png;base64,{1}\" width=\"{2}\" "
                        "height=\"{3}\"{4}><figcaption>{0} ({2}x{3})</figcaption></figure>\n",
-                       escape(r.pictures[i].title), pngBase64[i], r.pictures[i].width, r.pictures[i].height,
+                       escapeHtml(r.pictures[i].title), pngBase64[i], r.pictures[i].width, r.pictures[i].height,
                        enlarged ? " class=\"pixels\"" : "");
   }
   return out.empty() ? out : "<div class=\"pictures\">\n" + out + "</div>\n";
@@ -677,14 +666,14 @@ std::string answer(const AccuracyReport& r, const AccuracySummary& s) {
     std::iota(every.begin(), every.end(), std::size_t{0});
     out += fmt::format("<li><b>The cheapest setting measured whose error you cannot see: {}</b> ({} a frame, mean error "
                        "{} levels, {} of pixels off by more than one level){}{}.</li>\n",
-                       escape(k.label), msText(k.ms.median), levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
-                       s.nextCheaper ? fmt::format("; the next cheaper on the frontier, {}, shows", escape(r.points[*s.nextCheaper].label))
+                       escapeHtml(k.label), msText(k.ms.median), levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
+                       s.nextCheaper ? fmt::format("; the next cheaper on the frontier, {}, shows", escapeHtml(r.points[*s.nextCheaper].label))
                                      : std::string(),
-                       escape(asFastNote(asFastAndInvisible(r, every, k))));
+                       escapeHtml(asFastNote(asFastAndInvisible(r, every, k))));
   } else if (!s.frontier.empty()) {
     out += "<li><b>No setting measured keeps 99 % of pixels within one level of the reference.</b></li>\n";
   }
-  for (const KnobSummary& k : s.knobs) out += "<li>" + escape(k.verdict) + "</li>\n";
+  for (const KnobSummary& k : s.knobs) out += "<li>" + escapeHtml(k.verdict) + "</li>\n";
   return out + "</ul>\n";
 }
 
@@ -714,8 +703,8 @@ std::string metaLine(const AccuracyReport& r) {
       "until IQR &le; {:.0f} % of the median or {:.0f} s a knob) · <span>reference</span> {} ({} steps, {} shadow steps, "
       "strict; {:.0f} ms/frame) · <span>defaults</span> {} steps, {} shadow steps, epsilon {}, {} mode · "
       "<span>invisible</span> 99 % of pixels within one 8-bit level in every frame · <span>started</span> {} · {:.0f} s{}</p>\n",
-      escape(r.traceName), ticks, r.config.width, r.config.height, escape(r.backend), timeSource(r), plan.minRounds,
-      plan.maxRounds, 100.0 * plan.targetSpread, plan.timeLimitS, escape(r.reference), limits::kReferenceRaySteps,
+      escapeHtml(r.traceName), ticks, r.config.width, r.config.height, escapeHtml(r.backend), timeSource(r), plan.minRounds,
+      plan.maxRounds, 100.0 * plan.targetSpread, plan.timeLimitS, escapeHtml(r.reference), limits::kReferenceRaySteps,
       limits::kMaxShadowSteps, r.referenceMs, limits::kDefaultRaySteps, limits::kMaxShadowSteps, limits::kHitEpsilon,
       frame::accuracyName(r.config.baseMode), r.started, r.wallSeconds, r.complete ? "" : " · <b>INCOMPLETE</b>");
 }

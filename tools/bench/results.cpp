@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench.h"
+#include "base/text.h"
 #include "html.h"
 #include "reference_json.h"
 
@@ -117,20 +118,6 @@ json resultObject(const BenchResult& r) {
 }
 
 // ---- Report ------------------------------------------------------------------------------------------------------
-
-std::string escapeHtml(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string num(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "–"; }
 

@@ -3,6 +3,7 @@
 // and the difference heat maps, all inline base64 PNGs; the two devices in a table.
 #include <fmt/format.h>
 
+#include "base/text.h"
 #include "internal.h"
 #include "tools/images.h"
 
@@ -10,20 +11,6 @@ namespace rad::report {
 namespace {
 
 using nlohmann::json;
-
-std::string escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string yesNo(bool v) { return v ? "yes" : "no"; }
 
@@ -103,13 +90,13 @@ Result<std::string> checkPage(const Report& r, const CheckResult& c, std::string
     auto png = images::encodePng(w, h, 3, rgb);
     if (!png) return png.error();
     return fmt::format("<figure><img alt=\"{0}\" src=\"data:image/png;base64,{1}\" width=\"{2}\"><figcaption>{0}</figcaption></figure>",
-                       escape(alt), base64(*png), shown);
+                       escapeHtml(alt), base64(*png), shown);
   };
   std::string rows;
   for (const FrameCheck& f : c.frames) {
     const bool ok = f.verdict == Verdict::AllAgree;
     rows += fmt::format("<section class=\"frame {}\" data-tick=\"{}\" data-verdict=\"{}\"><h2>tick {} · {}</h2>\n",
-                        ok ? "ok" : "bad", f.tick, escape(verdictText(f.verdict)), f.tick, escape(verdictText(f.verdict)));
+                        ok ? "ok" : "bad", f.tick, escapeHtml(verdictText(f.verdict)), f.tick, escapeHtml(verdictText(f.verdict)));
     rows += fmt::format("<p class=\"meta\">reporter = local GPU: {} · reporter = reference: {} · local GPU = reference: "
                         "{} · reporter vs reference: HDR differs in {} of {} 16x16 tiles, {} of {} pixels differ on the display (max {} levels), primary rays "
                         "{} · local GPU vs reference: {} pixels differ (HDR), max {} ulp, primary rays {}</p>\n",
@@ -136,9 +123,9 @@ Result<std::string> checkPage(const Report& r, const CheckResult& c, std::string
   }
   auto deviceRows = [&](const std::optional<Device>& d) {
     if (!d) return std::string("<td colspan=\"5\">none</td>");
-    return fmt::format("<td>{}</td><td>{}</td><td>{} {} ({})</td><td>{}</td><td>{}</td>", escape(d->name),
-                       escape(d->vulkan), escape(d->driver), escape(d->driverInfo), escape(d->driverVersion),
-                       escape(d->uuid), escape(floatControls(*d)));
+    return fmt::format("<td>{}</td><td>{}</td><td>{} {} ({})</td><td>{}</td><td>{}</td>", escapeHtml(d->name),
+                       escapeHtml(d->vulkan), escapeHtml(d->driver), escapeHtml(d->driverInfo), escapeHtml(d->driverVersion),
+                       escapeHtml(d->uuid), escapeHtml(floatControls(*d)));
   };
   std::size_t agree = 0;
   for (const FrameCheck& f : c.frames) agree += f.verdict == Verdict::AllAgree ? 1 : 0;
@@ -158,18 +145,18 @@ img.zoom{width:840px}figcaption{color:#9aa3d6;font-size:12px;max-width:232px}
   page += "</style></head><body><main>\n<h1>RADIANCE · bug report check</h1>\n";
   page += "<div id=\"errors\" hidden></div>\n<script>window.addEventListener('error', function (e) { const b = "
           "document.getElementById('errors'); b.hidden = false; b.textContent += 'Page script error: ' + e.message + '\\n'; });</script>\n";
-  page += fmt::format("<p class=\"summary {}\">{}</p>\n", c.reproduced() ? "ok" : "bad", escape(summary));
+  page += fmt::format("<p class=\"summary {}\">{}</p>\n", c.reproduced() ? "ok" : "bad", escapeHtml(summary));
   page += fmt::format("<p class=\"meta\">report {} · created {} · trace {} ({} of {} ticks, verified) · {} · mode checked: {}{}</p>\n",
-                      escape(path), escape(r.created), escape(r.traceName), r.trace.meta.ticks, r.originalTicks,
-                      escape(settingsText(r.options)), frame::accuracyName(c.mode),
-                      r.note.empty() ? "" : " · note: " + escape(r.note));
+                      escapeHtml(path), escapeHtml(r.created), escapeHtml(r.traceName), r.trace.meta.ticks, r.originalTicks,
+                      escapeHtml(settingsText(r.options)), frame::accuracyName(c.mode),
+                      r.note.empty() ? "" : " · note: " + escapeHtml(r.note));
   page += "<h2>Devices</h2>\n<table><thead><tr><th></th><th>device</th><th>Vulkan</th><th>driver</th><th>UUID</th>"
           "<th>float32 controls</th><th>build and machine</th></tr></thead><tbody>\n";
   page += fmt::format("<tr><th>reporter</th>{}<td>radiance {} ({}, {}); {}</td></tr>\n", deviceRows(r.device),
-                      escape(r.build.version), escape(r.build.compiler), escape(r.build.buildType), escape(r.build.machine));
-  page += fmt::format("<tr><th>local GPU</th>{}<td>{}</td></tr>\n", deviceRows(c.localDevice), escape(c.localRenderer));
+                      escapeHtml(r.build.version), escapeHtml(r.build.compiler), escapeHtml(r.build.buildType), escapeHtml(r.build.machine));
+  page += fmt::format("<tr><th>local GPU</th>{}<td>{}</td></tr>\n", deviceRows(c.localDevice), escapeHtml(c.localRenderer));
   page += fmt::format("<tr><th>reference</th><td colspan=\"5\">{}</td><td></td></tr>\n</tbody></table>\n",
-                      escape(c.referenceRenderer));
+                      escapeHtml(c.referenceRenderer));
   page += "<h2>Frames</h2>\n<p class=\"meta\">Each row: the reporter's image, this machine's GPU, the CPU reference, and "
           "the two heat maps against the reference (black: identical). Click an image to enlarge it.</p>\n";
   page += rows;
