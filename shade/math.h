@@ -4,7 +4,7 @@
 //                      or reorder internally, so the shared code never calls them)
 //   Division, sqrt ... sdiv, ssqrt: correctly rounded. C++ uses the IEEE instructions; the GPU's strict variant
 //                      swaps in emulations (render_gpu), its fast variant the native approximations;
-//                      exactArithmetic() says which, so that strict code may rely on their monotonicity.
+//                      sparingExactOps() says where they are emulations worth avoiding (see nearest.h).
 //   Polynomials ...... sinCos: own polynomial instead of the library's sin/cos, identical on every device
 //   Hashing .......... per-pixel jitter from an integer hash of the pixel and frame (no stateful RNG)
 //   Denormals ........ ftz(): values that could feed a subnormal are flushed to 0 at the few places that need it;
@@ -27,13 +27,16 @@ SHADE_FN vec3 ftz3(vec3 v) {
 #ifdef __cplusplus
 SHADE_FN float sdiv(float a, float b) { return a / b; }
 SHADE_FN float ssqrt(float x) { return std::sqrt(x); }
-SHADE_FN bool exactArithmetic() { return true; }
+// The CPU's IEEE instructions are cheaper than the bookkeeping that avoids them: it evaluates object by object.
+SHADE_FN bool sparingExactOps() { return false; }
 #else
 // Defined by the kernel before this header is included: strict kernels bind them to correctly rounded emulations,
 // fast kernels to native division and sqrt.
 float sdiv(float a, float b);
 float ssqrt(float x);
-bool exactArithmetic();  // true in strict kernels: sdiv and ssqrt are correctly rounded (hence monotone)
+// True in strict kernels, where sdiv and ssqrt are correctly rounded (hence monotone) integer emulations: worth
+// the exact shortcuts of nearest.h. False in fast kernels: native approximations, whose monotonicity nothing promises.
+bool sparingExactOps();
 #endif
 
 SHADE_FN float dot3(vec3 a, vec3 b) {

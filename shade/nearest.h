@@ -78,8 +78,9 @@ SHADE_FN float boxDistance(BoxParts parts) {
 //     to infinity just skips nothing). Then k >= K > A^2 gives sqrt(k) > A, so fl(sqrt(k)) >= A (A is a float and
 //     rounding is monotone), and fl(sqrt(k)) - r > (best + r)(1 + 2^-21) - r > best when best + r > 0: the rounded
 //     difference is at least best, and with r == 0 it is fl(sqrt(k)) itself, strictly above best.
-// Only exactArithmetic() kernels skip: fast mode keeps the plain evaluation (its native square root promises no
-// monotonicity), so its images do not change. The skipped objects are still evaluated up to their squared distance:
+// Only where sparingExactOps() (strict GPU kernels): fast kernels keep the plain evaluation (their native square root
+// promises no monotonicity), so their images do not change, and the CPU reference evaluates object by object (its
+// roots are single instructions), so the GPU's shortcuts are checked against the plain fold bit for bit. The skipped objects are still evaluated up to their squared distance:
 // the full workload tests every object, it only declines to round roots nobody needs.
 SHADE_CONST float ROOT_BOUND_MARGIN = 1.00000095367431640625f;  // 1 + 2^-20
 SHADE_CONST float ROOT_BOUND_FLOOR = 4.336808689942018e-19f;     // 2^-61
@@ -96,7 +97,7 @@ SHADE_FN float rootBound(float best, float r) {
 
 // Whether the root of k (a squared outside length) can bring a distance below best; see rootBound.
 SHADE_FN bool rootMayMatter(float k, float best, float r) {
-  return !exactArithmetic() || k <= 0.0f || k < rootBound(best, r);
+  return !sparingExactOps() || k <= 0.0f || k < rootBound(best, r);
 }
 
 // ---- Groups ---------------------------------------------------------------------------------------------------------
@@ -108,7 +109,7 @@ SHADE_FN bool rootMayMatter(float k, float best, float r) {
 // distance is the distance of the smallest key. The fold "replace when nearer" keeps the *first* object at that
 // distance, and a root may round two different keys to one distance: the earlier objects whose keys could tie
 // (below a rootBound just above the minimum) are re-checked exactly, one root each, and that is almost never any.
-// Strict kernels only (exactArithmetic); fast kernels fold object by object as the reference workload is written.
+// Strict GPU kernels only (sparingExactOps); the CPU and fast kernels fold object by object.
 SHADE_CONST float NO_KEY = 3.0e38f;                 // an object that cannot be the nearest: gone, or culled
 SHADE_CONST float TIE_STEP = 2.384185791015625e-7f;  // 2^-22: at least two ulps of any distance (see groupNearest)
 SHADE_CONST float TIE_FLOOR = 8.673617379884035e-19f;  // 2^-60: keeps TIE_STEP's product normal
@@ -187,9 +188,13 @@ SHADE_FN SceneHit groupNearest(SceneHit h, float k0, float k1, float k2, float k
 // When it cannot, min(res, a / t) is res and strict mode skips the division, its costliest operation. Proof, with
 // u = 2^-24: fl(fl(res t)(1 + 2^-20)) >= res t (1 - u)^2 (1 + 2^-20) > res t, so a at least that gives a / t >= res
 // exactly, and then fl(a / t) >= res because res is a float and rounding is monotone. Fast mode always divides.
-SHADE_FN bool quotientMayLower(float a, float t, float res) {
+SHADE_FN float quotientBound(float t, float res) {
   PRECISE float bound = (res * t) * ROOT_BOUND_MARGIN;
-  return !exactArithmetic() || a < bound;
+  return bound;
+}
+
+SHADE_FN bool quotientMayLower(float a, float t, float res) {
+  return !sparingExactOps() || a < quotientBound(t, res);
 }
 
 SHADE_END

@@ -51,7 +51,7 @@ SHADE_FN SceneHit mapArena(vec3 p) {
   BoxParts right = boxParts(p - vec3(wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
   BoxParts ceiling = boxParts(p - vec3(0.0f, ARENA_CEILING_Y + 0.6f, 0.0f), vec3(ARENA_HALF_WIDTH + 1.2f, 0.6f, 3.0f));
   BoxParts back = boxParts(p - vec3(0.0f, wallY, -ARENA_HALF_DEPTH - 0.4f), vec3(ARENA_HALF_WIDTH, 15.85f, 0.4f));
-  if (exactArithmetic()) {  // one material, one index: the nearest wall needs no tie rule, only the smallest key
+  if (sparingExactOps()) {  // one material, one index: the nearest wall needs no tie rule, only the smallest key
     float key = min(min(boxKey(left), boxKey(right)), min(boxKey(ceiling), boxKey(back)));
     if (key <= 0.0f || key < rootBound(h.d, 0.0f)) {
       float walls = distanceOfKey(key, 0.0f);
@@ -284,7 +284,7 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
     if (cull && !brickGroupMayBeNearer(i / 8u, p, h.d)) {
       continue;
     }
-    if (exactArithmetic()) {
+    if (sparingExactOps()) {
       h = nearestBrickOfGroup(h, p, i);
       continue;
     }
@@ -318,7 +318,7 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
     if (cull && !debrisGroupMayBeNearer(i / 8u, p, h.d)) {
       continue;
     }
-    if (exactArithmetic()) {
+    if (sparingExactOps()) {
       h = nearestDebrisOfGroup(h, p, i);
       continue;
     }

@@ -1,5 +1,5 @@
 // tests/scene_exact_test.cpp — the shortcuts that let strict mode take fewer exact roots and divisions
-// (shade/nearest.h: rootBound, groupNearest, quotientMayLower) against the plain evaluation they stand
+// (shade/nearest.h: rootBound, groupNearest, quotientBound), which the strict GPU kernels use (sparingExactOps) against the plain evaluation they stand
 // for. Each shortcut claims "same bits as doing the work"; these tests do the work and compare, over random inputs
 // and over the inputs built to break them (keys one ulp apart, so that two roots round to one distance; bounds hit
 // exactly; distances near zero and below -r).
@@ -81,7 +81,7 @@ TEST(SceneExact, RootBoundNeverSkipsARootThatMatters) {
     for (float k : keys) {
       if (!(k > 0.0f) || !std::isfinite(k)) continue;
       ++checked;
-      if (rootMayMatter(k, best, r)) continue;
+      if (k < bound) continue;  // rootMayMatter in strict kernels: only k >= rootBound is skipped
       ++skipped;
       const float d = distanceOfKey(k, r);
       ASSERT_GE(d, best) << "skipped a root that brings the distance below best: k " << k << " best " << best
@@ -143,7 +143,7 @@ TEST(SceneExact, ShadowDivisionIsSkippedOnlyWhenItCannotLowerTheTerm) {
     const float exact = res * t;
     const float a = unit(rng) < 0.5f ? nextUp(exact, std::uniform_int_distribution<int>(-8, 64)(rng))
                                      : (unit(rng) * 2.0f - 0.5f) * exact * 2.0f;
-    if (quotientMayLower(a, t, res)) continue;
+    if (a < quotientBound(t, res)) continue;  // quotientMayLower in strict kernels
     ++skipped;
     ASSERT_GE(a / t, res) << "a " << a << " t " << t << " res " << res;
   }

@@ -53,11 +53,11 @@ uint bloomHeight() { return halfSize(scene.frame.height); }
 #if STRICT
 float sdiv(float a, float b) { return exactDiv(a, b); }
 float ssqrt(float x) { return exactSqrt(x); }
-bool exactArithmetic() { return true; }
+bool sparingExactOps() { return true; }
 #else
 float sdiv(float a, float b) { return a / b; }
 float ssqrt(float x) { return sqrt(x); }
-bool exactArithmetic() { return false; }
+bool sparingExactOps() { return false; }
 #endif
 
 // Each post-processing pass reads one image: the kernel picks which.

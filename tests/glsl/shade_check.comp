@@ -28,7 +28,7 @@ bool sceneCulling() { return cullingAllowed(scene.frame); }
 vec3 postInput(int x, int y) { return pixels[y * int(scene.frame.width) + x].xyz; }
 float sdiv(float a, float b) { return a / b; }
 float ssqrt(float x) { return sqrt(x); }
-bool exactArithmetic() { return false; }  // native sqrt: no monotonicity to rely on
+bool sparingExactOps() { return false; }  // native sqrt: no monotonicity to rely on
 
 #include "shade/debris.h"
 #include "shade/exact.h"
