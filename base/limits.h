@@ -58,4 +58,11 @@ inline constexpr int kTicksPerSecond = 60;
 inline constexpr std::uint32_t kDefaultKeyframeInterval = 600;  // 10 s of game time
 inline constexpr std::uint32_t kMaxTicks = 60u * 60u * 60u * 4u;  // 4 hours: anything longer is not a trace we made
 
+// ---- Bug reports from the play window (F12, Mission Control's "Save bug report") ----------------------------------
+// The current tick and the frames one second apart before it: the last 3 s of play, four frames rendered at the play
+// size (tools/play/report_window.cpp). At 480p the four PNGs take about 0.5 MB; the trace grows with the session
+// (about 80 KB a minute of play), since a report keeps every tick up to its last frame.
+inline constexpr std::uint32_t kWindowReportFrames = 4;
+inline constexpr std::uint32_t kWindowReportSpacingTicks = 60;
+
 }  // namespace rad::limits

@@ -9,32 +9,14 @@
 #include "cli.h"
 #include "render_args.h"
 #include "render_gpu/render_gpu.h"
+#include "tools/play/play.h"  // reportDevice, shared with the play window's F12
 #include "tools/report/report.h"
 
 namespace rad::cli {
 namespace {
 
-report::Device deviceOf(const render_gpu::DeviceInfo& d) {
-  report::Device r;
-  r.name = d.name;
-  r.type = d.type;
-  r.driver = d.driverName;
-  r.driverInfo = d.driverInfo;
-  r.vulkan = d.apiVersion;
-  r.driverVersion = d.driverVersion;
-  r.uuid = d.uuid;
-  r.vendorId = d.vendorId;
-  r.deviceId = d.deviceId;
-  r.floatControlsKnown = d.floatControlsKnown;
-  r.denormPreserveFloat32 = d.denormPreserveFloat32;
-  r.denormFlushToZeroFloat32 = d.denormFlushToZeroFloat32;
-  r.roundingModeRteFloat32 = d.roundingModeRteFloat32;
-  r.signedZeroInfNanPreserveFloat32 = d.signedZeroInfNanPreserveFloat32;
-  return r;
-}
-
 std::optional<report::Device> deviceOf(const frame::Renderer& r) {
-  if (const auto* gpu = dynamic_cast<const render_gpu::GpuRenderer*>(&r)) return deviceOf(gpu->device());
+  if (const auto* gpu = dynamic_cast<const render_gpu::GpuRenderer*>(&r)) return reportDevice(gpu->device());
   return std::nullopt;
 }
 

@@ -21,7 +21,7 @@ set(RADIANCE_ALLOWED_render_cpu base shade frame)
 set(RADIANCE_ALLOWED_render_gpu base shade frame)
 set(RADIANCE_ALLOWED_bench base frame replay)
 set(RADIANCE_ALLOWED_cli base replay)
-set(RADIANCE_ALLOWED_play base sim replay frame render_gpu bench cli)
+set(RADIANCE_ALLOWED_play base sim replay frame render_gpu bench cli report)
 set(RADIANCE_ALLOWED_report base replay frame cli)
 
 # Checks one component's dependencies against the table; a FATAL_ERROR names the first forbidden edge.

@@ -7,6 +7,6 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 radiance_component(NAME play FOLDER tools/play PUBLIC_HEADERS play.h actions.h
   SOURCES cmd_play.cpp session.cpp live.cpp watch.cpp actions.cpp hud.cpp vk_presenter.cpp swapchain.cpp
           window_presenter.cpp headless_presenter.cpp ring_presenter.cpp
-          mission_control.cpp bench_window.cpp
-  DEPENDS base sim replay frame render_gpu bench cli
+          mission_control.cpp bench_window.cpp report_window.cpp
+  DEPENDS base sim replay frame render_gpu bench cli report
   PRIVATE_LIBS Vulkan::Vulkan glfw PkgConfig::IMGUI nlohmann_json::nlohmann_json Threads::Threads)

@@ -49,6 +49,7 @@ constexpr Binding kLive[] = {
     {GLFW_KEY_TAB, 0, "Tab", Action::TogglePanel, Kind::Window, 0, kNone, 0, "Mission Control panel on/off", "hide panel", nullptr},
     {GLFW_KEY_ESCAPE, GLFW_KEY_PAUSE, "Esc, Pause", Action::Pause, Kind::Window, 0, kNone, 0, "pause (the sim clock stops)", "pause", nullptr},
     {GLFW_KEY_Q, 0, "Q", Action::Quit, Kind::Window, 0, kNone, 0, "quit (the trace is written)", "quit", nullptr},
+    {GLFW_KEY_F12, 0, "F12", Action::SaveReport, Kind::Window, 0, kNone, 0, "save a bug report (.rreport) of this tick and the last seconds", "Save bug report", nullptr},
     // Mission Control only: choices among several values, and values, that the guide's key map has no key for.
     {0, 0, "", Action::SetSize, Kind::Panel, 0, kNone, 0, "render at 480p", "480p", kChoice},
     {0, 0, "", Action::SetSize, Kind::Panel, 0, kNone, 1, "render at 720p", "720p", kChoice},

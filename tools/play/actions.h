@@ -25,7 +25,7 @@ enum class Action {
   // Render settings (timed render events in the trace).
   BrightnessDown, BrightnessUp, GlowDown, GlowUp, StepsDown, StepsUp,
   // The window.
-  NativeResolution, KeyMap, CycleVsync, Pause, Quit,
+  NativeResolution, KeyMap, CycleVsync, Pause, Quit, SaveReport,
   // Watching a trace.
   StepOne, Back1s, Forward1s, Back10s, Forward10s, First, Last, Slower, Faster,
   // Mission Control: choices and values (the Command's value says which), the panel, the benchmark.

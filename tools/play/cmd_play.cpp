@@ -32,6 +32,7 @@ struct PlayArgs {
   std::string uiLayout;
   std::string output = kDefaultOutputRoot;
   std::string traces = "traces";
+  std::string reportDir = std::string(kDefaultOutputRoot) + "/reports";
   std::string config;  // empty: $XDG_CONFIG_HOME/radiance/mission_control.json
   bool noConfig = false;
 };
@@ -80,6 +81,7 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
   o.uiLayoutPath = a.uiLayout;
   o.benchOutput = a.output;
   o.benchTraces = a.traces;
+  o.reportDir = a.reportDir;
   // Mission Control's own state: read at start (a damaged file is ignored with a warning), written at the end of a
   // live session. The command line wins over it.
   if (!a.noConfig && a.trace.empty()) {
@@ -186,6 +188,9 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   cmd->add_option("-o,--output", a->output, "Where Mission Control's benchmark writes its JSON, CSV and HTML files")
       ->capture_default_str();
   cmd->add_option("--traces", a->traces, "Directory holding the benchmark's canonical traces")->capture_default_str();
+  cmd->add_option("--report-dir", a->reportDir, "Where F12 (Mission Control's \"Save bug report\") writes its .rreport "
+                                                "files (created when needed)")
+      ->capture_default_str();
   cmd->add_option("--config", a->config, "Mission Control's state file (default "
                                          "$XDG_CONFIG_HOME/radiance/mission_control.json, else ~/.config/radiance/)");
   cmd->add_flag("--no-config", a->noConfig, "Neither read nor write Mission Control's state file");

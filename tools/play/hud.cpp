@@ -99,7 +99,11 @@ void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys) 
     }
     ImGui::Text("%s", in.device.c_str());
     if (!in.traceFile.empty()) ImGui::Text("trace %s", in.traceFile.c_str());
-    ImGui::TextDisabled(in.watching ? "F1: keys" : "F1: keys   Tab: Mission Control");
+    if (!in.notice.empty()) {
+      ImGui::TextColored(in.noticeOk ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f) : ImVec4(1.0f, 0.4f, 0.3f, 1.0f), "%s",
+                         in.notice.c_str());
+    }
+    ImGui::TextDisabled(in.watching ? "F1: keys" : "F1: keys   Tab: Mission Control   F12: bug report");
   }
   ImGui::End();
   if (!showKeys) return;

@@ -15,6 +15,9 @@
 
 namespace rad::play {
 
+// How long the HUD shows the last bug report's line (Mission Control keeps it under its button).
+inline constexpr std::chrono::seconds kNoticeTime{20};
+
 struct HudInfo {
   std::uint32_t tick = 0;
   std::uint32_t bricks = 0, balls = 0, debris = 0, debrisCap = 0, level = 0;
@@ -30,6 +33,9 @@ struct HudInfo {
   double speed = 1.0;
   std::string finalHash;
   std::optional<std::uint32_t> desyncTick;
+  // The last bug report (F12): where it went, or why it was not saved; empty once kNoticeTime has passed.
+  std::string notice;
+  bool noticeOk = false;
 };
 
 class Hud {

@@ -28,8 +28,16 @@ Result<frame::Advance> LiveSource::advance(const frame::TickHook& onTick) {
     return frame::Advance::Jump;
   }
   std::vector<Command> commands;
-  if (!poll(commands) || restart_) return frame::Advance::End;
-  if (atQuitTick()) return frame::Advance::End;
+  if (!poll(commands) || atQuitTick()) return frame::Advance::End;
+  // A restart (a new size, a benchmark, a bug report) ends this render only after the other commands of the same
+  // poll are taken: their presses wait in pressed_ and their setting changes land at this tick, as without one.
+  takeCommands(commands);
+  if (restart_) return frame::Advance::End;
+  if (auto s = stepTicks(onTick); !s) return s.error();
+  return frame::Advance::Continue;
+}
+
+void LiveSource::takeCommands(const std::vector<Command>& commands) {
   const std::span<const Binding> table = liveBindings();
   for (const Command& c : commands) {
     const Binding* b = bindingFor(table, c.action);
@@ -73,6 +81,9 @@ Result<frame::Advance> LiveSource::advance(const frame::TickHook& onTick) {
       }
     }
   }
+}
+
+Status LiveSource::stepTicks(const frame::TickHook& onTick) {
   const std::uint32_t n = limitTicks(ticksDue(sim::kTicksPerSecond));
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t tick = state_.game.tick;
@@ -97,7 +108,7 @@ Result<frame::Advance> LiveSource::advance(const frame::TickHook& onTick) {
     inputs_.push_back(in);
     panelHeld_ = 0;
     const sim::TickReport report = sim::step(state_, in);
-    if (auto s = onTick(state_, report); !s) return s.error();
+    if (auto s = onTick(state_, report); !s) return s;
     // Script render events take effect from their tick on.
     if (options_.script) {
       const auto& ev = options_.script->events;
@@ -107,7 +118,7 @@ Result<frame::Advance> LiveSource::advance(const frame::TickHook& onTick) {
       }
     }
   }
-  return frame::Advance::Continue;
+  return success();
 }
 
 }  // namespace rad::play

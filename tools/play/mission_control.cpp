@@ -204,8 +204,15 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
   ImGui::SetNextWindowBgAlpha(0.85f);
   if (ImGui::Begin("Mission Control", nullptr, kPanelFlags)) {
     button("Launch Benchmark", post);
-    ImGui::SameLine();
+    sameLine();
+    button("Save bug report", post);
+    sameLine();
     ImGui::TextDisabled("Tab hides this panel; F1 lists the keys");
+    if (report_) {
+      ImGui::TextColored(report_->ok ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f) : ImVec4(1.0f, 0.4f, 0.3f, 1.0f), "%s",
+                         report_->text.c_str());
+      if (report_->ok) ImGui::TextDisabled("check it on any machine: radiance report check %s", report_->path.c_str());
+    }
     ImGui::Separator();
     ImGui::AlignTextToFramePadding();
     ImGui::TextUnformatted("Resolution");

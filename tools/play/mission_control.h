@@ -19,6 +19,7 @@
 #include "hud.h"
 #include "presenter.h"
 #include "render_gpu/render_gpu.h"
+#include "report_window.h"
 #include "tools/bench/bench.h"
 
 namespace rad::play {
@@ -87,6 +88,8 @@ class MissionControl {
   // After ImGui::Render: rewrites --ui-layout when a rectangle changed.
   void endFrame();
   void setOutcome(BenchOutcome o) { outcome_ = std::move(o); }
+  // The last bug report's line, kept under "Save bug report".
+  void setReportNotice(ReportNotice n) { report_ = std::move(n); }
 
  private:
   bool button(const char* control, const std::function<void(const Command&)>& post, bool selected = false);
@@ -100,6 +103,7 @@ class MissionControl {
   bool dialog_ = false;
   char sizeText_[32] = "96x54";
   std::optional<BenchOutcome> outcome_;
+  std::optional<ReportNotice> report_;
   std::map<std::string, std::array<int, 4>> layout_, written_;
   std::map<std::string, float> pending_;  // a slider's value while it is held
 };

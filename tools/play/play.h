@@ -5,7 +5,8 @@
 // VK_EXT_headless_surface swapchain, an offscreen ring), draws a Dear ImGui HUD and the Mission Control panel over
 // it, and writes every session as a trace that verifies and replays to what was on screen. `--trace FILE` watches a
 // recorded trace instead. Mission Control's "Launch Benchmark" runs bench::runBenchmark, the engine `radiance bench`
-// runs, with the helpers below.
+// runs, with the helpers below; F12 ("Save bug report") runs report::createReport, the engine of `radiance report
+// create`.
 #pragma once
 #include <memory>
 #include <string>
@@ -14,6 +15,7 @@
 #include "render_gpu/render_gpu.h"
 #include "tools/bench/bench.h"
 #include "tools/cli.h"
+#include "tools/report/report.h"
 
 namespace rad::cli {
 
@@ -34,5 +36,11 @@ std::string benchTracesDir(const std::string& requested);
 Status writeBenchResults(const bench::BenchResult& r, const std::string& dir, std::string& reportPath);
 // The one-screen summary on stdout.
 void printBenchSummary(const bench::BenchResult& r, const std::string& reportPath);
+
+// ---- Bug reports: `radiance report create` and the window's F12 share this --------------------------------------
+// Defined here (tools/play/report_window.cpp): the play component is the one that sees both render_gpu and report.
+
+// The GPU's description as a report records it (what `radiance devices` prints).
+report::Device reportDevice(const render_gpu::DeviceInfo& device);
 
 }  // namespace rad::cli

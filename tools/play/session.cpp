@@ -13,6 +13,7 @@
 #include "tools/cli.h"
 #include "tools/images.h"
 #include "render_gpu/render_gpu.h"
+#include "report_window.h"
 #include "tools/play/play.h"
 
 namespace rad::play {
@@ -78,6 +79,12 @@ bool PlaySource::poll(std::vector<Command>& rest) {
           mcHandle(c);
         }
         break;
+      case Action::SaveReport:
+        if (!options_.watch) {  // watching a trace has no F12 (its table has no such key); a live session only
+          report_ = true;
+          restart_ = true;
+        }
+        break;
       case Action::TogglePanel:
       case Action::OpenBenchDialog:
       case Action::CloseBenchDialog:
@@ -135,6 +142,30 @@ GameSnapshot snapshot(const PlaySource& s) {
           s.settings()};
 }
 
+// The live session's trace up to now, rebuilt by replay::record (the code `record` runs) from what was played: at
+// the end of the session and for a bug report.
+replay::Trace liveTrace(const SessionOptions& o, const LiveSource& live) {
+  replay::Metadata meta;
+  meta.name = std::filesystem::path(o.recordPath).stem().string();
+  meta.seed = o.start.seed;
+  meta.level = o.start.level;
+  meta.debrisCap = o.start.debrisCap;
+  meta.autoplay = o.start.autoplay;
+  meta.ticks = static_cast<std::uint32_t>(live.inputs().size());
+  meta.render = live.initialSettings();
+  meta.recordedBy = cli::currentBuild();
+  return replay::record(meta, replay::Script{live.inputs(), live.events()});
+}
+
+// The recorded inputs must re-simulate to the live state; the internal error when they do not.
+Status sameAsLive(const replay::Trace& trace, const LiveSource& live) {
+  const std::uint64_t liveHash = sim::hashState(live.state()).whole;
+  if (!trace.hashes.empty() && trace.hashes.back().whole == liveHash) return success();
+  return checkFailed(fmt::format("internal error: the recorded inputs re-simulate to {}, the live game is at {}",
+                                 trace.hashes.empty() ? std::string("(no ticks)") : cli::hex(trace.hashes.back().whole),
+                                 cli::hex(liveHash)));
+}
+
 std::string defaultTraceName() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -184,7 +215,8 @@ Exit runSession(SessionOptions& o) {
   Hud hud;
   MissionControl mc(o.panel && o.hud, o.uiLayoutPath, o.benchChoice);
   if (live != nullptr && o.hud) live->setMissionControl(&mc);
-  std::vector<std::uint8_t> lastImage;  // shown under the benchmark's progress view
+  std::optional<ReportNotice> notice;  // the last bug report's, shown in the HUD for a while
+  std::vector<std::uint8_t> lastImage;  // shown under the benchmark's and the bug report's progress views
   std::uint32_t lastWidth = 0, lastHeight = 0;
   std::deque<GameSnapshot> snapshots;
   std::map<std::uint32_t, std::string> shotsLeft = o.screenshots;
@@ -237,6 +269,10 @@ Exit runSession(SessionOptions& o) {
       info.desyncTick = watch->desync();
     } else {
       info.traceFile = o.recordPath;
+    }
+    if (notice && std::chrono::steady_clock::now() - notice->at < kNoticeTime) {
+      info.notice = notice->text;
+      info.noticeOk = notice->ok;
     }
     const bool showKeys = source->showKeys();
     PanelInfo panel;
@@ -295,6 +331,30 @@ Exit runSession(SessionOptions& o) {
                                                 lastImage, lastWidth, lastHeight, interrupt.stop());
       mc.setOutcome(std::move(outcome));
       source->benchmarkDone();
+    }
+    if (source->reportRequested()) {
+      // F12 / "Save bug report": on this thread, between two frames, on the session's renderer (report_window.cpp
+      // says why); the game goes on where it was.
+      WindowReportJob job;
+      job.requested = std::chrono::steady_clock::now();
+      const replay::Trace trace = liveTrace(o, *live);
+      job.trace = &trace;
+      job.options = options;
+      job.dir = o.reportDir;
+      job.traceName = std::filesystem::path(o.recordPath).filename().string();
+      job.lastFrame = &lastImage;
+      job.frameWidth = lastWidth;
+      job.frameHeight = lastHeight;
+      job.hud = live != nullptr && o.hud;
+      job.interrupted = interrupt.stop();
+      if (auto s = sameAsLive(trace, *live); !s) {
+        notice = ReportNotice{false, "bug report not saved: " + s.error().message, "", job.requested};
+        std::fprintf(stderr, "radiance: play: bug report not saved: %s\n", s.error().message.c_str());
+      } else {
+        notice = saveWindowReport(p, **renderer, job);
+      }
+      mc.setReportNotice(*notice);
+      source->reportDone();
     }
     // P: the window's native resolution, or back to the requested size; the panel's size, mode and effects.
     if (source->sizeChoice()) {
@@ -359,25 +419,14 @@ Exit runSession(SessionOptions& o) {
     fmt::print("played 0 ticks; no trace written\n");
     return exit;
   }
-  replay::Metadata meta;
-  meta.name = std::filesystem::path(o.recordPath).stem().string();
-  meta.seed = o.start.seed;
-  meta.level = o.start.level;
-  meta.debrisCap = o.start.debrisCap;
-  meta.autoplay = o.start.autoplay;
-  meta.ticks = static_cast<std::uint32_t>(live->inputs().size());
-  meta.render = live->initialSettings();
-  meta.recordedBy = cli::currentBuild();
-  const replay::Trace trace = replay::record(meta, replay::Script{live->inputs(), live->events()});
-  const std::uint64_t liveHash = sim::hashState(source->state()).whole;
-  if (trace.hashes.back().whole != liveHash) {
-    std::fprintf(stderr, "radiance: play: internal error: the recorded inputs re-simulate to %s, the live game ended at %s\n",
-                 cli::hex(trace.hashes.back().whole).c_str(), cli::hex(liveHash).c_str());
+  const replay::Trace trace = liveTrace(o, *live);
+  if (auto s = sameAsLive(trace, *live); !s) {  // written all the same: what was played is kept
+    std::fprintf(stderr, "radiance: play: %s\n", s.error().message.c_str());
     exit = Exit::CheckFailed;
   }
   if (auto s = replay::writeTraceFile(o.recordPath, trace); !s) return cli::report(s.error());
-  fmt::print("played {} ticks ({:.1f} s of game time), {} render events; trace written to {} (final hash {})\n", meta.ticks,
-             meta.ticks / double(sim::kTicksPerSecond), trace.events.size(), o.recordPath,
+  fmt::print("played {} ticks ({:.1f} s of game time), {} render events; trace written to {} (final hash {})\n",
+             trace.meta.ticks, trace.meta.ticks / double(sim::kTicksPerSecond), trace.events.size(), o.recordPath,
              cli::hex(trace.hashes.back().whole));
   return exit;
 }

@@ -46,6 +46,7 @@ struct SessionOptions {
   std::string benchOutput;               // where the window's benchmark writes its three files
   std::string benchTraces = "traces";
   BenchChoice benchChoice;               // the dialog's last settings (from the config file)
+  std::string reportDir;                 // where F12 and "Save bug report" write their .rreport files
 };
 
 // Runs a session; the exit status of the `play` command.
@@ -76,6 +77,9 @@ class PlaySource : public frame::FrameSource {
   // After an End: "Start" in the benchmark dialog (the session runs it, then restarts the game).
   bool benchmarkRequested() const { return bench_; }
   void benchmarkDone() { bench_ = false; }
+  // After an End: F12 or "Save bug report" (the session writes the report between frames, then restarts the game).
+  bool reportRequested() const { return report_; }
+  void reportDone() { report_ = false; }
 
  protected:
   // Polls the window; false when the session ends (Q, window closed, Ctrl-C). Keys and posted controls become
@@ -105,6 +109,7 @@ class PlaySource : public frame::FrameSource {
   std::optional<frame::Accuracy> accuracy_;
   std::optional<std::uint32_t> savings_;
   bool bench_ = false;
+  bool report_ = false;
 
  private:
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
@@ -123,6 +128,10 @@ class LiveSource final : public PlaySource {
 
  private:
   void changeSetting(replay::RenderSetting setting, float value, std::uint32_t tick);
+  // A poll's commands: sim buttons queued for their ticks, setting changes at the current tick.
+  void takeCommands(const std::vector<Command>& commands);
+  // The ticks due on the clock: their inputs kept, the sim stepped, `onTick` called after each.
+  Status stepTicks(const frame::TickHook& onTick);
   std::vector<sim::Input> inputs_;
   std::vector<replay::RenderEvent> events_;
   replay::RenderSettings initial_, settings_;

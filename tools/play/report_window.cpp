@@ -1,0 +1,158 @@
+// tools/play/report_window.cpp — F12 / "Save bug report": the window's front end of report::createReport (the CLI's
+// is `radiance report create`, tools/cmd_report.cpp), and the device description both front ends record.
+//
+// Where the work runs: on the play thread, between two game frames (the session ends the current render, calls
+// saveWindowReport, then restarts the game where it was, as for a new render size). The report's frames are
+// rendered by the session's own GPU renderer, which the game would otherwise be using, so a worker thread would
+// not let the game go on; it would only keep the window repainting. Each report frame costs about what a game frame
+// at the same size costs (plus reading back the HDR image and the primary-ray diagnostics), so presenting the
+// progress view after every frame keeps the window as responsive as the game itself was, and nothing else competes
+// for lavapipe's CPU threads meanwhile. The game clock drops the time the save took (kMaxCatchUpTicks), as for any
+// stall: the game does not jump ahead.
+#include "report_window.h"
+
+#include <GLFW/glfw3.h>
+#include <fmt/format.h>
+#include <imgui.h>
+
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+
+#include "base/limits.h"
+#include "tools/cli.h"
+#include "tools/play/play.h"
+#include "tools/report/report.h"
+
+namespace rad::cli {
+
+report::Device reportDevice(const render_gpu::DeviceInfo& d) {
+  report::Device r;
+  r.name = d.name;
+  r.type = d.type;
+  r.driver = d.driverName;
+  r.driverInfo = d.driverInfo;
+  r.vulkan = d.apiVersion;
+  r.driverVersion = d.driverVersion;
+  r.uuid = d.uuid;
+  r.vendorId = d.vendorId;
+  r.deviceId = d.deviceId;
+  r.floatControlsKnown = d.floatControlsKnown;
+  r.denormPreserveFloat32 = d.denormPreserveFloat32;
+  r.denormFlushToZeroFloat32 = d.denormFlushToZeroFloat32;
+  r.roundingModeRteFloat32 = d.roundingModeRteFloat32;
+  r.signedZeroInfNanPreserveFloat32 = d.signedZeroInfNanPreserveFloat32;
+  return r;
+}
+
+}  // namespace rad::cli
+
+namespace rad::play {
+
+frame::FrameSet windowReportTicks(std::uint32_t tick) {
+  frame::FrameSet set;
+  for (std::uint32_t k = limits::kWindowReportFrames; k-- > 0;) {
+    const std::uint64_t back = std::uint64_t{k} * limits::kWindowReportSpacingTicks;
+    if (back <= tick) set.ticks.push_back(tick - static_cast<std::uint32_t>(back));
+  }
+  return set;
+}
+
+std::string windowReportPath(const std::string& dir, std::uint32_t tick) {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char stamp[64];
+  std::strftime(stamp, sizeof stamp, "radiance_report_%Y-%m-%d_%H%M%S", &tm);
+  const std::string stem = fmt::format("{}/{}_tick{}", dir, stamp, tick);
+  std::string path = stem + ".rreport";
+  for (int n = 2; std::filesystem::exists(path); ++n) path = fmt::format("{}_{}.rreport", stem, n);
+  return path;
+}
+
+namespace {
+
+ReportNotice failed(const std::string& why) {
+  std::fprintf(stderr, "radiance: play: bug report not saved: %s\n", why.c_str());
+  ReportNotice n;
+  n.text = "bug report not saved: " + why;
+  return n;
+}
+
+// The last game frame with the progress view over it (nothing to draw on without the HUD).
+void showProgress(Presenter& presenter, const WindowReportJob& job, std::size_t done, std::size_t total,
+                  std::uint32_t tick) {
+  if (!job.hud || job.lastFrame == nullptr || job.lastFrame->empty()) return;
+  const auto draw = [&] {
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ImGui::SetNextWindowPos(ImVec2(display.x * 0.5f, display.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowBgAlpha(0.9f);
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
+                                   ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoInputs;
+    if (ImGui::Begin("Saving bug report", nullptr, flags)) {
+      ImGui::Text("%zu frames at %ux%u, %s mode: %s", total, job.options.width, job.options.height,
+                  std::string(frame::accuracyName(job.options.accuracy)).c_str(),
+                  done == 0 ? "starting" : fmt::format("tick {} rendered", tick).c_str());
+      const std::string bar = fmt::format("{} of {}", done, total);
+      ImGui::ProgressBar(total ? static_cast<float>(done) / static_cast<float>(total) : 0.0f, ImVec2(320, 0), bar.c_str());
+      ImGui::TextDisabled("the game goes on when the file is written");
+    }
+    ImGui::End();
+  };
+  if (auto s = presenter.present(job.lastFrame->data(), job.frameWidth, job.frameHeight, draw, nullptr, nullptr, nullptr);
+      !s) {
+    std::fprintf(stderr, "radiance: play: presenting the report's progress: %s\n", s.error().message.c_str());
+  }
+}
+
+}  // namespace
+
+ReportNotice saveWindowReport(Presenter& presenter, render_gpu::GpuRenderer& renderer, const WindowReportJob& job) {
+  const std::uint32_t tick = job.trace->meta.ticks;
+  if (tick == 0) return failed("no tick played yet");
+  if (auto s = cli::makeOutputDirectory(job.dir); !s) return failed(s.error().message);
+  const frame::FrameSet frames = windowReportTicks(tick);
+  const std::size_t total = frames.ticks.size();
+  std::fprintf(stderr, "radiance: play: saving a bug report: ticks %u..%u, %zu frames at %ux%u\n", frames.ticks.front(),
+               tick, total, job.options.width, job.options.height);
+  showProgress(presenter, job, 0, total, 0);
+
+  // Closing the window or Ctrl-C while it renders abandons the report (nothing written); the session then ends.
+  std::atomic<bool> stop{false};
+  std::size_t done = 0;
+  report::CreateOptions o;
+  o.frames = frames;
+  o.options = job.options;
+  o.backend = "gpu";
+  o.device = cli::reportDevice(renderer.device());
+  o.note = fmt::format("saved from the play window at tick {}", tick);
+  o.traceName = job.traceName;
+  o.build = cli::currentBuild();
+  o.stop = &stop;
+  o.progress = [&](std::uint32_t t, const char*) {
+    ++done;
+    if (GLFWwindow* w = presenter.window()) {
+      glfwPollEvents();
+      if (glfwWindowShouldClose(w)) stop = true;
+    }
+    if (job.interrupted != nullptr && job.interrupted->load()) stop = true;
+    showProgress(presenter, job, done, total, t);
+  };
+  auto made = report::createReport(o, *job.trace, renderer, nullptr);
+  if (!made) return failed(made.error().message);
+  const std::string path = windowReportPath(job.dir, tick);
+  const std::vector<std::uint8_t> bytes = report::encodeReport(*made);
+  if (auto s = replay::writeFileAtomically(path, bytes); !s) return failed(s.error().message);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.requested).count();
+  ReportNotice n;
+  n.ok = true;
+  n.path = path;
+  n.text = fmt::format("bug report of ticks {}..{} written to {}", frames.ticks.front(), tick, path);
+  fmt::print("bug report of ticks {}..{} ({} frames at {}x{}, {} mode) written to {} ({} bytes, {:.1f} s)\n",
+             frames.ticks.front(), tick, total, job.options.width, job.options.height,
+             frame::accuracyName(job.options.accuracy), path, bytes.size(), seconds);
+  std::fflush(stdout);  // the line is for whoever watches the log while the game goes on
+  return n;
+}
+
+}  // namespace rad::play
