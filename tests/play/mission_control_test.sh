@@ -4,7 +4,8 @@
 #   1. every control of the action table is drawn where the layout says (the live panel, the dialog, the results)
 #   2. clicks on "no debris", the "ray steps" slider, "+1" and "RGB", then "quit": the written trace verifies and holds
 #      those changes, in that order, at their ticks; the config file is written, and a damaged one is ignored with a
-#      warning
+#      warning. Before "quit", "pause" then "Save bug report": a report in --report-dir of the paused tick (the trace's
+#      last) and the frames a second apart before it, that `report check` reproduces exactly; the panel says where
 #   3. "Launch Benchmark" -> custom, 24x14, every 6th tick (lavapipe renders a few frames a second), single run -> "Start": the three result files, verified; `radiance score`
 #      re-scores the CSV to the JSON's score; `radiance bench` with the same settings gives the same result in every
 #      field but the times; "Open report" without xdg-open says so; a second benchmark cancelled with Esc keeps its
@@ -63,7 +64,8 @@ seen=seen.txt
 remember() { python3 -c 'import json; print("\n".join(json.load(open("layout.json"))))' >>$seen; }
 
 # ---- 1 + 2. the panel's controls into the trace ---------------------------------------------------------------------
-"$radiance" play --size 64x36 --window 1280x720 --seed 3 --ui-layout layout.json --record panel.rtrace >panel.log 2>&1 &
+"$radiance" play --size 64x36 --window 1280x720 --seed 3 --ui-layout layout.json --record panel.rtrace \
+  --report-dir mc_reports >panel.log 2>&1 &
 game=$!
 wid=$(timeout 60 xdotool search --sync --name '^Radiance$' | head -1) || fail "no window appeared"
 rect quit 90 >/dev/null
@@ -78,6 +80,11 @@ click custom
 rect "custom size (WxH)" >/dev/null
 remember
 click "Close dialog"
+click pause
+click "Save bug report"
+for _ in $(seq 600); do grep -q "^bug report of .* written to " panel.log && break; sleep 0.1; done
+sleep 1
+import -window "$wid" report_saved.png
 click quit
 timeout 90 tail --pid=$game -f /dev/null || fail "play did not quit on the 'quit' control"
 wait $game || { cat panel.log; fail "play exited $?"; }
@@ -103,6 +110,27 @@ config=config/radiance/mission_control.json
 python3 -c 'import json,sys; c=json.load(open(sys.argv[1])); assert c["window"]==[1280,720] and c["bench"]["preset"]=="custom", c' $config ||
   fail "config not written as expected: $(cat $config)"
 echo "  panel: no debris@$debris, steps $stepvalue@$steptick, +1@$split, RGB@$rgb; trace verifies; config written"
+
+# "Save bug report" while paused: the report's last frame is the paused tick, which is the trace's last.
+line=$(grep -m1 "^bug report of .* written to " panel.log) || { cat panel.log; fail "'Save bug report': no 'written to' line"; }
+rep=$(sed -n 's/.* written to \([^ ]*\) (.*/\1/p' <<<"$line")
+case "$rep" in mc_reports/radiance_report_*.rreport) ;; *) fail "'Save bug report': not in --report-dir: $line";; esac
+[ -f "$rep" ] || fail "'Save bug report': $rep does not exist"
+"$radiance" report info --json "$rep" >report_info.json || fail "report info $rep"
+played=$(python3 -c 'import json; print(json.load(open("info.json"))["ticks"])')
+python3 - "$line" report_info.json "$played" <<'PY' || fail "'Save bug report': report info --json does not hold the paused tick"
+import json, re, sys
+line, info, played = sys.argv[1], json.load(open(sys.argv[2])), int(sys.argv[3])
+want = [played - k * 60 for k in (3, 2, 1, 0) if played >= k * 60]  # base/limits.h: 4 frames, 60 ticks apart
+got = [f["tick"] for f in info["frames"]]
+assert got == want, f"frames {got}, wanted {want} (paused at tick {played}, the trace's last)"
+m = re.search(r"^bug report of ticks? (\d+)(?:\.\.(\d+))? \(", line)
+assert m and int(m.group(2) or m.group(1)) == played and int(m.group(1)) == want[0], f"the line: {line}"
+assert info["trace"]["ticks"] == played and info["trace"]["name"] == "panel.rtrace", info["trace"]
+PY
+"$radiance" report check "$rep" >report_check.log 2>&1 || { cat report_check.log; fail "'Save bug report': report check exits $?"; }
+grep -q "REPRODUCED exactly" report_check.log || fail "'Save bug report': report check: $(tail -1 report_check.log)"
+echo "  Save bug report: $(sed 's/ (.*//' <<<"$line"), the paused tick; report check: reproduced; screenshot report_saved.png"
 
 # A damaged config: a warning, the defaults, and a good one written back at the end.
 echo '{"panel": tru' >$config

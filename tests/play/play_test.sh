@@ -4,7 +4,10 @@
 #   1. bad input: an unknown --vsync, a damaged --trace, no display without --headless: exit 2/3, nothing written
 #   2. the window, keys injected with xdotool (Space, D held ~1 s, 3, V, ], B, F2 twice, a resize), quit with Q: the
 #      trace verifies, its inputs hold the presses in order, the RGB split gives 3+ balls, the steps event is there,
-#      the validation layers stayed silent; then watched (`--trace`) to its end, in sync
+#      the validation layers stayed silent; then watched (`--trace`) to its end, in sync. F12 before Q writes a bug
+#      report into the default folder, of the tick it was pressed at and the frames a second apart before it; it
+#      holds the session's frames (the hashes `render --backend gpu` gives for the written trace) and
+#      `report check` reproduces it exactly
 #   3. strict, --no-hud, window at the render size: the screenshot equals `render --backend cpu` of the written
 #      trace bit for bit, for the window presenter and for the offscreen presenter (--headless)
 #   4. each VSync mode presents with the validation layers silent; a surface without IMMEDIATE falls back and says so
@@ -83,6 +86,8 @@ key b
 key F2
 key F2
 xdotool windowsize "$wid" 96 54; sleep 1
+key F12
+for _ in $(seq 600); do grep -q "^bug report of .* written to " keys.log && break; sleep 0.1; done
 key q
 timeout 90 tail --pid=$game -f /dev/null || { kill $game; fail "play did not quit on Q"; }
 wait $game || { cat keys.log; fail "play exited $?"; }
@@ -103,10 +108,49 @@ done
 balls=$("$radiance" trace dump keys.rtrace --tick $((rgb + 1)) --json | grep -c '"state": "flying"\|"state": "held"' || true)
 [ "$balls" -ge 3 ] || fail "after the RGB split (tick $rgb): $balls balls"
 "$radiance" trace info keys.rtrace --json >info.json
+ticks_played=$(grep -o '"ticks": [0-9]*' info.json | grep -o '[0-9]*$')
 tr -d ' \n' <info.json | grep -q '"setting":"steps","tick":[0-9]*,"value":80.0}' || { cat info.json; fail "no steps 80 render event"; }
 grep -q "vsync on" keys.log && grep -q "vsync triple" keys.log || fail "F2 did not switch vsync: $(cat keys.log)"
 silent_layers keys.log
 echo "  window + keys: launch@$launch right@$right x$rights rgb@$rgb ($balls balls) debris@$debris autoplay@$autoplay; verifies; $(grep -o 'validation messages: 0' keys.log)"
+
+# F12: the bug report, in the default folder. Its frames: the tick F12 was taken at and up to three before it, a
+# second apart (base/limits.h: kWindowReportFrames, kWindowReportSpacingTicks), all within the session.
+line=$(grep -m1 "^bug report of .* written to " keys.log) || { cat keys.log; fail "F12: no 'bug report ... written to' line"; }
+rep=$(sed -n 's/.* written to \([^ ]*\) (.*/\1/p' <<<"$line")
+case "$rep" in radiance-results/reports/radiance_report_*.rreport) ;; *) fail "F12: not the default folder: $line";; esac
+[ -f "$rep" ] || fail "F12: $rep does not exist"
+[ "$(ls radiance-results/reports)" = "$(basename "$rep")" ] || fail "F12: other files left: $(ls radiance-results/reports)"
+"$radiance" report info --json "$rep" >report_info.json || fail "report info $rep"
+report_frames=$(python3 - "$line" report_info.json "$ticks_played" <<'PY'
+import json, re, sys
+line, info, played = sys.argv[1], json.load(open(sys.argv[2])), int(sys.argv[3])
+m = re.search(r"^bug report of ticks? (\d+)(?:\.\.(\d+))? \(", line)
+assert m, f"the line does not name the ticks: {line}"
+first, last = int(m.group(1)), int(m.group(2) or m.group(1))
+want = [last - k * 60 for k in (3, 2, 1, 0) if last >= k * 60]
+got = [f["tick"] for f in info["frames"]]
+assert got == want and want[0] == first, f"frames {got}, wanted {want} (the line says {first}..{last})"
+assert 0 < last <= played, f"report at tick {last}, the session played {played}"
+t = info["trace"]
+assert t["ticks"] == last and t["name"] == "keys.rtrace", f"the report's trace: {t}"
+s = info["settings"]
+assert (s["width"], s["height"], s["mode"]) == (64, 36, "fast"), f"settings {s}"
+print(last if first == last else f"{first}:{last}:60")
+PY
+) || fail "F12: report info --json does not hold what the line says"
+"$radiance" render --trace keys.rtrace --backend gpu --frames "$report_frames" --size 64x36 --mode fast --no-exr \
+  -o report_render >/dev/null 2>&1 || fail "render of frames $report_frames"
+python3 - report_info.json report_render/render.json <<'PY' || fail "F12: the report's frames are not the session's"
+import json, sys
+rep, ren = (json.load(open(p)) for p in sys.argv[1:])
+a = [(f["tick"], f["hdr_hash"], f["display_hash"]) for f in rep["frames"]]
+b = [(f["tick"], f["hdr_hash"], f["display_hash"]) for f in ren["frames"]]
+assert a == b, f"report {a}, render {b}"
+PY
+"$radiance" report check "$rep" >report_check.log 2>&1 || { cat report_check.log; fail "F12: report check exits $?"; }
+grep -q "REPRODUCED exactly" report_check.log || fail "F12: report check: $(tail -1 report_check.log)"
+echo "  F12: $(sed 's/ (.*//' <<<"$line") ($(grep -o '[0-9.]* s)$' <<<"$line"); the session's frames; report check: reproduced"
 
 # Watched to the end in the window, the recorded hashes checked every tick.
 ticks=$(grep -o '"ticks": [0-9]*' info.json | grep -o '[0-9]*$')

@@ -4,7 +4,8 @@
 #   1. create -> check reproduces exactly (exit 0) in strict mode and in fast mode; info and info --json
 #   2. the fast report checked in strict mode: exit 1, every frame named "reporter differs from the reference"
 #   3. bad input: truncated, foreign (a trace, text), newer version, flipped byte, missing file -> exit 2 with one line;
-#      create into a missing folder -> exit 2 and nothing written; no Vulkan driver -> exit 3
+#      create into a missing folder -> exit 2 and nothing written; no Vulkan driver -> exit 3; Ctrl-C (SIGINT) during
+#      create -> exit 1, nothing written (not even a temporary file)
 #   4. the check's page in headless Chromium: no script error, every frame and image present; screenshot in OUT
 set -euo pipefail
 radiance=$1
@@ -88,6 +89,19 @@ s=$(status env VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.j
 [ "$(wc -l <"$out/last.err")" = 1 ] || fail "no device: not one line"
 [ ! -e "$out/nodev" ] || fail "no device: something was written"
 echo "no Vulkan driver: exit 3, one line, no page"
+# Ctrl-C once the first frame is rendered (29 frames to go): create stops after its frame and writes nothing.
+mkdir "$out/stopped"
+"$radiance" report create --trace "$trace" --frames 0:280:10 --size 96x54 --mode strict -o "$out/stopped/x.rreport" \
+  >"$out/stopped.out" 2>"$out/stopped.err" &
+pid=$!
+for _ in $(seq 600); do grep -q 'render .*tick' "$out/stopped.err" && break; sleep 0.1; done
+kill -INT "$pid"
+s=0
+wait "$pid" || s=$?
+[ "$s" = 1 ] || { cat "$out/stopped.err"; fail "create interrupted by SIGINT exits $s, expected 1"; }
+grep -q 'stopped (Ctrl-C): nothing written' "$out/stopped.err" || { cat "$out/stopped.err"; fail "SIGINT: no 'nothing written' message"; }
+[ -z "$(ls -A "$out/stopped")" ] || fail "SIGINT during create left files: $(ls -A "$out/stopped")"
+echo "Ctrl-C during create: exit 1, nothing written"
 
 # ---- 4. the page in Chromium --------------------------------------------------------------------------------------
 chromium=$(command -v chromium || command -v chromium-browser || true)

@@ -72,6 +72,14 @@ std::string windowReportPath(const std::string& dir, std::uint32_t tick) {
 
 namespace {
 
+// "tick 36" or "ticks 872..1052".
+std::string tickRange(const frame::FrameSet& frames) {
+  if (frames.ticks.size() == 1) return fmt::format("tick {}", frames.ticks.front());
+  return fmt::format("ticks {}..{}", frames.ticks.front(), frames.ticks.back());
+}
+
+std::string framesText(std::size_t n) { return fmt::format("{} frame{}", n, n == 1 ? "" : "s"); }
+
 ReportNotice failed(const std::string& why) {
   std::fprintf(stderr, "radiance: play: bug report not saved: %s\n", why.c_str());
   ReportNotice n;
@@ -90,10 +98,10 @@ void showProgress(Presenter& presenter, const WindowReportJob& job, std::size_t 
     const ImGuiWindowFlags flags = ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
                                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoInputs;
     if (ImGui::Begin("Saving bug report", nullptr, flags)) {
-      ImGui::Text("%zu frames at %ux%u, %s mode: %s", total, job.options.width, job.options.height,
-                  std::string(frame::accuracyName(job.options.accuracy)).c_str(),
-                  done == 0 ? "starting" : fmt::format("tick {} rendered", tick).c_str());
-      const std::string bar = fmt::format("{} of {}", done, total);
+      // Lines no wider than the bar, so that the auto-sized window keeps its width from frame to frame.
+      ImGui::Text("%s at %ux%u, %s mode", framesText(total).c_str(), job.options.width, job.options.height,
+                  std::string(frame::accuracyName(job.options.accuracy)).c_str());
+      const std::string bar = done == 0 ? std::string("starting") : fmt::format("{} of {}: tick {}", done, total, tick);
       ImGui::ProgressBar(total ? static_cast<float>(done) / static_cast<float>(total) : 0.0f, ImVec2(320, 0), bar.c_str());
       ImGui::TextDisabled("the game goes on when the file is written");
     }
@@ -113,8 +121,10 @@ ReportNotice saveWindowReport(Presenter& presenter, render_gpu::GpuRenderer& ren
   if (auto s = cli::makeOutputDirectory(job.dir); !s) return failed(s.error().message);
   const frame::FrameSet frames = windowReportTicks(tick);
   const std::size_t total = frames.ticks.size();
-  std::fprintf(stderr, "radiance: play: saving a bug report: ticks %u..%u, %zu frames at %ux%u\n", frames.ticks.front(),
-               tick, total, job.options.width, job.options.height);
+  std::fprintf(stderr, "radiance: play: saving a bug report: %s, %s at %ux%u\n", tickRange(frames).c_str(),
+               framesText(total).c_str(), job.options.width, job.options.height);
+  // Twice: ImGui keeps a new auto-sized window hidden for its first frame, while it measures it.
+  showProgress(presenter, job, 0, total, 0);
   showProgress(presenter, job, 0, total, 0);
 
   // Closing the window or Ctrl-C while it renders abandons the report (nothing written); the session then ends.
@@ -147,10 +157,10 @@ ReportNotice saveWindowReport(Presenter& presenter, render_gpu::GpuRenderer& ren
   ReportNotice n;
   n.ok = true;
   n.path = path;
-  n.text = fmt::format("bug report of ticks {}..{} written to {}", frames.ticks.front(), tick, path);
-  fmt::print("bug report of ticks {}..{} ({} frames at {}x{}, {} mode) written to {} ({} bytes, {:.1f} s)\n",
-             frames.ticks.front(), tick, total, job.options.width, job.options.height,
-             frame::accuracyName(job.options.accuracy), path, bytes.size(), seconds);
+  n.text = fmt::format("bug report of {} written to {}", tickRange(frames), path);
+  fmt::print("bug report of {} ({} at {}x{}, {} mode) written to {} ({} bytes, {:.1f} s)\n", tickRange(frames),
+             framesText(total), job.options.width, job.options.height, frame::accuracyName(job.options.accuracy), path,
+             bytes.size(), seconds);
   std::fflush(stdout);  // the line is for whoever watches the log while the game goes on
   return n;
 }

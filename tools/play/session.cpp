@@ -270,8 +270,11 @@ Exit runSession(SessionOptions& o) {
     } else {
       info.traceFile = o.recordPath;
     }
-    if (notice && std::chrono::steady_clock::now() - notice->at < kNoticeTime) {
-      info.notice = notice->text;
+    // The last bug report: in Mission Control while it is shown, else in the HUD for a while (two lines, so that a
+    // long path does not widen the HUD across the frame).
+    const bool panelShown = live != nullptr && o.hud && mc.panelShown();
+    if (notice && !panelShown && std::chrono::steady_clock::now() - notice->at < kNoticeTime) {
+      info.notice = notice->ok ? fmt::format("bug report written to\n{}", notice->path) : notice->text;
       info.noticeOk = notice->ok;
     }
     const bool showKeys = source->showKeys();
