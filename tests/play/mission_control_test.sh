@@ -83,7 +83,8 @@ click "Close dialog"
 click pause
 click "Save bug report"
 for _ in $(seq 600); do grep -q "^bug report of .* written to " panel.log && break; sleep 0.1; done
-sleep 1
+rect "bug report notice" 60 >/dev/null  # the panel is back (the save showed its own view), with the notice
+sleep 0.5
 import -window "$wid" report_saved.png
 click quit
 timeout 90 tail --pid=$game -f /dev/null || fail "play did not quit on the 'quit' control"

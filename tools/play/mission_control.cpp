@@ -208,11 +208,6 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
     button("Save bug report", post);
     sameLine();
     ImGui::TextDisabled("Tab hides this panel; F1 lists the keys");
-    if (report_) {
-      ImGui::TextColored(report_->ok ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f) : ImVec4(1.0f, 0.4f, 0.3f, 1.0f), "%s",
-                         report_->text.c_str());
-      if (report_->ok) ImGui::TextDisabled("check it on any machine: radiance report check %s", report_->path.c_str());
-    }
     ImGui::Separator();
     ImGui::AlignTextToFramePadding();
     ImGui::TextUnformatted("Resolution");
@@ -344,8 +339,25 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
     ImGui::Text("this moment would score %.0f", score);
     ImGui::TextDisabled("sqrt(%ux%u) x %.1f FPS x (1+%u/320) x (1+(%u-1)/4) x (1+%u/80) / 64", h.renderWidth,
                         h.renderHeight, in.fps, h.debris, h.balls, h.bricks);
+    if (report_) drawReportNotice();
   }
   ImGui::End();
+}
+
+void MissionControl::drawReportNotice() {
+  // At the bottom and wrapped at the panel's width: a long path neither widens the panel (anchored at its right edge,
+  // every control would move left under the mouse) nor pushes a control down.
+  ImGui::Separator();
+  ImGui::PushStyleColor(ImGuiCol_Text, report_->ok ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f) : ImVec4(1.0f, 0.4f, 0.3f, 1.0f));
+  ImGui::TextWrapped("%s", report_->text.c_str());
+  ImGui::PopStyleColor();
+  if (report_->ok) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("check it on any machine: radiance report check %s", report_->path.c_str());
+    ImGui::PopStyleColor();
+  }
+  // Not a control: in --ui-layout so that a test knows the panel has been drawn since the report was saved.
+  record("bug report notice");
 }
 
 void MissionControl::drawDialog(const std::function<void(const Command&)>& post) {

@@ -96,6 +96,7 @@ class MissionControl {
   void record(const char* label);
   void drawDialog(const std::function<void(const Command&)>& post);
   void drawOutcome(const std::function<void(const Command&)>& post);
+  void drawReportNotice();
 
   bool panel_;
   std::string layoutPath_;

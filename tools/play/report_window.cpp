@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 
 #include "base/limits.h"
 #include "tools/cli.h"
@@ -80,16 +81,10 @@ std::string tickRange(const frame::FrameSet& frames) {
 
 std::string framesText(std::size_t n) { return fmt::format("{} frame{}", n, n == 1 ? "" : "s"); }
 
-ReportNotice failed(const std::string& why) {
-  std::fprintf(stderr, "radiance: play: bug report not saved: %s\n", why.c_str());
-  ReportNotice n;
-  n.text = "bug report not saved: " + why;
-  return n;
-}
-
-// The last game frame with the progress view over it (nothing to draw on without the HUD).
-void showProgress(Presenter& presenter, const WindowReportJob& job, std::size_t done, std::size_t total,
-                  std::uint32_t tick) {
+// The last game frame with the report's view over it (nothing to draw on without the HUD). ImGui keeps a new
+// auto-sized window hidden for its first frame and sizes it from the frame before, so a view whose lines change width
+// is presented `times` times.
+void showView(Presenter& presenter, const WindowReportJob& job, const std::function<void()>& body, int times = 1) {
   if (!job.hud || job.lastFrame == nullptr || job.lastFrame->empty()) return;
   const auto draw = [&] {
     const ImVec2 display = ImGui::GetIO().DisplaySize;
@@ -97,35 +92,59 @@ void showProgress(Presenter& presenter, const WindowReportJob& job, std::size_t 
     ImGui::SetNextWindowBgAlpha(0.9f);
     const ImGuiWindowFlags flags = ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
                                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoInputs;
-    if (ImGui::Begin("Saving bug report", nullptr, flags)) {
-      // Lines no wider than the bar, so that the auto-sized window keeps its width from frame to frame.
-      ImGui::Text("%s at %ux%u, %s mode", framesText(total).c_str(), job.options.width, job.options.height,
-                  std::string(frame::accuracyName(job.options.accuracy)).c_str());
-      const std::string bar = done == 0 ? std::string("starting") : fmt::format("{} of {}: tick {}", done, total, tick);
-      ImGui::ProgressBar(total ? static_cast<float>(done) / static_cast<float>(total) : 0.0f, ImVec2(320, 0), bar.c_str());
-      ImGui::TextDisabled("the game goes on when the file is written");
-    }
+    if (ImGui::Begin("Bug report", nullptr, flags)) body();
     ImGui::End();
   };
-  if (auto s = presenter.present(job.lastFrame->data(), job.frameWidth, job.frameHeight, draw, nullptr, nullptr, nullptr);
-      !s) {
-    std::fprintf(stderr, "radiance: play: presenting the report's progress: %s\n", s.error().message.c_str());
+  for (int i = 0; i < times; ++i) {
+    if (auto s = presenter.present(job.lastFrame->data(), job.frameWidth, job.frameHeight, draw, nullptr, nullptr,
+                                   nullptr);
+        !s) {
+      std::fprintf(stderr, "radiance: play: presenting the bug report's view: %s\n", s.error().message.c_str());
+      return;
+    }
   }
+}
+
+// While the frames render: one step per frame. Its lines are no wider than the bar, so its width stays put.
+void showProgress(Presenter& presenter, const WindowReportJob& job, std::size_t done, std::size_t total,
+                  std::uint32_t tick, int times = 1) {
+  showView(presenter, job, [&] {
+    ImGui::Text("saving: %s at %ux%u, %s mode", framesText(total).c_str(), job.options.width, job.options.height,
+                std::string(frame::accuracyName(job.options.accuracy)).c_str());
+    const std::string bar = done == 0 ? std::string("starting") : fmt::format("{} of {}: tick {}", done, total, tick);
+    ImGui::ProgressBar(total ? static_cast<float>(done) / static_cast<float>(total) : 0.0f, ImVec2(320, 0), bar.c_str());
+    ImGui::TextDisabled("the game goes on when the file is written");
+  }, times);
+}
+
+// What came of it, shown until the game's next frame replaces it (at 480p on a software device, many seconds).
+void showOutcome(Presenter& presenter, const WindowReportJob& job, const ReportNotice& n) {
+  showView(presenter, job, [&] {
+    ImGui::TextColored(n.ok ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f) : ImVec4(1.0f, 0.4f, 0.3f, 1.0f), "%s", n.text.c_str());
+    ImGui::TextDisabled("the game goes on");
+  }, 2);
 }
 
 }  // namespace
 
-ReportNotice saveWindowReport(Presenter& presenter, render_gpu::GpuRenderer& renderer, const WindowReportJob& job) {
+ReportNotice reportNotSaved(const std::string& why) {
+  std::fprintf(stderr, "radiance: play: bug report not saved: %s\n", why.c_str());
+  ReportNotice n;
+  n.text = "bug report not saved: " + why;
+  return n;
+}
+
+namespace {
+
+ReportNotice makeReport(Presenter& presenter, render_gpu::GpuRenderer& renderer, const WindowReportJob& job) {
   const std::uint32_t tick = job.trace->meta.ticks;
-  if (tick == 0) return failed("no tick played yet");
-  if (auto s = cli::makeOutputDirectory(job.dir); !s) return failed(s.error().message);
+  if (tick == 0) return reportNotSaved("no tick played yet");
+  if (auto s = cli::makeOutputDirectory(job.dir); !s) return reportNotSaved(s.error().message);
   const frame::FrameSet frames = windowReportTicks(tick);
   const std::size_t total = frames.ticks.size();
   std::fprintf(stderr, "radiance: play: saving a bug report: %s, %s at %ux%u\n", tickRange(frames).c_str(),
                framesText(total).c_str(), job.options.width, job.options.height);
-  // Twice: ImGui keeps a new auto-sized window hidden for its first frame, while it measures it.
-  showProgress(presenter, job, 0, total, 0);
-  showProgress(presenter, job, 0, total, 0);
+  showProgress(presenter, job, 0, total, 0, 2);
 
   // Closing the window or Ctrl-C while it renders abandons the report (nothing written); the session then ends.
   std::atomic<bool> stop{false};
@@ -149,10 +168,10 @@ ReportNotice saveWindowReport(Presenter& presenter, render_gpu::GpuRenderer& ren
     showProgress(presenter, job, done, total, t);
   };
   auto made = report::createReport(o, *job.trace, renderer, nullptr);
-  if (!made) return failed(made.error().message);
+  if (!made) return reportNotSaved(made.error().message);
   const std::string path = windowReportPath(job.dir, tick);
   const std::vector<std::uint8_t> bytes = report::encodeReport(*made);
-  if (auto s = replay::writeFileAtomically(path, bytes); !s) return failed(s.error().message);
+  if (auto s = replay::writeFileAtomically(path, bytes); !s) return reportNotSaved(s.error().message);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.requested).count();
   ReportNotice n;
   n.ok = true;
@@ -162,6 +181,14 @@ ReportNotice saveWindowReport(Presenter& presenter, render_gpu::GpuRenderer& ren
              framesText(total), job.options.width, job.options.height, frame::accuracyName(job.options.accuracy), path,
              bytes.size(), seconds);
   std::fflush(stdout);  // the line is for whoever watches the log while the game goes on
+  return n;
+}
+
+}  // namespace
+
+ReportNotice saveWindowReport(Presenter& presenter, render_gpu::GpuRenderer& renderer, const WindowReportJob& job) {
+  ReportNotice n = makeReport(presenter, renderer, job);
+  showOutcome(presenter, job, n);
   return n;
 }
 

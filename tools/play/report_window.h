@@ -42,6 +42,9 @@ struct WindowReportJob {
   std::chrono::steady_clock::time_point requested = std::chrono::steady_clock::now();  // the key press (timing)
 };
 
+// A notice of a report not saved, and its line on stderr.
+ReportNotice reportNotSaved(const std::string& why);
+
 // Renders the report's frames on `renderer` and writes the file (atomically: a temporary file, then a rename). Never
 // ends the session: a failure is a notice (and a line on stderr). Prints the stdout line on success.
 ReportNotice saveWindowReport(Presenter& presenter, render_gpu::GpuRenderer& renderer, const WindowReportJob& job);

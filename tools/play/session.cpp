@@ -166,6 +166,17 @@ Status sameAsLive(const replay::Trace& trace, const LiveSource& live) {
                                  cli::hex(liveHash)));
 }
 
+// A bug report of the live session so far (the job's trace is filled here).
+ReportNotice saveSessionReport(Presenter& p, render_gpu::GpuRenderer& renderer, const SessionOptions& o,
+                               const LiveSource& live, WindowReportJob job) {
+  job.requested = std::chrono::steady_clock::now();
+  if (live.inputs().empty()) return reportNotSaved("no tick played yet");
+  const replay::Trace trace = liveTrace(o, live);
+  if (auto s = sameAsLive(trace, live); !s) return reportNotSaved(s.error().message);
+  job.trace = &trace;
+  return saveWindowReport(p, renderer, job);
+}
+
 std::string defaultTraceName() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -339,9 +350,6 @@ Exit runSession(SessionOptions& o) {
       // F12 / "Save bug report": on this thread, between two frames, on the session's renderer (report_window.cpp
       // says why); the game goes on where it was.
       WindowReportJob job;
-      job.requested = std::chrono::steady_clock::now();
-      const replay::Trace trace = liveTrace(o, *live);
-      job.trace = &trace;
       job.options = options;
       job.dir = o.reportDir;
       job.traceName = std::filesystem::path(o.recordPath).filename().string();
@@ -350,12 +358,7 @@ Exit runSession(SessionOptions& o) {
       job.frameHeight = lastHeight;
       job.hud = live != nullptr && o.hud;
       job.interrupted = interrupt.stop();
-      if (auto s = sameAsLive(trace, *live); !s) {
-        notice = ReportNotice{false, "bug report not saved: " + s.error().message, "", job.requested};
-        std::fprintf(stderr, "radiance: play: bug report not saved: %s\n", s.error().message.c_str());
-      } else {
-        notice = saveWindowReport(p, **renderer, job);
-      }
+      notice = saveSessionReport(p, **renderer, o, *live, job);
       mc.setReportNotice(*notice);
       source->reportDone();
     }

@@ -7,8 +7,9 @@
 //   Check ............ re-render on this machine's GPU and CPU reference and classify every frame
 //   Pages ............ `report info --json` and the offline HTML page of a check
 //
-// The library never opens a device itself: callers hand in the renderers (the command line, and later the play
-// window's F12 key, which can call createReport with the session's trace and its own GPU renderer).
+// The library never opens a device itself: callers hand in the renderers (the command line, tools/cmd_report.cpp, and
+// the play window's F12 key, tools/play/report_window.cpp, which calls createReport with the session's trace so far
+// and its own GPU renderer).
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -30,7 +31,7 @@ namespace rad::report {
 inline constexpr std::uint16_t kReportVersion = 1;
 
 // The reporter's Vulkan device: what `radiance devices` prints (render_gpu::DeviceInfo, copied by the caller so that
-// this component needs no back end).
+// this component needs no back end: cli::reportDevice in tools/play/play.h, for both front ends).
 struct Device {
   std::string name, type, driver, driverInfo, vulkan, driverVersion, uuid;
   std::uint32_t vendorId = 0, deviceId = 0;
