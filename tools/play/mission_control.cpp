@@ -15,6 +15,7 @@
 
 #include <unistd.h>
 
+#include "base/limits.h"
 #include "tools/cli.h"
 
 namespace rad::play {
@@ -339,25 +340,35 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
     ImGui::Text("this moment would score %.0f", score);
     ImGui::TextDisabled("sqrt(%ux%u) x %.1f FPS x (1+%u/320) x (1+(%u-1)/4) x (1+%u/80) / 64", h.renderWidth,
                         h.renderHeight, in.fps, h.debris, h.balls, h.bricks);
-    if (report_) drawReportNotice();
+    drawReportNotice();
   }
   ImGui::End();
 }
 
 void MissionControl::drawReportNotice() {
-  // At the bottom and wrapped at the panel's width: a long path neither widens the panel (anchored at its right edge,
-  // every control would move left under the mouse) nor pushes a control down.
+  // A region of fixed height at the bottom, its text wrapped at the panel's width: the notice neither widens the panel
+  // (anchored at its right edge, every control would move left under the mouse) nor lengthens it a frame late (an
+  // auto-sized window takes its size from the frame before, and at 480p on a software device a frame stays for
+  // seconds). A path too long for its lines is cut here; the HUD (with the panel hidden) and stdout show it whole.
   ImGui::Separator();
-  ImGui::PushStyleColor(ImGuiCol_Text, report_->ok ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f) : ImVec4(1.0f, 0.4f, 0.3f, 1.0f));
-  ImGui::TextWrapped("%s", report_->text.c_str());
-  ImGui::PopStyleColor();
-  if (report_->ok) {
-    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-    ImGui::TextWrapped("check it on any machine: radiance report check %s", report_->path.c_str());
-    ImGui::PopStyleColor();
+  const ImVec4 color = !report_ ? ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled)
+                       : report_->ok ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f)
+                                     : ImVec4(1.0f, 0.4f, 0.3f, 1.0f);
+  ImGui::BeginChild("##bug report notice", ImVec2(0.0f, ImGui::GetTextLineHeightWithSpacing() * 3.0f), false,
+                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  ImGui::PushStyleColor(ImGuiCol_Text, color);
+  if (report_) {
+    ImGui::TextWrapped("%s", report_->text.c_str());
+  } else {
+    const unsigned seconds = (limits::kWindowReportFrames - 1) * limits::kWindowReportSpacingTicks / limits::kTicksPerSecond;
+    ImGui::TextWrapped("Save bug report (F12): this tick and the last %u s as one .rreport file", seconds);
   }
-  // Not a control: in --ui-layout so that a test knows the panel has been drawn since the report was saved.
-  record("bug report notice");
+  ImGui::PopStyleColor();
+  ImGui::TextDisabled(report_ && report_->ok ? "check it on any machine with `radiance report check` on that file"
+                                             : "that `radiance report check` reproduces on any machine");
+  ImGui::EndChild();
+  // Not a control: in --ui-layout once a report was tried, so that a test knows the panel has shown its notice.
+  if (report_) record("bug report notice");
 }
 
 void MissionControl::drawDialog(const std::function<void(const Command&)>& post) {
