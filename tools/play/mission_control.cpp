@@ -15,6 +15,7 @@
 
 #include <unistd.h>
 
+#include "base/limits.h"
 #include "tools/cli.h"
 
 namespace rad::play {
@@ -204,7 +205,9 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
   ImGui::SetNextWindowBgAlpha(0.85f);
   if (ImGui::Begin("Mission Control", nullptr, kPanelFlags)) {
     button("Launch Benchmark", post);
-    ImGui::SameLine();
+    sameLine();
+    button("Save bug report", post);
+    sameLine();
     ImGui::TextDisabled("Tab hides this panel; F1 lists the keys");
     ImGui::Separator();
     ImGui::AlignTextToFramePadding();
@@ -337,8 +340,35 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
     ImGui::Text("this moment would score %.0f", score);
     ImGui::TextDisabled("sqrt(%ux%u) x %.1f FPS x (1+%u/320) x (1+(%u-1)/4) x (1+%u/80) / 64", h.renderWidth,
                         h.renderHeight, in.fps, h.debris, h.balls, h.bricks);
+    drawReportNotice();
   }
   ImGui::End();
+}
+
+void MissionControl::drawReportNotice() {
+  // A region of fixed height at the bottom, its text wrapped at the panel's width: the notice neither widens the panel
+  // (anchored at its right edge, every control would move left under the mouse) nor lengthens it a frame late (an
+  // auto-sized window takes its size from the frame before, and at 480p on a software device a frame stays for
+  // seconds). A path too long for its lines is cut here; the HUD (with the panel hidden) and stdout show it whole.
+  ImGui::Separator();
+  const ImVec4 color = !report_ ? ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled)
+                       : report_->ok ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f)
+                                     : ImVec4(1.0f, 0.4f, 0.3f, 1.0f);
+  ImGui::BeginChild("##bug report notice", ImVec2(0.0f, ImGui::GetTextLineHeightWithSpacing() * 3.0f), false,
+                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  ImGui::PushStyleColor(ImGuiCol_Text, color);
+  if (report_) {
+    ImGui::TextWrapped("%s", report_->text.c_str());
+  } else {
+    const unsigned seconds = (limits::kWindowReportFrames - 1) * limits::kWindowReportSpacingTicks / limits::kTicksPerSecond;
+    ImGui::TextWrapped("Save bug report (F12): this tick and the last %u s as one .rreport file", seconds);
+  }
+  ImGui::PopStyleColor();
+  ImGui::TextDisabled(report_ && report_->ok ? "check it on any machine with `radiance report check` on that file"
+                                             : "that `radiance report check` reproduces on any machine");
+  ImGui::EndChild();
+  // Not a control: in --ui-layout once a report was tried, so that a test knows the panel has shown its notice.
+  if (report_) record("bug report notice");
 }
 
 void MissionControl::drawDialog(const std::function<void(const Command&)>& post) {
