@@ -20,6 +20,12 @@ add_test(NAME play.MissionControl
           $<TARGET_FILE:play_trace_inputs> $<TARGET_FILE:play_actions_test>)
 # Two benchmarks of 400 frames at 24x14 (the window's and `radiance bench`'s): about 90 s on 2 cores with lavapipe.
 set_tests_properties(play.MissionControl PROPERTIES TIMEOUT 1800)
+# The same with the window's benchmark at 96x54 (the quick preset's size): minutes on lavapipe, so `slow` (the gcc
+# build of tools/test.sh alone).
+add_test(NAME play.MissionControlBenchmarkAt96x54
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mission_control_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/mc96
+          $<TARGET_FILE:play_trace_inputs> $<TARGET_FILE:play_actions_test> 96x54)
+set_tests_properties(play.MissionControlBenchmarkAt96x54 PROPERTIES TIMEOUT 1800 LABELS slow)
 
 # In the sanitized build a window session ends with LeakSanitizer reporting 112 bytes in two allocations made inside
 # Mesa's X11 presentation code, a module the Vulkan loader has unloaded by exit (so LeakSanitizer can neither name nor

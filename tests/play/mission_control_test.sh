@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# tests/play/mission_control_test.sh RADIANCE OUT TRACE_INPUTS ACTIONS_TEST — Mission Control end to end on the default
+# tests/play/mission_control_test.sh RADIANCE OUT TRACE_INPUTS ACTIONS_TEST [BENCH_SIZE] — Mission Control end to end on the default
 # Vulkan device (lavapipe in CI) under Xvfb, driven only by xdotool clicks at the rectangles `--ui-layout` writes:
 #   1. every control of the action table is drawn where the layout says (the live panel, the dialog, the results)
 #   2. clicks on "no debris", the "ray steps" slider, "+1" and "RGB", then "quit": the written trace verifies and holds
 #      those changes, in that order, at their ticks; the config file is written, and a damaged one is ignored with a
 #      warning. Before "quit", "pause" then "Save bug report": a report in --report-dir of the paused tick (the trace's
 #      last) and the frames a second apart before it, that `report check` reproduces exactly; the panel says where
-#   3. "Launch Benchmark" -> custom, 24x14, every 6th tick (lavapipe renders a few frames a second), single run -> "Start": the three result files, verified; `radiance score`
+#   3. "Launch Benchmark" -> custom, BENCH_SIZE (24x14 unless given; the slow test runs 96x54), every 6th tick (lavapipe renders a few frames a second), single run -> "Start": the three result files, verified; `radiance score`
 #      re-scores the CSV to the JSON's score; `radiance bench` with the same settings gives the same result in every
 #      field but the times; "Open report" without xdg-open says so; a second benchmark cancelled with Esc keeps its
 #      files, marked incomplete
@@ -15,6 +15,7 @@ radiance=$(realpath "$1")
 out=$2
 inputs=$(realpath "$3")
 actions=$(realpath "$4")
+bench_size=${5:-24x14}
 rm -rf "$out"
 mkdir -p "$out"
 cd "$out"
@@ -149,14 +150,14 @@ wid=$(timeout 60 xdotool search --sync --name '^Radiance$' | head -1) || fail "n
 click "Launch Benchmark" 0.5 90
 click custom
 click "custom size (WxH)"
-xdotool type --delay 150 24x14; sleep 0.5  # the field selects all on activation: typing replaces it
+xdotool type --delay 150 "$bench_size"; sleep 0.5  # the field selects all on activation: typing replaces it
 click "dialog debris 80"
 click "frame step 6"
 click "dialog effects all"
 click "single run (40 s)"
 click Start
 rect "Cancel (Esc)" 60 >/dev/null
-grep -q "benchmark from the window (the same as \`radiance bench --preset default --size 24x14 " bench.log ||
+grep -q "benchmark from the window (the same as \`radiance bench --preset default --size $bench_size " bench.log ||
   fail "the dialog did not take the custom size: $(grep 'benchmark from the window' bench.log)"
 remember
 rect "Close results" 400 >/dev/null
@@ -177,17 +178,17 @@ timeout 90 tail --pid=$game -f /dev/null || fail "play did not quit"
 wait $game || { cat bench.log; fail "play exited $?"; }
 game=""
 grep -q "xdg-open is not installed" bench.log || fail "'Open report' without xdg-open: $(grep 'open report' bench.log)"
-grep -q "the same as \`radiance bench --preset default --size 24x14 --debris 80 --steps 72 --frame-step 6 --effects all --runs 1\`" bench.log ||
+grep -q "the same as \`radiance bench --preset default --size $bench_size --debris 80 --steps 72 --frame-step 6 --effects all --runs 1\`" bench.log ||
   fail "the window's benchmark command line: $(grep 'benchmark from the window' bench.log)"
 mapfile -t jsons < <(ls results/benchmark_*.json)
 [ ${#jsons[@]} -eq 2 ] || fail "wanted 2 results (finished, cancelled), found ${#jsons[@]}: $(ls results)"
 for f in "${jsons[@]}"; do for e in csv html; do [ -s "${f%.json}.$e" ] || fail "no ${f%.json}.$e"; done; done
-"$radiance" bench --preset default --size 24x14 --debris 80 --steps 72 --frame-step 6 --effects all --runs 1 -o cli >cli.log 2>&1 ||
+"$radiance" bench --preset default --size "$bench_size" --debris 80 --steps 72 --frame-step 6 --effects all --runs 1 -o cli >cli.log 2>&1 ||
   { cat cli.log; fail "radiance bench"; }
 cli=$(ls cli/benchmark_*.json)
-python3 - "${jsons[0]}" "${jsons[1]}" "$cli" "$radiance" <<'PY' || fail "the window's result differs from radiance bench"
+python3 - "${jsons[0]}" "${jsons[1]}" "$cli" "$radiance" "$bench_size" <<'PY' || fail "the window's result differs from radiance bench"
 import csv, json, subprocess, sys
-win, cancelled, cli, radiance = sys.argv[1:]
+win, cancelled, cli, radiance, size = sys.argv[1:]
 w, c, x = (json.load(open(p)) for p in (win, cancelled, cli))
 assert w["complete"] and w["verification"]["verified"], "window result not complete and verified"
 assert not c["complete"], "the cancelled result is not marked incomplete"
@@ -201,7 +202,7 @@ def rows(p):
     return [{k: v for k, v in r.items() if k in ("run", "time_s", "bricks", "debris", "balls", "frames")}
             for r in csv.DictReader(open(p.replace(".json", ".csv")))]
 assert rows(win) == rows(cli), "telemetry differs outside the times"
-out = subprocess.run([radiance, "score", "--telemetry", win.replace(".json", ".csv"), "--size", "24x14", "--json"],
+out = subprocess.run([radiance, "score", "--telemetry", win.replace(".json", ".csv"), "--size", size, "--json"],
                      check=True, capture_output=True, text=True).stdout
 rescored = json.loads(out)["score"]
 assert abs(rescored - w["score"]) <= 1e-9 * max(1.0, abs(w["score"])), f"re-scored {rescored} != {w['score']}"
