@@ -53,6 +53,10 @@ inline constexpr float kSettingKeyStep = 0.1f;  // brightness and glow per key p
 inline constexpr float kMaxBrightness = 10.0f;
 inline constexpr float kMaxGlow = 10.0f;
 
+// ---- Profiles (`render --profile`) -------------------------------------------------------------------------------
+inline constexpr std::uint32_t kProfileRepeats = 3;     // renders per truncated kernel: the fastest counts
+inline constexpr std::uint32_t kMaxProfileRepeats = 9;
+
 // ---- Time --------------------------------------------------------------------------------------------------------
 inline constexpr int kTicksPerSecond = 60;
 inline constexpr std::uint32_t kDefaultKeyframeInterval = 600;  // 10 s of game time

@@ -10,6 +10,7 @@
 
 #include <charconv>
 
+#include "base/check.h"
 #include "shade/shapes.h"
 
 namespace rad::frame {
@@ -26,6 +27,30 @@ std::string_view accuracyName(Accuracy a) { return a == Accuracy::Strict ? "stri
 std::uint32_t savingsOf(std::string_view effects) { return effects == "all" ? 0u : shade::SAVE_ALL; }
 std::string_view effectsName(std::uint32_t savings) { return savings == 0u ? "all" : "needed"; }
 
+std::string_view passName(Pass p) {
+  static constexpr std::string_view kNames[kPassCount] = {"physics", "shapes", "render", "bloom_down", "blur_x",
+                                                          "blur_y", "composite"};
+  return kNames[static_cast<std::size_t>(p)];
+}
+
+std::string_view stageName(std::uint32_t stage) {
+  static constexpr std::string_view kNames[shade::PROFILE_STAGES] = {
+      "primary", "normals", "key_light", "ball_light_1", "ball_light_2", "ball_light_3", "ball_light_4", "halos"};
+  CHECK(stage < shade::PROFILE_STAGES, "no such render stage");
+  return kNames[stage];
+}
+
+std::string_view counterName(std::uint32_t counter) {
+  static constexpr std::string_view kNames[shade::PROFILE_COUNTERS] = {"rays", "scene_evals", "bricks", "debris",
+                                                                       "balls", "cull_groups", "grid_words"};
+  CHECK(counter < shade::PROFILE_COUNTERS, "no such counter");
+  return kNames[counter];
+}
+
+bool stageExists(std::uint32_t stage, std::uint32_t lights) {
+  return stage < shade::STAGE_BALL_LIGHT || stage == shade::STAGE_HALOS || stage - shade::STAGE_BALL_LIGHT < lights;
+}
+
 Status checkOptions(const RenderOptions& o) {
   if (o.width < 1 || o.height < 1 || o.width > kMaxWidth || o.height > kMaxHeight) {
     return badInput(fmt::format("size {}x{} is outside 1x1..{}x{}", o.width, o.height, kMaxWidth, kMaxHeight));
@@ -38,6 +63,9 @@ Status checkOptions(const RenderOptions& o) {
   }
   if (!(o.hitEpsilon >= 1.0e-6f && o.hitEpsilon <= 0.1f)) {
     return badInput(fmt::format("hit epsilon {} is outside 1e-6..0.1", o.hitEpsilon));
+  }
+  if (o.profileRepeats < 1 || o.profileRepeats > limits::kMaxProfileRepeats) {
+    return badInput(fmt::format("profile repeats {} is outside 1..{}", o.profileRepeats, limits::kMaxProfileRepeats));
   }
   return success();
 }

@@ -5,10 +5,12 @@
 //   Options .......... size, march budgets, accuracy mode, threads, diagnostics
 //   Frames ........... which ticks to render (`A:B[:STEP]`), sizes and presets
 //   Frame ............ what a renderer hands back: HDR and display images, diagnostics, counts, timing
+//   Profile .......... time per pass; with RenderOptions::profile, time and counted work per render stage
 //   Frame sources .... the states to render, one per frame: a trace walk, or a live game (the play window)
 //   Renderer ......... the interface
 //   Scene packing .... sim state -> the std430 scene both back ends read (shared, so both see the same bytes)
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -54,6 +56,11 @@ struct RenderOptions {
   // Work the renderer may skip because it cannot change a bit of the frame (shade::SAVE_*): every saving by default;
   // 0 (`--effects all`) evaluates every object at every step and runs every pass: the full reference workload.
   std::uint32_t savings = shade::SAVE_ALL;
+  // `render --profile`: each frame also gets a Profile. The GPU renders the frame's render kernel again, truncated
+  // after each stage `profileRepeats` times, and once counting its work (the frame's own images and times stay those
+  // of its real render).
+  bool profile = false;
+  std::uint32_t profileRepeats = limits::kProfileRepeats;
 };
 Status checkOptions(const RenderOptions& options);
 
@@ -77,6 +84,34 @@ struct SceneCounts {
   std::uint32_t bricks = 0, balls = 0, debris = 0, lights = 0;
 };
 
+// ---- Profile -----------------------------------------------------------------------------------------------------
+
+// The passes of a frame, in the order they run. The GPU times each one's dispatches with timestamps (physics: the
+// frame's ticks, with the spawned particles' uploads; shapes: with the particles' copy for the physics check); the
+// CPU reference times its own passes (render: the shading pass; composite: with the display conversion).
+enum class Pass { Physics, Shapes, Render, BloomDown, BlurX, BlurY, Composite };
+inline constexpr std::size_t kPassCount = 7;
+std::string_view passName(Pass p);  // "physics", "shapes", "render", "bloom_down", "blur_x", "blur_y", "composite"
+using PassTimes = std::array<double, kPassCount>;  // ms per pass, indexed by Pass; 0 for a pass that did not run
+
+// Work counted in one stage of the render kernel, indexed by shade::COUNT_*.
+using StageWork = std::array<std::uint64_t, shade::PROFILE_COUNTERS>;
+std::string_view stageName(std::uint32_t stage);      // shade::STAGE_*: "primary", "normals", "key_light", ...
+std::string_view counterName(std::uint32_t counter);  // shade::COUNT_*: "rays", "scene_evals", "bricks", ...
+// Whether a frame with `lights` ball lights runs the stage at all (ball lights past the frame's own do not exist).
+bool stageExists(std::uint32_t stage, std::uint32_t lights);
+
+// The render kernel stage by stage. The times are not in-kernel timestamps: `truncatedMs[s]` is the GPU time of the
+// render kernel truncated after stage s (the fastest of RenderOptions::profileRepeats renders; the last stage's
+// kernel is the whole one), and `stageMs[s]` its difference from the previous existing stage's. Truncated kernels
+// may compile a little leaner than their part of the whole, and the times carry noise, so a small stage can come
+// out slightly negative. The counts are exact.
+struct Profile {
+  bool timed = false;  // stage times measured (the GPU back end); the CPU reference counts only
+  std::array<double, shade::PROFILE_STAGES> truncatedMs{}, stageMs{};
+  std::array<StageWork, shade::PROFILE_STAGES> work{};
+};
+
 struct Frame {
   std::uint32_t tick = 0;
   std::uint32_t width = 0, height = 0;
@@ -94,6 +129,8 @@ struct Frame {
   double startedMs = 0.0, finishedMs = 0.0;
   std::uint64_t rays = 0;             // primary and shadow rays
   std::uint64_t evals = 0;            // scene SDF evaluations
+  PassTimes passMs{};                 // the frame's own passes (their sum is at most `milliseconds`)
+  std::optional<Profile> profile;     // with RenderOptions::profile
 };
 std::uint64_t hashHdr(const Frame& f);
 std::uint64_t hashDisplay(const Frame& f);

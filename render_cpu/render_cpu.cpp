@@ -47,12 +47,15 @@ unsigned readFloatFlags() {
 }
 
 // Runs fn(x, y) for every pixel of a w x h image, tile by tile, with `binding` set on whichever thread runs a tile.
+// Each task starts its thread's work tally from zero (probes between frames count too) and adds it to the
+// binding's totals at the end: integer sums, so the order cannot matter.
 template <typename Fn>
 void forEachPixel(int w, int h, const shade::CpuBinding& binding, std::atomic<unsigned>& flags, Fn&& fn) {
   const int tilesX = (w + kTile - 1) / kTile;
   const int tilesY = (h + kTile - 1) / kTile;
   tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& range) {
     shade::tlBinding = binding;
+    shade::tlWork = {};
     clearFloatFlags();
     for (int tile = range.begin(); tile != range.end(); ++tile) {
       const int x0 = (tile % tilesX) * kTile;
@@ -62,11 +65,25 @@ void forEachPixel(int w, int h, const shade::CpuBinding& binding, std::atomic<un
       }
     }
     flags.fetch_or(readFloatFlags(), std::memory_order_relaxed);
+    if (binding.work != nullptr) binding.work->add(shade::tlWork);
   });
 }
 
+using Clock = std::chrono::steady_clock;
+
+double msBetween(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// The counts of a frame's shading pass as its profile (the CPU does not time stages).
+frame::Profile countedProfile(const shade::WorkTotals& work) {
+  frame::Profile p;
+  for (shade::uint s = 0; s < shade::PROFILE_STAGES; ++s) {
+    for (shade::uint c = 0; c < shade::PROFILE_COUNTERS; ++c) p.work[s][c] = work.stages[s][c].load();
+  }
+  return p;
+}
+
 CpuFrame renderInArena(const frame::PackedScene& scene, const frame::RenderOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   const int w = static_cast<int>(scene.data.frame.width);
   const int h = static_cast<int>(scene.data.frame.height);
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
@@ -85,7 +102,13 @@ CpuFrame renderInArena(const frame::PackedScene& scene, const frame::RenderOptio
   std::vector<vec3> hdr(n);
   std::atomic<unsigned> flags{0};
   std::atomic<std::uint64_t> rays{0}, evals{0};
-  const shade::CpuBinding binding = shade::sceneBinding(scene);
+  shade::WorkTotals work;
+  const shade::CpuBinding binding = shade::sceneBinding(scene, &work);
+  auto passMs = [&f, last = start](frame::Pass pass) mutable {
+    const auto now = Clock::now();
+    f.passMs[static_cast<std::size_t>(pass)] = msBetween(last, now);
+    last = now;
+  };
 
   // Pass 1: shade. Counts are summed per pixel into atomics: integer sums, so the order cannot matter.
   forEachPixel(w, h, binding, flags, [&](int x, int y) {
@@ -100,6 +123,8 @@ CpuFrame renderInArena(const frame::PackedScene& scene, const frame::RenderOptio
       f.steps[i] = static_cast<std::uint16_t>(r.steps);
     }
   });
+  passMs(frame::Pass::Render);
+  if (options.profile) f.profile = countedProfile(work);
 
   // Passes 2-4: bloom at half resolution, then composite into the HDR image.
   const float strength = scene.data.frame.bloomStrength;
@@ -110,10 +135,13 @@ CpuFrame renderInArena(const frame::PackedScene& scene, const frame::RenderOptio
     auto at = [](int x, int y, int width) { return static_cast<std::size_t>(y * width + x); };
     forEachPixel(hw, hh, shade::postBinding(hdr.data(), w), flags,
                  [&](int x, int y) { down[at(x, y, hw)] = shade::bloomDownsample(x, y, w, h); });
+    passMs(frame::Pass::BloomDown);
     forEachPixel(hw, hh, shade::postBinding(down.data(), hw), flags,
                  [&](int x, int y) { blurX[at(x, y, hw)] = shade::bloomBlur(x, y, hw, hh, 1, 0); });
+    passMs(frame::Pass::BlurX);
     forEachPixel(hw, hh, shade::postBinding(blurX.data(), hw), flags,
                  [&](int x, int y) { blurY[at(x, y, hw)] = shade::bloomBlur(x, y, hw, hh, 0, 1); });
+    passMs(frame::Pass::BlurY);
     forEachPixel(w, h, shade::postBinding(blurY.data(), hw), flags, [&](int x, int y) {
       vec3& c = hdr[at(x, y, w)];
       c = shade::bloomComposite(c, shade::bloomUpsample(x, y, hw, hh), strength);
@@ -122,7 +150,7 @@ CpuFrame renderInArena(const frame::PackedScene& scene, const frame::RenderOptio
 
   f.hdr.resize(n * 3);
   f.display.resize(n * 3);
-  forEachPixel(w, h, binding, flags, [&](int x, int y) {
+  forEachPixel(w, h, shade::CpuBinding{}, flags, [&](int x, int y) {
     const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
     const vec3 c = hdr[i];
     const glm::uvec3 d = shade::displayLevels(c);
@@ -133,11 +161,12 @@ CpuFrame renderInArena(const frame::PackedScene& scene, const frame::RenderOptio
     f.display[3 * i + 1] = static_cast<std::uint8_t>(d.y);
     f.display[3 * i + 2] = static_cast<std::uint8_t>(d.z);
   });
+  passMs(frame::Pass::Composite);
   f.rays = rays.load();
   f.evals = evals.load();
   out.floatFlags = flags.load();
-  const auto end = std::chrono::steady_clock::now();
-  f.milliseconds = std::chrono::duration<double, std::milli>(end - start).count();
+  const auto end = Clock::now();
+  f.milliseconds = msBetween(start, end);
   f.startedMs = std::chrono::duration<double, std::milli>(start.time_since_epoch()).count();
   f.finishedMs = std::chrono::duration<double, std::milli>(end.time_since_epoch()).count();
   return out;

@@ -6,7 +6,11 @@
 //   Recording ........ per frame: the ticks since the previous frame (the CPU sim steps, the physics kernel steps the
 //                      same debris on the GPU, spawned particles are appended), debris shapes, the render kernel in
 //                      bands (no submission long enough for a watchdog), bloom and composite
-//   Completion ....... the oldest slot's fence: timestamps, the GPU physics check, read back, the sink
+//   Profiles ......... `render --profile`: before the real render, the render kernel again, truncated after each
+//                      stage (a few times each), and once counting its work (specialization constants of the
+//                      same kernel)
+//   Completion ....... the oldest slot's fence: timestamps (per command buffer and per pass), the GPU physics check,
+//                      read back, the profile, the sink
 //
 // The CPU records frame N+1 while the GPU renders frame N, so the GPU never waits for the sim. Every command buffer
 // starts with one full compute/transfer barrier: the queue runs the frames strictly in order, and the shared buffers
@@ -15,8 +19,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
+#include <map>
 
 #include "base/check.h"
 #include "gpu_context.h"
@@ -29,10 +35,24 @@ namespace {
 using frame::Accuracy;
 
 enum Kernel { kPhysics, kShapes, kRender, kBloomDown, kBlurX, kBlurY, kComposite, kKernelCount };
-// A kernel's pipeline variants (specialization constants): render without culling (the full reference workload),
-// composite without bloom (strength 0 and the saving allowed).
-enum class Variant { Default, NoCulling, NoBloom };
-constexpr int kVariantCount = 3;
+// A kernel's pipeline variant: its specialization constants (radiance.comp). The defaults are the kernels as they
+// render frames; render without culling is the full reference workload, composite without bloom serves strength 0
+// with the saving allowed, and the truncated and counting render kernels serve profiles only.
+struct Variant {
+  bool bloom = true;                             // constant_id 0 (composite)
+  bool culling = true;                           // constant_id 1 (render)
+  std::uint32_t stopAfter = shade::STAGE_HALOS;  // constant_id 2 (render): truncated after this stage
+  bool countWork = false;                        // constant_id 3 (render): counts its work per stage
+  std::uint32_t key() const {
+    return std::uint32_t{bloom} | std::uint32_t{culling} << 1 | std::uint32_t{countWork} << 2 | stopAfter << 3;
+  }
+};
+// The specialization data of a Variant, in constant_id order.
+struct SpecData {
+  VkBool32 bloom, culling;
+  std::uint32_t stopAfter;
+  VkBool32 countWork;
+};
 constexpr int kBindings = static_cast<int>(shade::BINDING_COUNT);
 constexpr double kBandTargetMs = 100.0;  // aim for submissions far below any driver watchdog (typically 2 s)
 constexpr std::uint64_t kFenceTimeoutNs = 120ull * 1000 * 1000 * 1000;
@@ -89,17 +109,29 @@ enum Binding : int {
   kDisplayBuffer = shade::BINDING_DISPLAY,
   kCullBuffer = shade::BINDING_CULL,
   kGridBuffer = shade::BINDING_GRID,
+  kProfileBuffer = shade::BINDING_PROFILE,
 };
 bool perSlot(int binding) {
   return binding == kSceneBuffer || binding == kHdrBuffer || binding == kDiagBuffer || binding == kDisplayBuffer ||
-         binding == kCullBuffer || binding == kGridBuffer;
+         binding == kCullBuffer || binding == kGridBuffer || binding == kProfileBuffer;
 }
 
 // Two frames in flight on a real GPU. A CPU device (lavapipe) gets one: its "GPU" is the cores the recording thread
 // runs on, and a second frame in flight only adds contention (measured on 2 cores: 478 ms a frame against 319).
 constexpr std::uint32_t kFramesInFlight = 2;
-constexpr std::uint32_t kMaxCommandBuffers = 2 + (frame::kMaxHeight + 7) / 8;  // physics+shapes, bands, post
-constexpr std::uint32_t kMaxQueries = 2 * kMaxCommandBuffers;                    // a start and an end each
+constexpr std::uint32_t kMaxBands = (frame::kMaxHeight + 7) / 8;  // bands are whole 8-row tiles
+// The render kernel's runs in a frame: the real one, and in a profile one counting and repeats of one truncated
+// after each stage (the last stage's is the whole kernel), each stage after a warm-up dispatch (recordProfile).
+constexpr std::uint32_t renderRuns(std::uint32_t repeats) { return 2 + repeats * shade::PROFILE_STAGES; }
+constexpr std::uint32_t kMaxRenderRuns = renderRuns(limits::kMaxProfileRepeats);
+constexpr std::uint32_t kMaxWarmUps = shade::PROFILE_STAGES;
+// physics+shapes, bands, a profile's warm-ups, post
+constexpr std::uint32_t kMaxCommandBuffers = 2 + kMaxRenderRuns * kMaxBands + kMaxWarmUps;
+// A start and an end per command buffer, plus the end of the ticks (physics | shapes) and of each post pass (the
+// post command buffer's own end comes after the readback copies).
+constexpr std::uint32_t kExtraStamps = 5;
+constexpr std::uint32_t kMaxQueries = 2 * kMaxCommandBuffers + kExtraStamps;
+constexpr VkDeviceSize kProfileBytes = sizeof(std::uint32_t) * shade::PROFILE_WORDS;
 constexpr VkDeviceSize kParticleBytes = sizeof(sim::Particle);
 constexpr VkDeviceSize kMaxUpdateBytes = 65536 / kParticleBytes * kParticleBytes;  // vkCmdUpdateBuffer's limit
 
@@ -111,26 +143,48 @@ struct ReadbackLayout {
         size(pixels * 36 + kParticleBytes * shade::MAX_DEBRIS) {}
 };
 
+// Two timestamp queries: when a piece of recorded work started and when it had finished.
+struct Span {
+  std::uint32_t from = 0, to = 0;
+};
+using Spans = std::vector<Span>;
+
+// A profile's truncated renders: the stage they stop after, and each repeat's bands.
+struct TruncatedRun {
+  std::uint32_t stage = 0;
+  std::vector<Spans> repeats;
+};
+
 // What a submitted frame will be once its fence signals.
 struct PendingFrame {
   frame::Frame frame;                 // tick, size, counts and budget; images filled at completion
   std::uint32_t debris = 0;            // particles after the frame's ticks
   std::uint64_t expectedDebrisHash = 0;
   std::uint32_t ticks = 0;             // ticks the GPU physics stepped for this frame
-  std::uint32_t firstBand = 0, bands = 0;  // command buffers holding render bands
-  bool images = false, displayOnly = false, diagnostics = false, checkPhysics = false;
+  Spans commands;                      // the frame's own command buffers (a profile's extra renders excluded)
+  std::array<Spans, frame::kPassCount> passes;  // per frame::Pass (render: one span per band)
+  std::vector<TruncatedRun> truncated;  // a profile's truncated renders
+  bool images = false, displayOnly = false, diagnostics = false, checkPhysics = false, profiled = false;
+  Spans& pass(frame::Pass p) { return passes[static_cast<std::size_t>(p)]; }
 };
 
 struct Slot {
-  std::array<Buffer, kBindings> own{};  // the per-slot bindings (scene, hdr, diag, display)
+  std::array<Buffer, kBindings> own{};  // the per-slot bindings (scene, hdr, diag, display, cull, grid, profile)
   Buffer readback;
   VkDescriptorSet set = VK_NULL_HANDLE;
   std::vector<VkCommandBuffer> cmds;
   std::uint32_t used = 0;
   VkFence fence = VK_NULL_HANDLE;
   VkQueryPool queries = VK_NULL_HANDLE;
+  std::uint32_t queriesUsed = 0, queryBudget = 0;  // written, and reset for this frame
   bool pending = false;
   PendingFrame what;
+};
+
+// A command buffer being recorded, and the query of its start timestamp.
+struct Commands {
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  std::uint32_t start = 0;
 };
 
 class VulkanRenderer final : public GpuRenderer {
@@ -194,6 +248,9 @@ class VulkanRenderer final : public GpuRenderer {
       auto grid = ctx_->createBuffer(sizeof(std::uint32_t) * shade::GRID_WORDS, Memory::Host);
       if (!grid) return grid.error();
       s.own[kGridBuffer] = *grid;
+      auto profile = ctx_->createBuffer(kProfileBytes, Memory::Host);
+      if (!profile) return profile.error();
+      s.own[kProfileBuffer] = *profile;
     }
     // The particle and shape buffers never change size; the image buffers follow the frame size.
     auto shapes = ctx_->createBuffer(sizeof(shade::DebrisShape) * shade::MAX_DEBRIS, Memory::Device);
@@ -244,7 +301,7 @@ class VulkanRenderer final : public GpuRenderer {
   // Pipelines are built on first use: lavapipe compiles each one with LLVM (seconds for the render kernel) and a run
   // needs one variant of each.
   Result<VkPipeline> pipeline(Kernel k, Variant variant) {
-    VkPipeline& target = pipelines_[mode_][k][static_cast<int>(variant)];
+    VkPipeline& target = pipelines_[(std::uint64_t{variant.key()} * kKernelCount + k) * 2 + mode_];
     if (target != VK_NULL_HANDLE) return target;
     const SpirvModule spv = spirvFor(k, mode_ == 0 ? Accuracy::Strict : Accuracy::Fast, ctx_->info.roundingModeRteFloat32);
     VkShaderModuleCreateInfo si{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
@@ -252,11 +309,13 @@ class VulkanRenderer final : public GpuRenderer {
     si.pCode = spv.words;
     VkShaderModule module = VK_NULL_HANDLE;
     VK_CHECK(vkCreateShaderModule(dev(), &si, nullptr, &module));
-    // constant_id 0: BLOOM_ENABLED, 1: CULL_OBJECTS (radiance.comp)
-    const VkBool32 constants[2] = {variant == Variant::NoBloom ? VK_FALSE : VK_TRUE,
-                                   variant == Variant::NoCulling ? VK_FALSE : VK_TRUE};
-    const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}};
-    VkSpecializationInfo spec{2, entries, sizeof constants, constants};
+    // constant_id 0: BLOOM_ENABLED, 1: CULL_OBJECTS, 2: STOP_AFTER_STAGE, 3: COUNT_WORK (radiance.comp)
+    const SpecData constants{variant.bloom, variant.culling, variant.stopAfter, variant.countWork};
+    const VkSpecializationMapEntry entries[4] = {{0, offsetof(SpecData, bloom), sizeof(VkBool32)},
+                                                 {1, offsetof(SpecData, culling), sizeof(VkBool32)},
+                                                 {2, offsetof(SpecData, stopAfter), sizeof(std::uint32_t)},
+                                                 {3, offsetof(SpecData, countWork), sizeof(VkBool32)}};
+    VkSpecializationInfo spec{4, entries, sizeof constants, &constants};
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -345,11 +404,24 @@ class VulkanRenderer final : public GpuRenderer {
     return success();
   }
 
-  // The slot's next command buffer, begun, after a barrier and a start timestamp. Timestamps are written at the
-  // bottom of the pipe: the start one once everything before it has finished, so a command buffer's two stamps
-  // bracket its own work only.
-  Result<VkCommandBuffer> beginCommands(Slot& s) {
-    // Bands are whole 8-row tiles, so even a 4K frame in 8-row bands fits.
+  // The slot's next timestamp. Timestamps are written at the bottom of the pipe, once everything recorded before
+  // them has finished, so two stamps bracket the work recorded between them.
+  std::uint32_t stamp(Slot& s, VkCommandBuffer c) {
+    CHECK(s.queriesUsed < s.queryBudget, "a frame writes more timestamps than it reset");
+    vkCmdWriteTimestamp(c, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries, s.queriesUsed);
+    return s.queriesUsed++;
+  }
+
+  // The timestamps a frame can write with the current band height: what its first command buffer resets.
+  std::uint32_t queriesNeeded(const frame::RenderOptions& options) const {
+    const std::uint32_t runs = options.profile ? renderRuns(options.profileRepeats) : 1;
+    const std::uint32_t warmUps = options.profile ? kMaxWarmUps : 0;
+    return 2 * (2 + runs * groups(options.height, bandRows_) + warmUps) + kExtraStamps;
+  }
+
+  // The slot's next command buffer, begun, after a barrier and a start timestamp (so that its stamps bracket its own
+  // work only).
+  Result<Commands> beginCommands(Slot& s) {
     CHECK(s.used < kMaxCommandBuffers, "a frame needs more command buffers than the renderer keeps");
     if (s.used == s.cmds.size()) {
       VkCommandBufferAllocateInfo ca{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
@@ -365,16 +437,15 @@ class VulkanRenderer final : public GpuRenderer {
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(c, &bi));
-    if (s.used == 1) vkCmdResetQueryPool(c, s.queries, 0, kMaxQueries);
+    if (s.used == 1) vkCmdResetQueryPool(c, s.queries, 0, s.queryBudget);
     barrier(c);
-    vkCmdWriteTimestamp(c, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries, 2 * (s.used - 1));
-    return c;
+    return Commands{c, stamp(s, c)};
   }
 
-  Status endCommands(const Slot& s, VkCommandBuffer c) {
-    vkCmdWriteTimestamp(c, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries, 2 * (s.used - 1) + 1);
-    VK_CHECK(vkEndCommandBuffer(c));
-    return success();
+  Result<Span> endCommands(Slot& s, const Commands& c) {
+    const std::uint32_t end = stamp(s, c.cmd);
+    VK_CHECK(vkEndCommandBuffer(c.cmd));
+    return Span{c.start, end};
   }
 
   // Appends debris[from..] to the GPU's particles through the command stream (the buffer may be in use by
@@ -405,29 +476,43 @@ class VulkanRenderer final : public GpuRenderer {
                  static_cast<unsigned long long>(worst), f.maxSteps, f.shadowSteps, f.debrisCount);
   }
 
-  // One frame into `s`: the ticks since the previous frame (CPU and GPU physics), shapes, the render bands, bloom,
-  // composite and the copies the host will read. False when the source has no more frames (nothing recorded).
+  // One frame into `s`: the ticks since the previous frame (CPU and GPU physics), shapes, a profile's extra renders,
+  // the render bands, bloom, composite and the copies the host will read. False when the source has no more frames
+  // (nothing recorded).
   Result<bool> recordFrame(Slot& s, frame::FrameSource& frames, const frame::RenderOptions& options) {
     s.used = 0;
+    s.queriesUsed = 0;
+    s.queryBudget = queriesNeeded(options);
     PendingFrame& p = s.what;
     p = PendingFrame{};
     auto c = beginCommands(s);
     if (!c) return c.error();
-    auto advanced = recordTicks(s, *c, frames);
+    auto advanced = recordTicks(s, c->cmd, frames);
     if (!advanced) return advanced.error();
     if (*advanced == frame::Advance::End) {
-      VK_CHECK(vkEndCommandBuffer(*c));
+      VK_CHECK(vkEndCommandBuffer(c->cmd));
       s.used = 0;
       return false;
     }
+    const std::uint32_t ticked = stamp(s, c->cmd);
+    p.pass(frame::Pass::Physics).push_back({c->start, ticked});
     const sim::State& state = frames.state();
     const frame::PackedScene scene = frame::packScene(state, frames.settings(), options);
     warnAboutLoopCap(scene.data.frame);
-    uploadScene(s, scene);
+    uploadScene(s, scene, options.profile);
     const FrameSize size{options.width, options.height};
-    if (auto e = recordShapes(s, *c, state, size); !e) return e.error();
-    if (auto e = endCommands(s, *c); !e) return e.error();
-    if (auto e = recordBands(s, scene.data.frame, size); !e) return e.error();
+    if (auto e = recordShapes(s, c->cmd, state, size); !e) return e.error();
+    auto first = endCommands(s, *c);
+    if (!first) return first.error();
+    p.pass(frame::Pass::Shapes).push_back({ticked, first->to});
+    p.commands.push_back(*first);
+    if (options.profile) {
+      if (auto e = recordProfile(s, scene.data.frame, size, options.profileRepeats); !e) return e.error();
+    }
+    auto bands = recordBands(s, size, renderVariant(scene.data.frame));
+    if (!bands) return bands.error();
+    p.commands.insert(p.commands.end(), bands->begin(), bands->end());
+    p.pass(frame::Pass::Render) = std::move(*bands);
     if (auto e = recordPost(s, scene.data.frame, size, options); !e) return e.error();
 
     frame::Frame& f = p.frame;
@@ -446,7 +531,7 @@ class VulkanRenderer final : public GpuRenderer {
       if (report.debrisKept > 0) {
         barrier(c);
         const Push push = physicsPush(report.debrisKept, report.debrisPaddleX);
-        if (auto e = dispatch(c, s, kPhysics, Variant::Default, push, groups(report.debrisKept, 64), 1); !e) return e;
+        if (auto e = dispatch(c, s, kPhysics, Variant{}, push, groups(report.debrisKept, 64), 1); !e) return e;
       }
       if (after.debris.size() > report.debrisKept) {
         barrier(c);
@@ -462,11 +547,13 @@ class VulkanRenderer final : public GpuRenderer {
     return advanced;
   }
 
-  // The slot's previous frame is complete: its host-visible inputs can be overwritten.
-  static void uploadScene(Slot& s, const frame::PackedScene& scene) {
+  // The slot's previous frame is complete: its host-visible inputs can be overwritten (and a profile's counts
+  // cleared: the counting kernel adds to them).
+  static void uploadScene(Slot& s, const frame::PackedScene& scene, bool profile) {
     std::memcpy(s.own[kSceneBuffer].mapped, &scene.data, sizeof scene.data);
     std::memcpy(s.own[kCullBuffer].mapped, scene.cull.data(), scene.cull.size() * sizeof(shade::CullBounds));
     std::memcpy(s.own[kGridBuffer].mapped, scene.grid.data(), scene.grid.size() * sizeof(std::uint32_t));
+    if (profile) std::memset(s.own[kProfileBuffer].mapped, 0, kProfileBytes);
   }
 
   // Debris shapes from the GPU's own particles (the physics kernel's output), and a copy of those particles for the
@@ -477,7 +564,7 @@ class VulkanRenderer final : public GpuRenderer {
     p.debris = particles;
     barrier(c);
     if (particles == 0) return success();
-    if (auto e = dispatch(c, s, kShapes, Variant::Default, shapesPush(particles), groups(particles, 64), 1); !e) return e;
+    if (auto e = dispatch(c, s, kShapes, Variant{}, shapesPush(particles), groups(particles, 64), 1); !e) return e;
     p.checkPhysics = true;
     const VkBufferCopy region{0, ReadbackLayout(size.pixels()).debris, particles * kParticleBytes};
     vkCmdCopyBuffer(c, shared_[kParticlesBuffer].buffer, s.readback.buffer, 1, &region);
@@ -485,62 +572,116 @@ class VulkanRenderer final : public GpuRenderer {
     return success();
   }
 
-  // The render kernel in bands of whole 8-row tiles, one command buffer each.
-  Status recordBands(Slot& s, const shade::FrameParams& f, FrameSize size) {
-    const Variant variant = shade::cullingAllowed(f) ? Variant::Default : Variant::NoCulling;
-    s.what.firstBand = s.used;
+  static Variant renderVariant(const shade::FrameParams& f) {
+    Variant v;
+    v.culling = shade::cullingAllowed(f);
+    return v;
+  }
+
+  // The render kernel in bands of whole 8-row tiles, one command buffer each: their spans.
+  Result<Spans> recordBands(Slot& s, FrameSize size, Variant variant) {
+    Spans spans;
     for (std::uint32_t row = 0; row < size.height; row += bandRows_) {
       auto band = beginCommands(s);
       if (!band) return band.error();
       const std::uint32_t rows = std::min(bandRows_, size.height - row);
-      if (auto e = dispatch(*band, s, kRender, variant, bandPush(row), groups(size.width, 8), groups(rows, 8)); !e) {
-        return e;
+      if (auto e = dispatch(band->cmd, s, kRender, variant, bandPush(row), groups(size.width, 8), groups(rows, 8)); !e) {
+        return e.error();
       }
-      if (auto e = endCommands(s, *band); !e) return e;
-      ++s.what.bands;
+      auto span = endCommands(s, *band);
+      if (!span) return span.error();
+      spans.push_back(*span);
     }
+    return spans;
+  }
+
+  // lavapipe compiles a pipeline's machine code at its first dispatch, inside that dispatch's timestamps (seconds
+  // for the render kernel): a profile runs each render variant it times over one workgroup first, untimed.
+  Status warmUp(Slot& s, Variant variant) {
+    auto c = beginCommands(s);
+    if (!c) return c.error();
+    if (auto e = dispatch(c->cmd, s, kRender, variant, bandPush(0), 1, 1); !e) return e;
+    auto span = endCommands(s, *c);  // belongs to no pass and not to the frame's time
+    if (!span) return span.error();
+    return success();
+  }
+
+  // A profile's extra renders of the frame, recorded before the real one (which then overwrites their images): for
+  // each stage the frame has, `repeats` renders with the kernel truncated after it (the last stage's: the whole
+  // kernel), then one counting the work of every stage (into the profile buffer, which uploadScene cleared; its time
+  // is not reported, so it needs no warm-up).
+  Status recordProfile(Slot& s, const shade::FrameParams& f, FrameSize size, std::uint32_t repeats) {
+    for (std::uint32_t stage = 0; stage < shade::PROFILE_STAGES; ++stage) {
+      if (!frame::stageExists(stage, f.lightCount)) continue;
+      Variant truncated = renderVariant(f);
+      truncated.stopAfter = stage;
+      if (auto e = warmUp(s, truncated); !e) return e;
+      TruncatedRun& run = s.what.truncated.emplace_back(TruncatedRun{stage, {}});
+      for (std::uint32_t r = 0; r < repeats; ++r) {
+        auto bands = recordBands(s, size, truncated);
+        if (!bands) return bands.error();
+        run.repeats.push_back(std::move(*bands));
+      }
+    }
+    Variant counting = renderVariant(f);
+    counting.countWork = true;
+    auto bands = recordBands(s, size, counting);
+    if (!bands) return bands.error();
+    s.what.profiled = true;
     return success();
   }
 
   // Bloom (when the frame needs it), composite, and the copies of the images the host reads.
+  // Each pass's span runs from the previous pass's end stamp (the first from the command buffer's start) to its own.
   Status recordPost(Slot& s, const shade::FrameParams& f, FrameSize size, const frame::RenderOptions& options) {
-    auto post = beginCommands(s);
-    if (!post) return post.error();
+    auto begun = beginCommands(s);
+    if (!begun) return begun.error();
+    const VkCommandBuffer post = begun->cmd;
+    PendingFrame& p = s.what;
+    std::uint32_t from = begun->start;
     const std::uint32_t hw = shade::halfSize(size.width), hh = shade::halfSize(size.height);
     const bool bloom = shade::bloomPassesNeeded(f);
     if (bloom) {
-      for (Kernel k : {kBloomDown, kBlurX, kBlurY}) {
-        if (auto e = dispatch(*post, s, k, Variant::Default, bandPush(0), groups(hw, 8), groups(hh, 8)); !e) return e;
-        barrier(*post);
+      for (auto [k, pass] : {std::pair{kBloomDown, frame::Pass::BloomDown}, std::pair{kBlurX, frame::Pass::BlurX},
+                             std::pair{kBlurY, frame::Pass::BlurY}}) {
+        if (auto e = dispatch(post, s, k, Variant{}, bandPush(0), groups(hw, 8), groups(hh, 8)); !e) return e;
+        barrier(post);
+        const std::uint32_t to = stamp(s, post);
+        p.pass(pass).push_back({from, to});
+        from = to;
       }
     }
-    const Variant composite = bloom ? Variant::Default : Variant::NoBloom;
-    if (auto e = dispatch(*post, s, kComposite, composite, bandPush(0), groups(size.width, 8), groups(size.height, 8));
+    Variant composite;
+    composite.bloom = bloom;
+    if (auto e = dispatch(post, s, kComposite, composite, bandPush(0), groups(size.width, 8), groups(size.height, 8));
         !e) {
       return e;
     }
-    PendingFrame& p = s.what;
+    p.pass(frame::Pass::Composite).push_back({from, stamp(s, post)});
     p.images = options.images;
     p.displayOnly = options.displayOnly;
     p.diagnostics = options.diagnostics && !options.displayOnly;
     if (p.images) {
-      barrier(*post);
+      barrier(post);
       const ReadbackLayout layout(size.pixels());
       const VkDeviceSize pixels = size.pixels();
       const VkBufferCopy hdr{0, layout.hdr, pixels * 16}, diag{0, layout.diag, pixels * 16},
           display{0, layout.display, pixels * 4};
       if (!p.displayOnly) {
-        vkCmdCopyBuffer(*post, s.own[kHdrBuffer].buffer, s.readback.buffer, 1, &hdr);
-        vkCmdCopyBuffer(*post, s.own[kDiagBuffer].buffer, s.readback.buffer, 1, &diag);
+        vkCmdCopyBuffer(post, s.own[kHdrBuffer].buffer, s.readback.buffer, 1, &hdr);
+        vkCmdCopyBuffer(post, s.own[kDiagBuffer].buffer, s.readback.buffer, 1, &diag);
       }
-      vkCmdCopyBuffer(*post, s.own[kDisplayBuffer].buffer, s.readback.buffer, 1, &display);
+      vkCmdCopyBuffer(post, s.own[kDisplayBuffer].buffer, s.readback.buffer, 1, &display);
     }
     VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     toHost.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
     toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vkCmdPipelineBarrier(*post, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+    vkCmdPipelineBarrier(post, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                          VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0, nullptr, 0, nullptr);
-    return endCommands(s, *post);
+    auto span = endCommands(s, *begun);
+    if (!span) return span.error();
+    p.commands.push_back(*span);
+    return success();
   }
 
   // Each command buffer is its own submission (a watchdog judges submissions); the fence follows the last.
@@ -566,21 +707,69 @@ class VulkanRenderer final : public GpuRenderer {
     return success();
   }
 
+  // The GPU time of the spans, in ms.
+  double spanMs(const Spans& spans) const {
+    double total = 0.0;
+    for (const Span& sp : spans) total += static_cast<double>(stamps_[sp.to] - stamps_[sp.from]);
+    return total * ctx_->info.timestampPeriodNs / 1.0e6;
+  }
+
+  // Keep each submission well inside a watchdog: shrink bands of heavy frames, grow bands of light ones.
+  void adaptBands(const Spans& bands) {
+    double slowest = 0.0;
+    for (const Span& band : bands) slowest = std::max(slowest, spanMs({band}));
+    if (slowest > kBandTargetMs && bandRows_ > 8) bandRows_ = std::max(8u, bandRows_ / 2);
+    else if (slowest < kBandTargetMs / 4 && bandRows_ < 4096) bandRows_ *= 2;
+  }
+
+  // The frame's times: the sum of its own command buffers, each pass's spans, and the GPU clock at its start and end.
+  void timeFrame(PendingFrame& p) {
+    frame::Frame& f = p.frame;
+    f.milliseconds = spanMs(p.commands);
+    for (std::size_t k = 0; k < frame::kPassCount; ++k) f.passMs[k] = spanMs(p.passes[k]);
+    const double period = ctx_->info.timestampPeriodNs / 1.0e6;
+    f.startedMs = static_cast<double>(stamps_[p.commands.front().from]) * period;
+    f.finishedMs = static_cast<double>(stamps_[p.commands.back().to]) * period;
+  }
+
+  // The profile: each stage's truncated render time (the fastest repeat: interference only ever adds time) and its
+  // difference from the stage before, and the counting render's 64-bit sums.
+  frame::Profile profileOf(const PendingFrame& p, const Slot& s) const {
+    frame::Profile out;
+    out.timed = true;
+    for (const TruncatedRun& run : p.truncated) {
+      double fastest = spanMs(run.repeats.front());
+      for (const Spans& bands : run.repeats) fastest = std::min(fastest, spanMs(bands));
+      out.truncatedMs[run.stage] = fastest;
+    }
+    double previous = 0.0;
+    for (std::uint32_t stage = 0; stage < shade::PROFILE_STAGES; ++stage) {
+      if (!frame::stageExists(stage, p.frame.counts.lights)) {
+        out.truncatedMs[stage] = previous;  // a stage the frame does not have costs nothing
+        continue;
+      }
+      out.stageMs[stage] = out.truncatedMs[stage] - previous;
+      previous = out.truncatedMs[stage];
+    }
+    const auto* words = static_cast<const std::uint32_t*>(s.own[kProfileBuffer].mapped);
+    for (std::uint32_t stage = 0; stage < shade::PROFILE_STAGES; ++stage) {
+      for (std::uint32_t c = 0; c < shade::PROFILE_COUNTERS; ++c) {
+        const std::uint32_t w = shade::profileWord(stage, c);
+        out.work[stage][c] = std::uint64_t{words[w]} | std::uint64_t{words[w + 1]} << 32;
+      }
+    }
+    return out;
+  }
+
   Status complete(Slot& s, const frame::FrameSink& sink) {
     if (auto w = waitFor(s); !w) return w;
     PendingFrame& p = s.what;
-    std::array<std::uint64_t, kMaxQueries> stamps{};
-    VK_CHECK(vkGetQueryPoolResults(dev(), s.queries, 0, 2 * s.used, sizeof(std::uint64_t) * 2 * s.used, stamps.data(),
-                                   sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-    const auto ms = [&](std::uint32_t i) {
-      return static_cast<double>(stamps[2 * i + 1] - stamps[2 * i]) * ctx_->info.timestampPeriodNs / 1.0e6;
-    };
-    double total = 0.0, slowestBand = 0.0;
-    for (std::uint32_t i = 0; i < s.used; ++i) total += ms(i);
-    for (std::uint32_t i = p.firstBand; i < p.firstBand + p.bands; ++i) slowestBand = std::max(slowestBand, ms(i));
-    // Keep each submission well inside a watchdog: shrink bands of heavy frames, grow bands of light ones.
-    if (slowestBand > kBandTargetMs && bandRows_ > 8) bandRows_ = std::max(8u, bandRows_ / 2);
-    else if (slowestBand < kBandTargetMs / 4 && bandRows_ < 4096) bandRows_ *= 2;
+    stamps_.resize(s.queriesUsed);
+    VK_CHECK(vkGetQueryPoolResults(dev(), s.queries, 0, s.queriesUsed, sizeof(std::uint64_t) * s.queriesUsed,
+                                   stamps_.data(), sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    adaptBands(p.pass(frame::Pass::Render));
+    timeFrame(p);
+    if (p.profiled) p.frame.profile = profileOf(p, s);
 
     const ReadbackLayout layout(VkDeviceSize{p.frame.width} * p.frame.height);
     const auto* bytes = static_cast<const std::uint8_t*>(s.readback.mapped);
@@ -593,10 +782,6 @@ class VulkanRenderer final : public GpuRenderer {
       }
     }
     physicsTicks_ += p.ticks;
-    p.frame.milliseconds = total;
-    const double period = ctx_->info.timestampPeriodNs / 1.0e6;
-    p.frame.startedMs = static_cast<double>(stamps[0]) * period;
-    p.frame.finishedMs = static_cast<double>(stamps[2 * s.used - 1]) * period;
     if (p.images) readBack(bytes, layout, p);
     return sink(p.frame);
   }
@@ -642,10 +827,8 @@ class VulkanRenderer final : public GpuRenderer {
   void destroy() {
     if (ctx_ == nullptr || dev() == VK_NULL_HANDLE) return;
     vkDeviceWaitIdle(dev());
-    for (auto& mode : pipelines_) {
-      for (auto& variants : mode) {
-        for (VkPipeline p : variants) if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
-      }
+    for (const auto& [key, p] : pipelines_) {
+      if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
     }
     for (Buffer& b : shared_) ctx_->destroyBuffer(b);
     for (Slot& s : slots_) {
@@ -666,7 +849,8 @@ class VulkanRenderer final : public GpuRenderer {
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   VkCommandPool commandPool_ = VK_NULL_HANDLE;
-  VkPipeline pipelines_[2][kKernelCount][kVariantCount] = {};  // [strict, fast][kernel][variant]
+  std::map<std::uint64_t, VkPipeline> pipelines_;  // by variant, kernel and mode (strict, fast): see pipeline()
+  std::vector<std::uint64_t> stamps_;               // the completing frame's timestamps
   std::array<Buffer, kBindings> shared_{};  // the shared bindings (shapes, particles, bloom)
   std::array<Slot, kFramesInFlight> slots_{};
   std::uint32_t width_ = 0, height_ = 0;

@@ -6,6 +6,7 @@
 //   Savings .......... the SAVE_* bits and the questions both hosts ask of them
 //   Bindings ......... storage-buffer binding numbers and the push-constant block of every kernel
 //   Packing .......... how a kernel packs its diagnostics and display pixels, and how a host unpacks them
+//   Profiling ........ the render kernel's stages and the work counted per stage (`radiance render --profile`)
 //   Accessors ........ the functions the shared headers read the scene through; each host defines them (GLSL:
 //                      storage-buffer reads; C++: a thread-local binding to the frame being rendered)
 //
@@ -143,7 +144,8 @@ SHADE_CONST uint BINDING_BLOOM_B = 6u;
 SHADE_CONST uint BINDING_DISPLAY = 7u;    // uint per pixel: packDisplay
 SHADE_CONST uint BINDING_CULL = 8u;       // CullBounds[BRICK_GROUPS + DEBRIS_GROUPS]
 SHADE_CONST uint BINDING_GRID = 9u;       // uint[GRID_WORDS]
-SHADE_CONST uint BINDING_COUNT = 10u;
+SHADE_CONST uint BINDING_PROFILE = 10u;   // uint[PROFILE_WORDS]: the work counted (the counting variant only)
+SHADE_CONST uint BINDING_COUNT = 11u;
 
 // The push constants of every kernel (16 bytes). The frame's size, bloom strength and every other per-frame value
 // come from FrameParams alone, so a kernel's bounds check and its camera mapping cannot disagree.
@@ -180,6 +182,38 @@ SHADE_FN vec3 unpackColour(uint c) {
   return vec3(float(channelOf(c, 0u)), float(channelOf(c, 1u)), float(channelOf(c, 2u))) * 0.003921569f;
 }
 
+// ---- Profiling ---------------------------------------------------------------------------------------------------
+
+// The render kernel's stages, in the order a pixel runs them (shadePixel). A pixel reports the end of each stage it
+// reaches through profileStageEnd; a profile truncates the kernel after each stage in turn and times the
+// differences (docs/PERFORMANCE.md), and counts the work each stage did.
+SHADE_CONST uint STAGE_PRIMARY = 0u;     // the primary ray's march
+SHADE_CONST uint STAGE_NORMALS = 1u;     // the surface normal at a hit (four scene evaluations)
+SHADE_CONST uint STAGE_KEY_LIGHT = 2u;   // the hit's material, the key light's soft shadow and its shading
+SHADE_CONST uint STAGE_BALL_LIGHT = 3u;  // + i: ball light i's soft shadow and shading (i < MAX_BALL_LIGHTS)
+SHADE_CONST uint STAGE_LAST_LIGHT = STAGE_BALL_LIGHT + MAX_BALL_LIGHTS - 1u;  // every pixel ends it, lit or not
+SHADE_CONST uint STAGE_HALOS = STAGE_LAST_LIGHT + 1u;  // the ball halos along the primary ray: the kernel's end
+SHADE_CONST uint PROFILE_STAGES = STAGE_HALOS + 1u;
+
+// The work counted per stage: what the cost model multiplies (docs/PERFORMANCE.md). Objects are counted where the
+// scene is read (the accessors below), so a count is an object tested, after group culling, the debris grid and
+// its floor: a bound test and, unless that culls it, a distance evaluation (without culling every tested object is
+// evaluated). Stages also count the reads of their own shading (the hit object, each ball light, the halos' balls).
+SHADE_CONST uint COUNT_RAYS = 0u;         // pixels whose stage evaluated the scene: rays (STAGE_NORMALS: normals)
+SHADE_CONST uint COUNT_SCENE_EVALS = 1u;  // scene evaluations: march steps, four per normal, shadow steps
+SHADE_CONST uint COUNT_BRICKS = 2u;       // live bricks tested
+SHADE_CONST uint COUNT_DEBRIS = 3u;       // debris tested
+SHADE_CONST uint COUNT_BALLS = 4u;        // balls tested
+SHADE_CONST uint COUNT_CULL_GROUPS = 5u;  // culling groups tested (savings only)
+SHADE_CONST uint COUNT_GRID_WORDS = 6u;   // debris-grid words read (savings only)
+SHADE_CONST uint PROFILE_COUNTERS = 7u;
+// The counting variant's buffer: per stage, per counter, a 64-bit sum as its low and high words.
+SHADE_CONST uint PROFILE_WORDS = 2u * PROFILE_COUNTERS * PROFILE_STAGES;
+
+SHADE_FN uint profileWord(uint stage, uint counter) {
+  return 2u * (stage * PROFILE_COUNTERS + counter);
+}
+
 // ---- Accessors ---------------------------------------------------------------------------------------------------
 
 // Declared here, defined by each host before it includes scene.h / post.h (GLSL takes prototypes; C++ declares them
@@ -192,6 +226,10 @@ SHADE_ACCESSOR CullBounds sceneCullBounds(uint group);
 SHADE_ACCESSOR uint sceneGridWord(uint i);
 SHADE_ACCESSOR bool sceneCulling();            // whether this frame culls (GPU: the render variant's constant)
 SHADE_ACCESSOR vec3 postInput(int x, int y);   // the current post pass's input image (coordinates clamped)
+// A pixel has finished `stage` (STAGE_*) with `sceneEvals` scene evaluations: a counting host books the work counted
+// since the previous call to that stage. True when the kernel is truncated after `stage` (a profile's timing
+// variants, GPU only): the pixel then writes what it has and stops. False in every kernel that renders frames.
+SHADE_ACCESSOR bool profileStageEnd(uint stage, uint sceneEvals);
 
 SHADE_END
 

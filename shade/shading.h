@@ -139,12 +139,18 @@ SHADE_FN Lighting lightSurface(vec3 p, vec3 n, vec3 v, Surface s, float noise, F
     PRECISE vec3 key = vec3(1.0f, 0.95f, 0.88f) * (k * 0.6f);
     L.radiance = L.radiance + s.albedo * key * lambert + key * (s.shininess * specular32(n, l, v));
   }
+  if (profileStageEnd(STAGE_KEY_LIGHT, L.evals)) {
+    return L;
+  }
 
   for (uint i = 0u; i < f.lightCount; i++) {
     Lighting b = ballLight(sceneBall(i), p, origin, n, v, s, noise, f);
     L.radiance = L.radiance + b.radiance;
     L.evals = L.evals + b.evals;
     L.rays = L.rays + b.rays;
+    if (profileStageEnd(STAGE_BALL_LIGHT + i, b.evals)) {
+      break;
+    }
   }
   return L;
 }
@@ -184,6 +190,8 @@ SHADE_FN vec3 cameraRay(vec2 uv) {
 }
 
 // One pixel: the primary ray, its shading and halos. Pure function of (x, y) and the scene.
+// At the end of each stage (STAGE_*) a profile's truncated kernel stops and writes what it has computed so far, so
+// that no compiler can drop the stage's work (shade/contract.h, profileStageEnd); every other kernel runs through.
 SHADE_FN PixelResult shadePixel(uint x, uint y) {
   FrameParams f = sceneFrame();
   vec2 uv = pixelUv(x, y, f);
@@ -199,11 +207,19 @@ SHADE_FN PixelResult shadePixel(uint x, uint y) {
   r.depth = MARCH_ESCAPE;
   r.material = MAT_NONE;
   PRECISE vec3 colour = background(w);
+  if (profileStageEnd(STAGE_PRIMARY, m.steps)) {
+    r.hdr = colour;
+    return r;
+  }
   if (m.hit) {
     PRECISE vec3 p = ro + rd * m.t;
     vec3 v = vec3(-rd.x, -rd.y, -rd.z);
     vec3 n = sceneNormal(p, v);
     r.evals = r.evals + 4u;
+    if (profileStageEnd(STAGE_NORMALS, 4u)) {
+      r.hdr = n;
+      return r;
+    }
     Surface s = surfaceAt(m.nearest, p, n, v, m.t, f);
     Lighting L = lightSurface(p, n, v, s, pixelNoise(x, y, f.frameIndex), f);
     r.evals = r.evals + L.evals;
@@ -212,8 +228,13 @@ SHADE_FN PixelResult shadePixel(uint x, uint y) {
     r.depth = m.t;
     r.material = m.nearest.material;
   }
+  if (profileStageEnd(STAGE_LAST_LIGHT, 0u)) {
+    r.hdr = colour;
+    return r;
+  }
   PRECISE float haloEnd = m.hit ? m.t : MARCH_ESCAPE;
   r.hdr = colour + ballHalos(ro, rd, haloEnd, f);
+  profileStageEnd(STAGE_HALOS, 0u);
   return r;
 }
 

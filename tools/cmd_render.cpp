@@ -1,5 +1,6 @@
 // tools/cmd_render.cpp — `radiance render`: frames of a trace to OpenEXR (linear HDR) and PNG (display), diagnostic
-// images on request, and render.json with per-frame hashes, timings and scene counts.
+// images on request, and render.json with per-frame hashes, timings and scene counts; with --profile, each frame's
+// time per pass and per render stage and the work counted per stage, as a table and in render.json.
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -21,6 +22,8 @@ struct RenderCommandArgs {
   RenderArgs render;
   bool diagnostics = false;
   bool noExr = false;
+  bool profile = false;
+  std::uint32_t profileRepeats = limits::kProfileRepeats;
   std::string output = std::string(kDefaultOutputRoot) + "/render";
 };
 
@@ -77,10 +80,64 @@ Status writeFrameFiles(const std::string& dir, const frame::Frame& f, const Rend
   return success();
 }
 
+// ---- Profile -------------------------------------------------------------------------------------------------------
+
+constexpr const char* kStageTimesNote =
+    "stage ms: differences between renders of the frame with the render kernel truncated after each stage (the "
+    "fastest of --profile-repeats renders each; the last stage's kernel is the whole one), not in-kernel timestamps. "
+    "Counts are exact; objects = bricks + debris + balls tested";
+
+std::uint64_t objectsTested(const frame::StageWork& w) {
+  return w[shade::COUNT_BRICKS] + w[shade::COUNT_DEBRIS] + w[shade::COUNT_BALLS];
+}
+
+json passesJson(const frame::PassTimes& ms) {
+  json j = json::object();
+  for (std::size_t k = 0; k < frame::kPassCount; ++k) j[std::string(frame::passName(static_cast<frame::Pass>(k)))] = ms[k];
+  return j;
+}
+
+// The stages the frame has, each with its times (null where not measured) and counts.
+json profileJson(const frame::Profile& p, std::uint32_t lights) {
+  json stages = json::array();
+  for (std::uint32_t s = 0; s < shade::PROFILE_STAGES; ++s) {
+    if (!frame::stageExists(s, lights)) continue;
+    json st = {{"stage", frame::stageName(s)},
+               {"truncated_ms", p.timed ? json(p.truncatedMs[s]) : json(nullptr)},
+               {"ms", p.timed ? json(p.stageMs[s]) : json(nullptr)},
+               {"objects_tested", objectsTested(p.work[s])}};
+    for (std::uint32_t c = 0; c < shade::PROFILE_COUNTERS; ++c) st[std::string(frame::counterName(c))] = p.work[s][c];
+    stages.push_back(st);
+  }
+  return stages;
+}
+
+std::string msText(bool timed, double ms) { return timed ? fmt::format("{:.3f}", ms) : "-"; }
+
+void printProfile(const frame::Frame& f) {
+  fmt::print("tick {}: {:.3f} ms;", f.tick, f.milliseconds);
+  for (std::size_t k = 0; k < frame::kPassCount; ++k) {
+    fmt::print(" {} {:.3f}", frame::passName(static_cast<frame::Pass>(k)), f.passMs[k]);
+  }
+  fmt::print("\n  {:<13}{:>13}{:>11}{:>9}{:>13}{:>14}{:>12}{:>12}{:>10}{:>13}{:>12}\n", "stage", "truncated ms", "stage ms",
+             "rays", "scene evals", "objects", "bricks", "debris", "balls", "cull groups", "grid words");
+  const frame::Profile& p = *f.profile;
+  for (std::uint32_t s = 0; s < shade::PROFILE_STAGES; ++s) {
+    if (!frame::stageExists(s, f.counts.lights)) continue;
+    const frame::StageWork& w = p.work[s];
+    fmt::print("  {:<13}{:>13}{:>11}{:>9}{:>13}{:>14}{:>12}{:>12}{:>10}{:>13}{:>12}\n", frame::stageName(s),
+               msText(p.timed, p.truncatedMs[s]), msText(p.timed, p.stageMs[s]), w[shade::COUNT_RAYS],
+               w[shade::COUNT_SCENE_EVALS], objectsTested(w), w[shade::COUNT_BRICKS], w[shade::COUNT_DEBRIS],
+               w[shade::COUNT_BALLS], w[shade::COUNT_CULL_GROUPS], w[shade::COUNT_GRID_WORDS]);
+  }
+}
+
 Exit runRender(const RenderCommandArgs& a) {
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
   job->options.diagnostics = a.diagnostics;
+  job->options.profile = a.profile;
+  job->options.profileRepeats = a.profileRepeats;
   auto renderer = makeRenderer(a.render.backend, a.render.device);
   if (!renderer) return report(renderer.error());
   if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
@@ -90,6 +147,7 @@ Exit runRender(const RenderCommandArgs& a) {
   json frames = json::array();
   double totalMs = 0.0;
   const auto start = std::chrono::steady_clock::now();
+  if (a.profile) fmt::print("{}\n", kStageTimesNote);
   const Status rendered = (*renderer)->render(job->trace, job->frames, job->options, [&](const frame::Frame& f) -> Status {
     json files = json::array();
     if (auto s = writeFrameFiles(a.output, f, a, files); !s) return s;
@@ -98,6 +156,12 @@ Exit runRender(const RenderCommandArgs& a) {
                       {"ms", f.milliseconds}, {"rays", f.rays}, {"scene_evals", f.evals}, {"max_steps", f.maxSteps},
                       {"bricks", f.counts.bricks}, {"balls", f.counts.balls}, {"debris", f.counts.debris},
                       {"ball_lights", f.counts.lights}, {"files", files}});
+    if (f.profile) {
+      frames.back()["passes_ms"] = passesJson(f.passMs);
+      frames.back()["stages"] = profileJson(*f.profile, f.counts.lights);
+      if (tty) std::fprintf(stderr, "\r");
+      printProfile(f);
+    }
     if (tty) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double perFrame = elapsed / static_cast<double>(frames.size());
@@ -122,6 +186,8 @@ Exit runRender(const RenderCommandArgs& a) {
       {"steps", o.steps ? json(*o.steps) : json("trace")},
       {"shadow_steps", o.shadowSteps},
       {"hit_epsilon", o.hitEpsilon},
+      {"effects", frame::effectsName(o.savings)},
+      {"profile", a.profile ? json(kStageTimesNote) : json(nullptr)},
       {"frames", frames},
       {"total_ms", totalMs},
       {"build", {{"version", RADIANCE_VERSION}, {"type", RADIANCE_BUILD_TYPE}}},
@@ -145,6 +211,11 @@ void addRenderCommand(CLI::App& app, Runner& run) {
   addBackendOptions(cmd, args->render);
   cmd->add_flag("--diagnostics", args->diagnostics, "Also write depth, material and march-step heat-map images");
   cmd->add_flag("--no-exr", args->noExr, "Skip the OpenEXR files (PNG and JSON only)");
+  cmd->add_flag("--profile", args->profile, "Time every pass and every stage of the render kernel, count each stage's "
+                "work; print a table per frame and add it to render.json (see docs/PERFORMANCE.md)");
+  cmd->add_option("--profile-repeats", args->profileRepeats, "With --profile: renders per truncated kernel (the fastest counts)")
+      ->check(CLI::Range(1u, limits::kMaxProfileRepeats))
+      ->capture_default_str();
   cmd->add_option("-o,--output", args->output, "Output directory (created if missing)")->capture_default_str();
   cmd->callback([&run, args] { run = [args] { return runRender(*args); }; });
 }

@@ -16,6 +16,11 @@ layout(local_size_x = 8, local_size_y = 8) in;
 // only in its savings variant (the full-workload variant carries no culling code at all).
 layout(constant_id = 0) const bool BLOOM_ENABLED = true;
 layout(constant_id = 1) const bool CULL_OBJECTS = true;
+// Profile variants of the render kernel (`radiance render --profile`): truncated after a stage (STAGE_*; the
+// default, STAGE_HALOS, is the whole kernel), or counting the work of each stage into the profile buffer. With the
+// defaults both fold away: the kernels that render frames carry neither.
+layout(constant_id = 2) const uint STOP_AFTER_STAGE = STAGE_HALOS;
+layout(constant_id = 3) const bool COUNT_WORK = false;
 
 layout(std430, binding = BINDING_SCENE) readonly buffer SceneBuffer {
   FrameParams frame;
@@ -31,17 +36,54 @@ layout(std430, binding = BINDING_BLOOM_B) buffer BloomBBuffer { vec4 bloomB[]; }
 layout(std430, binding = BINDING_DISPLAY) buffer DisplayBuffer { uint display[]; };
 layout(std430, binding = BINDING_CULL) readonly buffer CullBuffer { CullBounds cullBounds[]; };
 layout(std430, binding = BINDING_GRID) readonly buffer GridBuffer { uint grid[]; };
+layout(std430, binding = BINDING_PROFILE) buffer ProfileBuffer { uint profileWords[]; };
 
 layout(push_constant) uniform PushBlock { KernelPush pc; };
 
-// The accessors shade/contract.h declares: storage-buffer reads.
+// The counting variant's tally of the invocation's work since its last stage ended (COUNT_* indices).
+uint counted[PROFILE_COUNTERS];
+
+void count(uint counter, uint n) {
+  if (COUNT_WORK) {
+    counted[counter] += n;
+  }
+}
+
+// The accessors shade/contract.h declares: storage-buffer reads (counted in the counting variant).
 FrameParams sceneFrame() { return scene.frame; }
-SceneBall sceneBall(uint i) { return scene.balls[i]; }
-Brick sceneBrick(uint i) { return scene.bricks[i]; }
-DebrisShape sceneDebris(uint i) { return shapes[i]; }
-CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
-uint sceneGridWord(uint i) { return grid[i]; }
+SceneBall sceneBall(uint i) { count(COUNT_BALLS, 1u); return scene.balls[i]; }
+Brick sceneBrick(uint i) {
+  Brick b = scene.bricks[i];
+  count(COUNT_BRICKS, b.hits != 0u ? 1u : 0u);
+  return b;
+}
+DebrisShape sceneDebris(uint i) { count(COUNT_DEBRIS, 1u); return shapes[i]; }
+CullBounds sceneCullBounds(uint g) { count(COUNT_CULL_GROUPS, 1u); return cullBounds[g]; }
+uint sceneGridWord(uint i) { count(COUNT_GRID_WORDS, 1u); return grid[i]; }
 bool sceneCulling() { return CULL_OBJECTS; }
+
+// Adds n to the 64-bit sum at `word` (low word, high word): an addition that wraps the low word carries one.
+void addToSum(uint word, uint n) {
+  if (n != 0u) {
+    uint before = atomicAdd(profileWords[word], n);
+    if (before + n < before) {
+      atomicAdd(profileWords[word + 1u], 1u);
+    }
+  }
+}
+
+bool profileStageEnd(uint stage, uint sceneEvals) {
+  if (COUNT_WORK) {
+    counted[COUNT_RAYS] = sceneEvals > 0u ? 1u : 0u;
+    counted[COUNT_SCENE_EVALS] = sceneEvals;
+    for (uint c = 0u; c < PROFILE_COUNTERS; c++) {
+      addToSum(profileWord(stage, c), counted[c]);
+      counted[c] = 0u;
+    }
+  }
+  // The first test is a constant: false in the kernels that render frames, so that every stage end folds away.
+  return STOP_AFTER_STAGE < STAGE_HALOS && stage >= STOP_AFTER_STAGE;
+}
 
 // The frame's size and its bloom image's, from FrameParams alone.
 uint frameWidth() { return scene.frame.width; }
@@ -89,6 +131,11 @@ void main() {
   uint y = gl_GlobalInvocationID.y + pc.rowOffset;
   if (x >= frameWidth() || y >= frameHeight()) {
     return;
+  }
+  if (COUNT_WORK) {
+    for (uint c = 0u; c < PROFILE_COUNTERS; c++) {
+      counted[c] = 0u;
+    }
   }
   PixelResult r = shadePixel(x, y);
   uint i = y * frameWidth() + x;

@@ -26,6 +26,7 @@ CullBounds sceneCullBounds(uint g) { return cullBounds[g]; }
 uint sceneGridWord(uint i) { return grid[i]; }
 bool sceneCulling() { return cullingAllowed(scene.frame); }
 vec3 postInput(int x, int y) { return pixels[y * int(scene.frame.width) + x].xyz; }
+bool profileStageEnd(uint stage, uint sceneEvals) { return stage + sceneEvals == 0u; }
 float sdiv(float a, float b) { return a / b; }
 float ssqrt(float x) { return sqrt(x); }
 bool sparingExactOps() { return false; }  // native sqrt: no monotonicity to rely on
