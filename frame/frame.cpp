@@ -33,6 +33,12 @@ std::string_view passName(Pass p) {
   return kNames[static_cast<std::size_t>(p)];
 }
 
+std::map<std::string, double> byPassName(const PassTimes& ms) {
+  std::map<std::string, double> named;
+  for (std::size_t k = 0; k < kPassCount; ++k) named.emplace(passName(static_cast<Pass>(k)), ms[k]);
+  return named;
+}
+
 std::string_view stageName(std::uint32_t stage) {
   static constexpr std::string_view kNames[shade::PROFILE_STAGES] = {
       "primary", "normals", "key_light", "ball_light_1", "ball_light_2", "ball_light_3", "ball_light_4", "halos"};

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -93,6 +94,7 @@ enum class Pass { Physics, Shapes, Render, BloomDown, BlurX, BlurY, Composite };
 inline constexpr std::size_t kPassCount = 7;
 std::string_view passName(Pass p);  // "physics", "shapes", "render", "bloom_down", "blur_x", "blur_y", "composite"
 using PassTimes = std::array<double, kPassCount>;  // ms per pass, indexed by Pass; 0 for a pass that did not run
+std::map<std::string, double> byPassName(const PassTimes& ms);  // what render.json and the bench JSON write
 
 // Work counted in one stage of the render kernel, indexed by shade::COUNT_*.
 using StageWork = std::array<std::uint64_t, shade::PROFILE_COUNTERS>;

@@ -213,6 +213,39 @@ TEST_F(Cli, RenderJsonNamesTheThreadCountThatRan) {
   }
 }
 
+// The CPU reference counts but does not time stages: its table shows "-" for the times, render.json null.
+TEST_F(Cli, RenderProfilePrintsATableAndWritesItIntoRenderJson) {
+  const Outcome r = radiance("render --trace " + test::tracePath("bench_1.rtrace") +
+                             " --frames 1200 --size 16x9 --no-exr --profile -o " + path("p"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("not in-kernel timestamps"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scene evals"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ball_light_1"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(dir_ / "p" / "render.json"));
+  EXPECT_TRUE(j.at("profile").is_string());
+  const auto& f = j.at("frames").at(0);
+  double passes = 0.0;
+  for (const char* pass : {"physics", "shapes", "render", "bloom_down", "blur_x", "blur_y", "composite"}) {
+    EXPECT_GE(f.at("passes_ms").at(pass).get<double>(), 0.0) << pass;
+    passes += f.at("passes_ms").at(pass).get<double>();
+  }
+  EXPECT_LE(passes, f.at("ms").get<double>() + 1e-6);
+  const auto& stages = f.at("stages");
+  ASSERT_EQ(stages.size(), 5u);  // one ball light
+  std::uint64_t evals = 0;
+  for (const auto& st : stages) {
+    EXPECT_TRUE(st.at("ms").is_null());
+    EXPECT_EQ(st.at("objects_tested").get<std::uint64_t>(), st.at("bricks").get<std::uint64_t>() +
+              st.at("debris").get<std::uint64_t>() + st.at("balls").get<std::uint64_t>());
+    evals += st.at("scene_evals").get<std::uint64_t>();
+  }
+  EXPECT_EQ(stages.at(0).at("stage").get<std::string>(), "primary");
+  EXPECT_EQ(stages.at(4).at("stage").get<std::string>(), "halos");
+  EXPECT_EQ(evals, f.at("scene_evals").get<std::uint64_t>());
+  EXPECT_EQ(radiance("render --trace " + test::tracePath("bench_1.rtrace") + " --profile --profile-repeats 10 -o " +
+                     path("q")).status, 2);
+}
+
 TEST_F(Cli, BenchOnTheCpuRefusesFastMode) {
   expectRefused(radiance("bench --backend cpu --mode fast --preset quick -o " + path("b")), 2,
                 "the CPU reference renders strict only");

@@ -223,6 +223,18 @@ TEST_F(Gpu, PhysicsKernelMatchesTheCpuSimEveryTick) {
   }
 }
 
+// Every pass's time is the sum of intervals inside the frame's command buffers, so none is negative and together
+// they never exceed the frame's GPU time.
+void expectPassTimesWithinTheFrame(const frame::Frame& f) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < frame::kPassCount; ++k) {
+    EXPECT_GE(f.passMs[k], 0.0) << frame::passName(static_cast<frame::Pass>(k));
+    sum += f.passMs[k];
+  }
+  EXPECT_GT(f.passMs[static_cast<std::size_t>(frame::Pass::Render)], 0.0);
+  EXPECT_LE(sum, f.milliseconds + 1e-6) << "the passes take longer than their frame";
+}
+
 TEST_F(Gpu, TimingOnlyFramesCarryCountsAndTimeButNoImages) {
   const replay::Trace t = test::loadTrace("bench_1.rtrace");
   frame::RenderOptions o = sized(16, 8, frame::Accuracy::Fast);
@@ -235,7 +247,47 @@ TEST_F(Gpu, TimingOnlyFramesCarryCountsAndTimeButNoImages) {
     EXPECT_GT(f.milliseconds, 0.0);
     EXPECT_GT(f.counts.bricks, 0u);
     EXPECT_GT(f.counts.debris, 0u);
+    expectPassTimesWithinTheFrame(f);
+    EXPECT_GT(f.passMs[static_cast<std::size_t>(frame::Pass::BloomDown)], 0.0);
+    EXPECT_FALSE(f.profile.has_value());
   }
+}
+
+// A profile on the GPU: the counting kernel's counts per stage must equal the CPU reference's exactly (the same
+// shared code counted by two hosts, one through storage-buffer atomics), the truncated kernels must all have run,
+// and the frame itself must stay the real one. A frame with one ball light keeps the pipelines few (lavapipe
+// compiles each in seconds).
+TEST_F(Gpu, ProfileCountsEqualTheCpuAndItsTimesAddUp) {
+  const replay::Trace t = test::loadTrace("bench_1.rtrace");
+  frame::RenderOptions o = sized(24, 14, frame::Accuracy::Strict);
+  o.profile = true;
+  o.profileRepeats = 1;
+  auto cpu = render_cpu::makeCpuRenderer();
+  const auto reference = render(*cpu, t, {1200}, o);
+  const auto frames = render(*gpu_, t, {1200}, o);
+  ASSERT_EQ(reference.size(), 1u);
+  ASSERT_EQ(frames.size(), 1u);
+  const frame::Frame& f = frames[0];
+  ASSERT_TRUE(f.profile && reference[0].profile);
+  EXPECT_EQ(f.counts.lights, 1u);
+  EXPECT_EQ(frame::hashHdr(f), frame::hashHdr(reference[0])) << "the profile's extra renders changed the frame";
+  for (std::uint32_t s = 0; s < shade::PROFILE_STAGES; ++s) {
+    for (std::uint32_t c = 0; c < shade::PROFILE_COUNTERS; ++c) {
+      EXPECT_EQ(f.profile->work[s][c], reference[0].profile->work[s][c])
+          << frame::stageName(s) << " " << frame::counterName(c);
+    }
+  }
+  EXPECT_GT(f.profile->work[shade::STAGE_BALL_LIGHT][shade::COUNT_SCENE_EVALS], 0u);
+  expectPassTimesWithinTheFrame(f);
+  EXPECT_TRUE(f.profile->timed);
+  EXPECT_FALSE(reference[0].profile->timed);
+  double stages = 0.0;
+  for (std::uint32_t s = 0; s < shade::PROFILE_STAGES; ++s) {
+    if (!frame::stageExists(s, f.counts.lights)) continue;
+    EXPECT_GT(f.profile->truncatedMs[s], 0.0) << frame::stageName(s);
+    stages += f.profile->stageMs[s];
+  }
+  EXPECT_NEAR(stages, f.profile->truncatedMs[shade::STAGE_HALOS], 1e-9) << "the stage differences must add up";
 }
 
 // The physical device of `instance` whose UUID (32 hex digits, as DeviceInfo::uuid) is `uuid`; null when none.

@@ -357,6 +357,70 @@ TEST(DistanceField, GradientHasUnitLengthAwayFromCreases) {
   });
 }
 
+// ---- Counted work (the profile's counts) ---------------------------------------------------------------------------
+
+std::uint64_t stageSum(const frame::Profile& p, std::uint32_t counter, bool withNormals) {
+  std::uint64_t sum = 0;
+  for (std::uint32_t s = 0; s < shade::PROFILE_STAGES; ++s) {
+    if (withNormals || s != shade::STAGE_NORMALS) sum += p.work[s][counter];
+  }
+  return sum;
+}
+
+// The counts must add up to the frame's own rays and scene evaluations, must not depend on the thread count, and
+// without culling must be the brute-force products: every scene evaluation tests every live brick, every debris and
+// (where the balls are part of the scene: the primary march and the normals) every ball. With culling a frame does
+// the same scene evaluations (its image is the same) but tests fewer objects.
+TEST(Profile, CountsAddUpAndTheFullWorkloadTestsEveryObject) {
+  const replay::Trace t = test::loadTrace("bench_1.rtrace");
+  RenderOptions o = sized(40, 24);
+  o.profile = true;
+  const PackedScene needed = sceneAt(t, 1800, o);
+  PackedScene all = needed;
+  all.data.frame.savings = 0u;
+  const shade::FrameParams& fp = needed.data.frame;
+  std::uint64_t liveBricks = 0;
+  for (const shade::Brick& b : needed.data.bricks) liveBricks += b.hits != 0 ? 1 : 0;
+  ASSERT_EQ(fp.lightCount, 2u);
+  ASSERT_GT(fp.debrisCount, 0u);
+  ASSERT_GT(liveBricks, 0u);
+
+  const CpuFrame full = render_cpu::renderScene(all, o);
+  const CpuFrame saved = render_cpu::renderScene(needed, o);
+  for (const CpuFrame* c : {&full, &saved}) {
+    ASSERT_TRUE(c->frame.profile);
+    EXPECT_EQ(stageSum(*c->frame.profile, shade::COUNT_RAYS, false), c->frame.rays);
+    EXPECT_EQ(stageSum(*c->frame.profile, shade::COUNT_SCENE_EVALS, true), c->frame.evals);
+  }
+  o.threads = 1;
+  EXPECT_EQ(render_cpu::renderScene(needed, o).frame.profile->work, saved.frame.profile->work) << "1 thread";
+
+  const frame::Profile& p = *full.frame.profile;
+  const std::uint64_t hits = p.work[shade::STAGE_NORMALS][shade::COUNT_RAYS];
+  for (std::uint32_t s : {shade::STAGE_PRIMARY, shade::STAGE_NORMALS, shade::STAGE_BALL_LIGHT, shade::STAGE_BALL_LIGHT + 1}) {
+    SCOPED_TRACE(frame::stageName(s));
+    const frame::StageWork& w = p.work[s];
+    const std::uint64_t evals = w[shade::COUNT_SCENE_EVALS];
+    EXPECT_GT(evals, 0u);
+    EXPECT_EQ(w[shade::COUNT_BRICKS], evals * liveBricks);
+    EXPECT_EQ(w[shade::COUNT_DEBRIS], evals * fp.debrisCount);
+    // Shadow rays leave the balls out (they are lights); a ball light's stage reads its ball once per lit surface.
+    EXPECT_EQ(w[shade::COUNT_BALLS], s < shade::STAGE_KEY_LIGHT ? evals * fp.ballCount : hits);
+    EXPECT_EQ(w[shade::COUNT_CULL_GROUPS] + w[shade::COUNT_GRID_WORDS], 0u) << "nothing culls without the savings";
+  }
+  EXPECT_EQ(p.work[shade::STAGE_HALOS][shade::COUNT_BALLS], std::uint64_t{o.width} * o.height * fp.ballCount);
+
+  const frame::Profile& q = *saved.frame.profile;
+  for (std::uint32_t s = 0; s < shade::PROFILE_STAGES; ++s) {
+    SCOPED_TRACE(frame::stageName(s));
+    EXPECT_EQ(q.work[s][shade::COUNT_SCENE_EVALS], p.work[s][shade::COUNT_SCENE_EVALS]);
+    EXPECT_LE(q.work[s][shade::COUNT_DEBRIS], p.work[s][shade::COUNT_DEBRIS]);
+    EXPECT_LE(q.work[s][shade::COUNT_BRICKS], p.work[s][shade::COUNT_BRICKS]);
+  }
+  EXPECT_LT(q.work[shade::STAGE_KEY_LIGHT][shade::COUNT_DEBRIS], p.work[shade::STAGE_KEY_LIGHT][shade::COUNT_DEBRIS]);
+  EXPECT_GT(q.work[shade::STAGE_PRIMARY][shade::COUNT_CULL_GROUPS], 0u);
+}
+
 // ---- The frame set and sizes parsers -----------------------------------------------------------------------------
 
 TEST(Frames, ParsesRangesAndRefusesNonsense) {

@@ -141,6 +141,13 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
   row(r.scored.overall, "overall");
   fmt::print("GPU ms per frame: p50 {:.2f}, p95 {:.2f}, p99 {:.2f}\n", r.scored.overall.gpuMsP50,
              r.scored.overall.gpuMsP95, r.scored.overall.gpuMsP99);
+  if (!r.rescored) {
+    fmt::print("GPU ms per pass (p50):");
+    for (std::size_t k = 0; k < frame::kPassCount; ++k) {
+      fmt::print(" {} {:.3f}", frame::passName(static_cast<frame::Pass>(k)), r.scored.overall.passMsP50[k]);
+    }
+    fmt::print("\n");
+  }
   fmt::print("Stability (worst run / best run): {:.3f}\n", r.scored.stability);
   if (r.scored.fallingRunOverRun) fmt::print("WARNING: performance fell run over run: the device may be throttling\n");
   if (r.scored.manyOutliers) fmt::print("WARNING: more than 10 % of the samples are outliers: consider running again\n");

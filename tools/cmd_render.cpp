@@ -91,12 +91,6 @@ std::uint64_t objectsTested(const frame::StageWork& w) {
   return w[shade::COUNT_BRICKS] + w[shade::COUNT_DEBRIS] + w[shade::COUNT_BALLS];
 }
 
-json passesJson(const frame::PassTimes& ms) {
-  json j = json::object();
-  for (std::size_t k = 0; k < frame::kPassCount; ++k) j[std::string(frame::passName(static_cast<frame::Pass>(k)))] = ms[k];
-  return j;
-}
-
 // The stages the frame has, each with its times (null where not measured) and counts.
 json profileJson(const frame::Profile& p, std::uint32_t lights) {
   json stages = json::array();
@@ -157,7 +151,7 @@ Exit runRender(const RenderCommandArgs& a) {
                       {"bricks", f.counts.bricks}, {"balls", f.counts.balls}, {"debris", f.counts.debris},
                       {"ball_lights", f.counts.lights}, {"files", files}});
     if (f.profile) {
-      frames.back()["passes_ms"] = passesJson(f.passMs);
+      frames.back()["passes_ms"] = frame::byPassName(f.passMs);
       frames.back()["stages"] = profileJson(*f.profile, f.counts.lights);
       if (tty) std::fprintf(stderr, "\r");
       printProfile(f);

@@ -31,6 +31,7 @@ struct Sample {
   double timeS = 0.0;         // trace time at the end of the sample's window
   double fps = 0.0;           // frames in the window / wall time from the previous window's last frame to its last
   double gpuMs = 0.0;         // mean device time per frame (GPU timestamps; the CPU back end's own render time)
+  frame::PassTimes passMs{};  // mean time per frame of each pass (not in the telemetry CSV: zero when re-scored)
   std::uint32_t bricks = 0, debris = 0, balls = 0;
   std::uint32_t frames = 0;   // frames rendered in the window
 };
@@ -62,6 +63,7 @@ struct Stats {
   double cleanedAvgFps = 0.0, cleanedMinFps = 0.0, cleanedMaxFps = 0.0;  // non-outliers (NaN when none)
   double low1Fps = 0.0, low01Fps = 0.0;  // mean FPS of the slowest 1 % and 0.1 % of samples (at least one)
   double gpuMsP50 = 0.0, gpuMsP95 = 0.0, gpuMsP99 = 0.0;
+  frame::PassTimes passMsP50{};  // per pass, the median of the samples' pass times
 };
 
 struct Scored {

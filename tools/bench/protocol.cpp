@@ -183,12 +183,14 @@ class RunRecorder {
       started_ = true;
     }
     gpuMs_ += f.milliseconds;
+    for (std::size_t k = 0; k < frame::kPassCount; ++k) passMs_[k] += f.passMs[k];
     if (++frames_ < framesPerSample_) return;
     Sample s;
     s.run = run_;
     s.timeS = static_cast<double>(f.tick) / static_cast<double>(sim::kTicksPerSecond);
     s.fps = static_cast<double>(frames_) * 1000.0 / std::max(f.finishedMs - windowStart_, 1.0e-6);
     s.gpuMs = gpuMs_ / static_cast<double>(frames_);
+    for (std::size_t k = 0; k < frame::kPassCount; ++k) s.passMs[k] = passMs_[k] / static_cast<double>(frames_);
     s.bricks = f.counts.bricks;
     s.debris = f.counts.debris;
     s.balls = f.counts.balls;
@@ -198,6 +200,7 @@ class RunRecorder {
     windowStart_ = f.finishedMs;
     frames_ = 0;
     gpuMs_ = 0.0;
+    passMs_ = {};
   }
 
  private:
@@ -208,6 +211,7 @@ class RunRecorder {
   double windowStart_ = 0.0;
   std::uint32_t frames_ = 0;
   double gpuMs_ = 0.0;
+  frame::PassTimes passMs_{};
 };
 
 // ---- Verification ------------------------------------------------------------------------------------------------

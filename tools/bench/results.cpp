@@ -25,12 +25,15 @@ std::string workloadName(const Settings& s) {
                         : "engine with savings (--effects needed: identical images, skipped work)";
 }
 
-json statsJson(const Stats& s) {
-  return {{"run", s.run}, {"samples", s.samples}, {"outliers", s.outliers}, {"score", s.score},
-          {"avg_fps", s.avgFps}, {"median_fps", s.medianFps}, {"min_fps", s.minFps}, {"max_fps", s.maxFps},
-          {"cleaned_avg_fps", s.cleanedAvgFps}, {"cleaned_min_fps", s.cleanedMinFps},
-          {"cleaned_max_fps", s.cleanedMaxFps}, {"low_1pct_fps", s.low1Fps}, {"low_0_1pct_fps", s.low01Fps},
-          {"gpu_ms_p50", s.gpuMsP50}, {"gpu_ms_p95", s.gpuMsP95}, {"gpu_ms_p99", s.gpuMsP99}};
+// `passes`: the per-pass medians, which only measured samples carry (a re-scored CSV has no pass times).
+json statsJson(const Stats& s, bool passes) {
+  json j = {{"run", s.run}, {"samples", s.samples}, {"outliers", s.outliers}, {"score", s.score},
+            {"avg_fps", s.avgFps}, {"median_fps", s.medianFps}, {"min_fps", s.minFps}, {"max_fps", s.maxFps},
+            {"cleaned_avg_fps", s.cleanedAvgFps}, {"cleaned_min_fps", s.cleanedMinFps},
+            {"cleaned_max_fps", s.cleanedMaxFps}, {"low_1pct_fps", s.low1Fps}, {"low_0_1pct_fps", s.low01Fps},
+            {"gpu_ms_p50", s.gpuMsP50}, {"gpu_ms_p95", s.gpuMsP95}, {"gpu_ms_p99", s.gpuMsP99}};
+  if (passes) j["pass_ms_p50"] = frame::byPassName(s.passMsP50);
+  return j;
 }
 
 std::vector<std::string> warnings(const BenchResult& r) {
@@ -72,7 +75,7 @@ json resultObject(const BenchResult& r) {
   const Settings& s = r.settings;
   json runs = json::array();
   for (std::size_t i = 0; i < r.scored.runs.size(); ++i) {
-    json st = statsJson(r.scored.runs[i]);
+    json st = statsJson(r.scored.runs[i], !r.rescored);
     const std::uint32_t run = r.scored.runs[i].run;
     if (run >= 1 && run <= r.traces.size()) st["trace"] = r.traces[run - 1].name;
     runs.push_back(st);
@@ -109,7 +112,7 @@ json resultObject(const BenchResult& r) {
       {"samples", r.scored.overall.samples},
       {"cleaned_avg_fps", r.scored.overall.cleanedAvgFps},
       {"outliers", outliers},
-      {"overall", statsJson(r.scored.overall)},
+      {"overall", statsJson(r.scored.overall, !r.rescored)},
       {"runs", runs},
       {"stability", r.scored.stability},
       {"warnings", warnings(r)},

@@ -3,6 +3,7 @@
 // Everything here is double precision over the telemetry as written to the CSV (shortest round-trip decimal), so
 // `radiance score` on a benchmark's own CSV reproduces the benchmark's score to the last bit.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -96,9 +97,11 @@ Stats statsOf(std::span<const Sample* const> samples, std::span<const std::uint8
   Stats st;
   st.samples = samples.size();
   std::vector<double> fps, kept, keptScores, gpu;
+  std::array<std::vector<double>, frame::kPassCount> passes;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     fps.push_back(samples[i]->fps);
     gpu.push_back(samples[i]->gpuMs);
+    for (std::size_t k = 0; k < frame::kPassCount; ++k) passes[k].push_back(samples[i]->passMs[k]);
     if (flags[i] != 0) {
       ++st.outliers;
       continue;
@@ -120,6 +123,7 @@ Stats statsOf(std::span<const Sample* const> samples, std::span<const std::uint8
   st.gpuMsP50 = percentile(gpu, 0.50);
   st.gpuMsP95 = percentile(gpu, 0.95);
   st.gpuMsP99 = percentile(gpu, 0.99);
+  for (std::size_t k = 0; k < frame::kPassCount; ++k) st.passMsP50[k] = percentile(passes[k], 0.50);
   return st;
 }
 
