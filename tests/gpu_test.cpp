@@ -714,19 +714,24 @@ RteDeclaration rteDeclaration(const std::uint32_t* words, std::size_t bytes) {
 }
 
 // The same facts from spirv-dis's text, so the check does not rest on this file's reading of the words alone.
-std::string disassemble(const std::uint32_t* words, std::size_t bytes, const std::string& name) {
+// With `passes`, spirv-opt runs them first (on a copy: the module passed stays as it is).
+std::string disassemble(const std::uint32_t* words, std::size_t bytes, const std::string& name,
+                        const std::string& passes = "") {
   const std::string path = fmt::format("/tmp/radiance_rte_{}_{}.spv", ::getpid(), name);
   {
     std::ofstream f(path, std::ios::binary);
     f.write(reinterpret_cast<const char*>(words), static_cast<std::streamsize>(bytes));
   }
+  const std::string command = passes.empty() ? "spirv-dis --raw-id " + path
+                                             : "spirv-opt " + passes + " " + path + " -o " + path + ".opt && spirv-dis --raw-id " + path + ".opt";
   std::string text;
-  if (FILE* p = ::popen(("spirv-dis --raw-id " + path + " 2>&1").c_str(), "r")) {
+  if (FILE* p = ::popen((command + " 2>&1").c_str(), "r")) {
     char buf[4096];
     while (std::size_t got = std::fread(buf, 1, sizeof buf, p)) text.append(buf, got);
     if (::pclose(p) != 0) text = "spirv-dis failed: " + text;
   }
   std::remove(path.c_str());
+  std::remove((path + ".opt").c_str());
   return text;
 }
 
@@ -774,6 +779,23 @@ TEST(GpuSpirv, StrictAndPhysicsKernelsDeclareRoundingModeRteAndOthersDoNot) {
     EXPECT_EQ(text.find("OpCapability RoundingModeRTE") != std::string::npos, k.rte);
     EXPECT_EQ(text.find("OpExtension \"SPV_KHR_float_controls\"") != std::string::npos, k.rte);
     EXPECT_EQ(text.find("RoundingModeRTE 32") != std::string::npos, k.rte);
+  }
+}
+
+// The profile's specialization constants cost the kernels that render frames nothing: specialized with the
+// defaults, the render kernel's counting code (its only atomics) folds away entirely; the counting variant keeps it.
+TEST(GpuSpirv, ProfileConstantsFoldAwayInTheRenderKernels) {
+  const std::string fold = "--freeze-spec-const --fold-spec-const-op-composite --eliminate-dead-branches "
+                           "--eliminate-dead-functions --eliminate-dead-code-aggressive";
+  for (const EmbeddedKernel& k : {EmbeddedKernel{"render_strict", kSpvRenderStrict, sizeof kSpvRenderStrict, true},
+                                  EmbeddedKernel{"render_fast", kSpvRenderFast, sizeof kSpvRenderFast, false}}) {
+    SCOPED_TRACE(k.name);
+    const std::string folded = disassemble(k.words, k.bytes, k.name, fold);
+    ASSERT_NE(folded.find("OpFunction "), std::string::npos) << folded.substr(0, 400);
+    EXPECT_EQ(folded.find("OpAtomicIAdd"), std::string::npos) << "the default render kernel still counts";
+    EXPECT_EQ(folded.find("OpSpec"), std::string::npos);
+    const std::string counting = disassemble(k.words, k.bytes, k.name, "--set-spec-const-default-value 3:true " + fold);
+    EXPECT_NE(counting.find("OpAtomicIAdd"), std::string::npos) << counting.substr(0, 400);
   }
 }
 
