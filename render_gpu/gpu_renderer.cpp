@@ -578,6 +578,12 @@ class VulkanRenderer final : public GpuRenderer {
     return v;
   }
 
+  static Variant truncatedAfter(const shade::FrameParams& f, std::uint32_t stage) {
+    Variant v = renderVariant(f);
+    v.stopAfter = stage;
+    return v;
+  }
+
   // The render kernel in bands of whole 8-row tiles, one command buffer each: their spans.
   Result<Spans> recordBands(Slot& s, FrameSize size, Variant variant) {
     Spans spans;
@@ -608,17 +614,19 @@ class VulkanRenderer final : public GpuRenderer {
 
   // A profile's extra renders of the frame, recorded before the real one (which then overwrites their images): for
   // each stage the frame has, `repeats` renders with the kernel truncated after it (the last stage's: the whole
-  // kernel), then one counting the work of every stage (into the profile buffer, which uploadScene cleared; its time
-  // is not reported, so it needs no warm-up).
+  // kernel), taken in turns (stage after stage, then again) so that a slow spell of a shared device slows every
+  // stage alike; then one render counting the work of every stage (into the profile buffer, which uploadScene
+  // cleared; its time is not reported, so it needs no warm-up).
   Status recordProfile(Slot& s, const shade::FrameParams& f, FrameSize size, std::uint32_t repeats) {
+    std::vector<TruncatedRun>& runs = s.what.truncated;
     for (std::uint32_t stage = 0; stage < shade::PROFILE_STAGES; ++stage) {
       if (!frame::stageExists(stage, f.lightCount)) continue;
-      Variant truncated = renderVariant(f);
-      truncated.stopAfter = stage;
-      if (auto e = warmUp(s, truncated); !e) return e;
-      TruncatedRun& run = s.what.truncated.emplace_back(TruncatedRun{stage, {}});
-      for (std::uint32_t r = 0; r < repeats; ++r) {
-        auto bands = recordBands(s, size, truncated);
+      runs.push_back({stage, {}});
+      if (auto e = warmUp(s, truncatedAfter(f, stage)); !e) return e;
+    }
+    for (std::uint32_t r = 0; r < repeats; ++r) {
+      for (TruncatedRun& run : runs) {
+        auto bands = recordBands(s, size, truncatedAfter(f, run.stage));
         if (!bands) return bands.error();
         run.repeats.push_back(std::move(*bands));
       }
