@@ -16,10 +16,7 @@ out=$4
 rm -rf "$out"
 mkdir -p "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-chromium=$(command -v chromium || command -v chromium-browser || true)
-[ -n "$chromium" ] || fail "chromium is not installed (tools/test.sh installs Debian's chromium)"
-browser() { "$chromium" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run \
-  --disable-background-networking --hide-scrollbars --enable-logging=stderr "$@"; }
+source "$(dirname "$0")/browser.sh"
 
 # ---- 1. bad timing options ---------------------------------------------------------------------------------------
 refused() {

@@ -104,10 +104,7 @@ grep -q 'stopped (Ctrl-C): nothing written' "$out/stopped.err" || { cat "$out/st
 echo "Ctrl-C during create: exit 1, nothing written"
 
 # ---- 4. the page in Chromium --------------------------------------------------------------------------------------
-chromium=$(command -v chromium || command -v chromium-browser || true)
-[ -n "$chromium" ] || fail "chromium is not installed (tools/test.sh installs Debian's chromium)"
-browser() { "$chromium" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run \
-  --disable-background-networking --hide-scrollbars --enable-logging=stderr "$@"; }
+source "$(dirname "$0")/../browser.sh"
 for page in strict fast; do
   html="$out/$page-page/check.html"
   [ -s "$html" ] || fail "$page: no page written"
