@@ -38,8 +38,17 @@ trap 'kill $xvfb 2>/dev/null || true; [ -n "$game" ] && kill $game 2>/dev/null |
 export DISPLAY=$display
 
 click() {  # click LABEL [fraction across, default 0.5] [wait s]
-  local r x y w h
+  local r x y w h i
+  # Where it is now and still is a moment later: a window that has just opened sizes itself over its first frames,
+  # and a click at its first position can miss (more likely in the slow sanitized build).
   r=$(rect "$1" "${3:-30}")
+  for i in $(seq 20); do
+    sleep 0.3
+    local again
+    again=$(rect "$1" "${3:-30}")
+    [ "$again" = "$r" ] && break
+    r=$again
+  done
   read -r x y w h <<<"$r"
   local fx=${2:-0.5}
   xdotool mousemove --window "$wid" "$(python3 -c "print(int($x + $w * $fx))")" $((y + h / 2))
@@ -149,6 +158,13 @@ game=$!
 wid=$(timeout 60 xdotool search --sync --name '^Radiance$' | head -1) || fail "no window appeared"
 click "Launch Benchmark" 0.5 90
 click custom
+# The radio button is idempotent: click it again if its field has not appeared (a click lost to a busy frame).
+for i in 1 2 3; do
+  python3 -c 'import json,sys; sys.exit(0 if "custom size (WxH)" in json.load(open("layout.json")) else 1)' 2>/dev/null && break
+  sleep 3
+  python3 -c 'import json,sys; sys.exit(0 if "custom size (WxH)" in json.load(open("layout.json")) else 1)' 2>/dev/null && break
+  click custom
+done
 click "custom size (WxH)"
 xdotool type --delay 150 "$bench_size"; sleep 0.5  # the field selects all on activation: typing replaces it
 click "dialog debris 80"
