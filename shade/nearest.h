@@ -95,9 +95,14 @@ SHADE_FN float rootBound(float best, float r) {
   return k;
 }
 
-// Whether the root of k (a squared outside length) can bring a distance below best; see rootBound.
+// Whether the root of k (a squared outside length, or a non-positive key that needs no root) can bring a distance
+// below best; see rootBound. rootMayMatter is the same test where the kernel takes the shortcut at all.
+SHADE_FN bool rootCanMatter(float k, float best, float r) {
+  return k <= 0.0f || k < rootBound(best, r);
+}
+
 SHADE_FN bool rootMayMatter(float k, float best, float r) {
-  return !sparingExactOps() || k <= 0.0f || k < rootBound(best, r);
+  return !sparingExactOps() || rootCanMatter(k, best, r);
 }
 
 // ---- Groups ---------------------------------------------------------------------------------------------------------
@@ -152,7 +157,7 @@ SHADE_FN SceneHit groupNearest(SceneHit h, float k0, float k1, float k2, float k
   if (k5 < key) { key = k5; m = 5u; }
   if (k6 < key) { key = k6; m = 6u; }
   if (k7 < key) { key = k7; m = 7u; }
-  if (key >= NO_KEY || (key > 0.0f && key >= rootBound(h.d, r))) {
+  if (key >= NO_KEY || !rootCanMatter(key, h.d, r)) {
     return h;  // nothing left, or even the nearest cannot come below h (rootBound): no root taken
   }
   float d = distanceOfKey(key, r);

@@ -53,7 +53,7 @@ SHADE_FN SceneHit mapArena(vec3 p) {
   BoxParts back = boxParts(p - vec3(0.0f, wallY, -ARENA_HALF_DEPTH - 0.4f), vec3(ARENA_HALF_WIDTH, 15.85f, 0.4f));
   if (sparingExactOps()) {  // one material, one index: the nearest wall needs no tie rule, only the smallest key
     float key = min(min(boxKey(left), boxKey(right)), min(boxKey(ceiling), boxKey(back)));
-    if (key <= 0.0f || key < rootBound(h.d, 0.0f)) {
+    if (rootCanMatter(key, h.d, 0.0f)) {
       float walls = distanceOfKey(key, 0.0f);
       if (walls < h.d) {
         h = makeHit(walls, MAT_WALL, 0u);

@@ -1,6 +1,5 @@
-// tests/scene_exact_test.cpp — the shortcuts that let strict mode take fewer exact roots and divisions
-// (shade/nearest.h: rootBound, groupNearest, quotientBound), which the strict GPU kernels use (sparingExactOps) against the plain evaluation they stand
-// for. Each shortcut claims "same bits as doing the work"; these tests do the work and compare, over random inputs
+// tests/scene_exact_test.cpp — the shortcuts that let the strict GPU kernels take fewer exact roots and divisions
+// (shade/nearest.h: rootCanMatter, groupNearest, quotientBound) against the plain evaluation they stand for. Each shortcut claims "same bits as doing the work"; these tests do the work and compare, over random inputs
 // and over the inputs built to break them (keys one ulp apart, so that two roots round to one distance; bounds hit
 // exactly; distances near zero and below -r).
 #include <gtest/gtest.h>
@@ -81,7 +80,7 @@ TEST(SceneExact, RootBoundNeverSkipsARootThatMatters) {
     for (float k : keys) {
       if (!(k > 0.0f) || !std::isfinite(k)) continue;
       ++checked;
-      if (k < bound) continue;  // rootMayMatter in strict kernels: only k >= rootBound is skipped
+      if (rootCanMatter(k, best, r)) continue;  // what the strict kernels test: the rest is skipped
       ++skipped;
       const float d = distanceOfKey(k, r);
       ASSERT_GE(d, best) << "skipped a root that brings the distance below best: k " << k << " best " << best
