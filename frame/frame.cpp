@@ -150,6 +150,26 @@ std::vector<shade::CullBounds> cullBounds(const PackedScene& scene) {
   return out;
 }
 
+// The box that holds every opaque object but the floor plane (FrameParams.opaqueLo/Hi): the arena's walls, the paddle,
+// the live bricks and each debris cube's circumsphere. Soft shadows stop once they leave it for good (march.h).
+void boundOpaque(PackedScene& scene) {
+  glm::vec3 lo = shade::arenaWallsLo(), hi = shade::arenaWallsHi();
+  const auto include = [&](glm::vec3 centre, glm::vec3 half) {
+    lo = glm::min(lo, centre - half);
+    hi = glm::max(hi, centre + half);
+  };
+  const shade::FrameParams& f = scene.data.frame;
+  include(glm::vec3(f.paddle.x, f.paddle.y, 0.0f), glm::vec3(f.paddle.z, f.paddle.w, shade::PADDLE_HALF_DEPTH));
+  for (const shade::Brick& b : scene.data.bricks) {
+    if (b.hits != 0u) include(glm::vec3(b.x, b.y, 0.0f), glm::vec3(shade::BRICK_HALF_X, shade::BRICK_HALF_Y, shade::BRICK_HALF_Z));
+  }
+  for (const shade::DebrisShape& d : scene.debris) {
+    include(glm::vec3(d.center), glm::vec3(shade::DEBRIS_BOUND_RADIUS));
+  }
+  scene.data.frame.opaqueLo = glm::vec4(lo, 0.0f);
+  scene.data.frame.opaqueHi = glm::vec4(hi, 0.0f);
+}
+
 // Each cell's debris floor (shade::GRID_FLOOR_BASE), given each entry's cell: the distance from the cell's column to
 // the nearest debris circumsphere. Debris more than kReach cells away along x or y are at least kReach cells off, which is where every
 // floor starts, so each entry need only lower the floors of the (2 kReach + 1)^2 cells around its own. Border cells
@@ -251,6 +271,7 @@ PackedScene packScene(const sim::State& state, const RenderSettings& settings, c
   f.debrisCount = static_cast<std::uint32_t>(scene.debris.size());
   scene.cull = cullBounds(scene);
   scene.grid = debrisGrid(scene);
+  boundOpaque(scene);
   scene.counts = SceneCounts{bricks, balls, f.debrisCount, f.lightCount};
   return scene;
 }

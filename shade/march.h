@@ -56,7 +56,7 @@ SHADE_FN vec3 sceneNormal(vec3 p, vec3 fallback) {
 
 struct ShadowResult {
   float light;  // 1 = fully lit, 0 = fully shadowed
-  uint steps;
+  uint evals;   // scene evaluations spent (steps proven clear take none)
 };
 
 // The distance below which a shadow step's result depends on the scene distance h: the step is min(h, 0.5) and
@@ -68,22 +68,82 @@ SHADE_FN float shadowCap(float res, float t) {
   return cap;
 }
 
+// Whether no step from t on can lower res (savings only): the rest of the ray stays clear of everything. Every opaque
+// object but the floor plane lies in the frame's opaque box, so the scene is at least as far as the nearer of the
+// floor and the box's largest per-axis gap. Along the ray both grow at a fixed rate (the floor's at rd.y, an axis gap at
+// |rd.a| once the point is past that face and moving away), and each later step's cap grows at res/8 * 1.001 per unit
+// (shadowCap; SETTLE_SLOPE covers its rounding too). So when both bounds exceed the cap now by CULL_MARGIN and grow at
+// least as fast, every later step's evaluation would return at least its cap and leave res as it is (shadowCap): the
+// shadow is settled, and the loop may stop with the same bits.
+SHADE_CONST float SETTLE_SLOPE = 0.126f;  // > 1.001 / SHADOW_K with room for three roundings
+
+SHADE_FN bool axisClear(float p, float d, float lo, float hi, float need, float slope) {
+  return (p - hi >= need && d >= slope) || (lo - p >= need && -d >= slope);
+}
+
+SHADE_FN bool shadowSettled(vec3 ro, vec3 rd, float t, float res) {
+  FrameParams f = sceneFrame();
+  PRECISE vec3 p = ro + rd * t;
+  PRECISE float need = shadowCap(res, t) + CULL_MARGIN;
+  PRECISE float slope = res * SETTLE_SLOPE;
+  if (!(p.y - ARENA_FLOOR_Y >= need && rd.y >= slope)) {
+    return false;
+  }
+  return axisClear(p.x, rd.x, f.opaqueLo.x, f.opaqueHi.x, need, slope) ||
+         axisClear(p.y, rd.y, f.opaqueLo.y, f.opaqueHi.y, need, slope) ||
+         axisClear(p.z, rd.z, f.opaqueLo.z, f.opaqueHi.z, need, slope);
+}
+
 // Soft shadow toward a light at distance maxDist: the closest miss along the ray, scaled by k, darkens the point.
 // `noise` in [0, 1) jitters the start per pixel so that banding becomes fine noise.
+//
+// Steps proven clear (savings only). An evaluation at t_i also bounds from below the arena's distance by a_i and every
+// other object's by c_i (probeOpaque), and a distance field changes by at most the distance moved (every object's
+// distance is 1-Lipschitz: planes, boxes, rounded boxes, and cubes turned by a rotation). So at a later step t_j the
+// objects are at least c_i - (t_j - t_i) away, and the arena at least a_i - (t_j - t_i) or cavityBound(p_j), computed
+// at the step itself (the better bound inside the arena, where the ray often runs along a wall or the floor). When
+// both are at least the step's cap, the step's evaluation could only have returned a value of at least the cap, which
+// (shadowCap) moves t by exactly SHADOW_MAX_STEP and leaves res as it is: the step takes that without evaluating
+// anything, with the same bits. When only the objects are proven farther, the step evaluates the arena alone: the full
+// evaluation's distance is the arena's wherever that is below the cap (ties keep a distance's bits whoever wins them),
+// and at least the cap otherwise. The tests carry CULL_MARGIN, which covers the rounding of the positions (ro + rd t,
+// |rd| = 1 within a few ULPs), of the sums and of the distances themselves, a few ULPs of values below 128 (under
+// 10^-4 together, against 1/64). Once the ray has left the opaque box for good (shadowSettled), no step can change
+// anything and the loop ends. The full workload evaluates every step.
 SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, uint maxSteps) {
   ShadowResult r;
   PRECISE float res = 1.0f;
   PRECISE float t = 0.05f + noise * 0.02f;
-  r.steps = 0u;
+  PRECISE float arenaUntil = 0.0f;  // t_i + a_i of the last evaluation (see above)
+  PRECISE float clearUntil = 0.0f;  // t_i + c_i
+  bool skips = sceneCulling();
+  r.evals = 0u;
   for (uint i = 0u; i < maxSteps; i++) {
-    r.steps = r.steps + 1u;
+    PRECISE float cap = shadowCap(res, t);
+    PRECISE float need = cap + CULL_MARGIN;
     PRECISE vec3 p = ro + rd * t;
-    float h = mapOpaque(p, shadowCap(res, t)).d;
-    if (quotientMayLower(SHADOW_K * h, t, res)) {
-      res = min(res, sdiv(SHADOW_K * h, t));
+    PRECISE float reach = t + need;
+    bool objectsClear = skips && reach <= clearUntil;
+    if (objectsClear && (reach <= arenaUntil || need <= cavityBound(p))) {
+      t = t + SHADOW_MAX_STEP;
+    } else {
+      r.evals = r.evals + 1u;
+      float h;
+      if (objectsClear) {  // only the arena can come within the cap, so its distance is what the step would get
+        h = mapArena(p).d;
+        arenaUntil = t + h;
+      } else {
+        OpaqueProbe o = probeOpaque(p, cap);
+        h = o.hit.d;
+        arenaUntil = t + o.arena;
+        clearUntil = t + o.clearance;
+      }
+      if (quotientMayLower(SHADOW_K * h, t, res)) {
+        res = min(res, sdiv(SHADOW_K * h, t));
+      }
+      t = t + min(max(h, SHADOW_MIN_STEP), SHADOW_MAX_STEP);
     }
-    t = t + min(max(h, SHADOW_MIN_STEP), SHADOW_MAX_STEP);
-    if (res < 0.001f || t > maxDist) {
+    if (res < 0.001f || t > maxDist || (skips && shadowSettled(ro, rd, t, res))) {
       break;
     }
   }

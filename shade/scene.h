@@ -42,15 +42,19 @@ SHADE_FN BoxParts debrisParts(DebrisShape s, vec3 p) {
 
 // ---- Scene -------------------------------------------------------------------------------------------------------
 
-// The fixed arena: floor plane, side walls, ceiling and the dark back panel behind the bricks.
+// The fixed arena (world.h): floor plane, side walls, ceiling and the dark back panel behind the bricks.
 SHADE_FN SceneHit mapArena(vec3 p) {
   SceneHit h = makeHit(p.y - ARENA_FLOOR_Y, MAT_FLOOR, 0u);
-  PRECISE float wallX = ARENA_HALF_WIDTH + 0.6f;
-  PRECISE float wallY = 1.35f;
-  BoxParts left = boxParts(p - vec3(-wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
-  BoxParts right = boxParts(p - vec3(wallX, wallY, 0.0f), vec3(0.6f, 15.85f, 3.0f));
-  BoxParts ceiling = boxParts(p - vec3(0.0f, ARENA_CEILING_Y + 0.6f, 0.0f), vec3(ARENA_HALF_WIDTH + 1.2f, 0.6f, 3.0f));
-  BoxParts back = boxParts(p - vec3(0.0f, wallY, -ARENA_HALF_DEPTH - 0.4f), vec3(ARENA_HALF_WIDTH, 15.85f, 0.4f));
+  PRECISE float wallX = ARENA_HALF_WIDTH + WALL_HALF_THICKNESS;
+  PRECISE float wallY = WALL_CENTRE_Y;
+  PRECISE float ceilingY = ARENA_CEILING_Y + WALL_HALF_THICKNESS;
+  PRECISE float backZ = -ARENA_HALF_DEPTH - BACK_HALF_THICKNESS;
+  PRECISE vec3 wallHalf = vec3(WALL_HALF_THICKNESS, WALL_HALF_HEIGHT, ARENA_HALF_DEPTH);
+  PRECISE vec3 ceilingHalf = vec3(ARENA_HALF_WIDTH + 2.0f * WALL_HALF_THICKNESS, WALL_HALF_THICKNESS, ARENA_HALF_DEPTH);
+  BoxParts left = boxParts(p - vec3(-wallX, wallY, 0.0f), wallHalf);
+  BoxParts right = boxParts(p - vec3(wallX, wallY, 0.0f), wallHalf);
+  BoxParts ceiling = boxParts(p - vec3(0.0f, ceilingY, 0.0f), ceilingHalf);
+  BoxParts back = boxParts(p - vec3(0.0f, wallY, backZ), vec3(ARENA_HALF_WIDTH, WALL_HALF_HEIGHT, BACK_HALF_THICKNESS));
   if (sparingExactOps()) {  // one material, one index: the nearest wall needs no tie rule, only the smallest key
     float key = min(min(boxKey(left), boxKey(right)), min(boxKey(ceiling), boxKey(back)));
     if (rootCanMatter(key, h.d, 0.0f)) {
@@ -68,6 +72,24 @@ SHADE_FN SceneHit mapArena(vec3 p) {
   return h;
 }
 
+// A lower bound of the arena's distance (floor, walls, ceiling, back panel) without a root: the distances to the
+// cavity's inner faces (each wall's distance is at least its inner face's wherever that is positive; the floor's is
+// exact). Where the point is not inside the cavity the bound is negative, which bounds nothing a caller can use.
+SHADE_FN float cavityBound(vec3 p) {
+  PRECISE float floorGap = p.y - ARENA_FLOOR_Y;
+  PRECISE float ceilingGap = ARENA_CEILING_Y - p.y;
+  PRECISE float wallGap = ARENA_HALF_WIDTH - abs(p.x);
+  PRECISE float backGap = p.z + ARENA_HALF_DEPTH;
+  return min(min(floorGap, ceilingGap), min(wallGap, backGap));
+}
+
+// A box's distance is at least its largest per-axis gap (half extents b, centred at the origin); a rounded box lies
+// inside its box.
+SHADE_FN float boxGap(vec3 p, vec3 b) {
+  PRECISE vec3 q = abs(p) - b;
+  return max(max(q.x, q.y), q.z);
+}
+
 // ---- Exact culling --------------------------------------------------------------------------------------------------
 //
 // A bound that never exceeds an object's distance decides whether evaluating the object can matter: when even the
@@ -76,6 +98,7 @@ SHADE_FN SceneHit mapArena(vec3 p) {
 // square root (the full distances each take one, which strict mode computes in integer arithmetic). CULL_MARGIN
 // covers the bounds' own rounding (a few ULPs at these magnitudes) many times over.
 SHADE_CONST float CULL_MARGIN = 0.015625f;
+SHADE_CONST float NO_CAP = 3.0e38f;  // mapOpaque's cap for callers that need the exact distance; "no bound" elsewhere
 
 // Whether this frame culls is sceneCulling(), which each side defines: the CPU from the frame (cullingAllowed), the
 // GPU as a specialization constant, so that the full-workload variant compiles without any culling code.
@@ -89,51 +112,61 @@ SHADE_FN bool brickMayBeNearer(Brick b, vec3 p, float best) {
   return bound <= best + CULL_MARGIN;
 }
 
-// A tumbled cube's distance is at least the distance to its centre less its circumradius, compared squared.
-SHADE_FN bool debrisMayBeNearer(DebrisShape s, vec3 p, float best) {
-  PRECISE float reach = best + DEBRIS_BOUND_RADIUS + CULL_MARGIN;
-  if (reach < 0.0f) {
-    return false;  // deeper inside something than any cube reaches
-  }
-  PRECISE float dx = p.x - s.center.x;
-  PRECISE float dy = p.y - s.center.y;
-  PRECISE float dz = p.z - s.center.z;
-  PRECISE float distance2 = dx * dx + dy * dy + dz * dz;
-  return distance2 <= reach * reach;
-}
-
-// Groups (see CullBounds): bricks by their per-axis gap to the box of centres, debris by the distance to it.
-SHADE_FN bool brickGroupMayBeNearer(uint group, vec3 p, float best) {
+// Groups (see CullBounds). A brick group's bound: the largest per-axis gap to the box of its centres grown by a brick's
+// half extents, never more than any of its bricks' distances (NO_CAP when none is live).
+SHADE_FN float brickGroupBound(uint group, vec3 p) {
   CullBounds g = sceneCullBounds(group);
   if (g.lo.w != 0.0f) {
-    return false;  // no live brick in the group
+    return NO_CAP;  // no live brick in the group
   }
   PRECISE float gapX = max(max(g.lo.x - p.x, p.x - g.hi.x), 0.0f) - BRICK_HALF_X;
   PRECISE float gapY = max(max(g.lo.y - p.y, p.y - g.hi.y), 0.0f) - BRICK_HALF_Y;
   PRECISE float gapZ = abs(p.z) - BRICK_HALF_Z;
   PRECISE float bound = max(max(gapX, gapY), gapZ);
-  return bound <= best + CULL_MARGIN;
+  return bound;
 }
 
-SHADE_FN bool debrisGroupMayBeNearer(uint group, vec3 p, float best) {
+// A debris group's per-axis gaps from p to the box of its centres (zero inside).
+SHADE_FN vec3 debrisGroupGaps(uint group, vec3 p) {
   CullBounds g = sceneCullBounds(BRICK_GROUPS + group);
+  PRECISE float dx = max(max(g.lo.x - p.x, p.x - g.hi.x), 0.0f);
+  PRECISE float dy = max(max(g.lo.y - p.y, p.y - g.hi.y), 0.0f);
+  PRECISE float dz = max(max(g.lo.z - p.z, p.z - g.hi.z), 0.0f);
+  return vec3(dx, dy, dz);
+}
+
+// Whether a cube whose centre lies `gaps` away per axis can be nearer than best: the distance to the centre less the
+// circumradius, compared squared (no root).
+SHADE_FN bool debrisGapsMayBeNearer(vec3 gaps, float best) {
   PRECISE float reach = best + DEBRIS_BOUND_RADIUS + CULL_MARGIN;
   if (reach < 0.0f) {
     return false;
   }
-  PRECISE float dx = max(max(g.lo.x - p.x, p.x - g.hi.x), 0.0f);
-  PRECISE float dy = max(max(g.lo.y - p.y, p.y - g.hi.y), 0.0f);
-  PRECISE float dz = max(max(g.lo.z - p.z, p.z - g.hi.z), 0.0f);
-  PRECISE float distance2 = dx * dx + dy * dy + dz * dz;
+  PRECISE float distance2 = gaps.x * gaps.x + gaps.y * gaps.y + gaps.z * gaps.z;
   return distance2 <= reach * reach;
 }
 
-// One read decides that no debris can be nearer than the nearest object so far (see GRID_FLOOR_BASE): the common
-// case for a step in open air or near the bricks, walls and floor away from the piles. The grid must exist.
-SHADE_FN bool allDebrisFarther(vec3 p, float best) {
+// The same gaps as a distance bound without a root: the largest gap less the circumradius.
+SHADE_FN float debrisGapsBound(vec3 gaps) {
+  PRECISE float bound = max(max(gaps.x, gaps.y), gaps.z) - DEBRIS_BOUND_RADIUS;
+  return bound;
+}
+
+SHADE_FN vec3 debrisGaps(DebrisShape s, vec3 p) {
+  return abs(vec3(p.x - s.center.x, p.y - s.center.y, p.z - s.center.z));
+}
+
+// A tumbled cube's distance is at least the distance to its centre less its circumradius.
+SHADE_FN bool debrisMayBeNearer(DebrisShape s, vec3 p, float best) {
+  return debrisGapsMayBeNearer(debrisGaps(s, p), best);
+}
+
+// One read bounds every debris (see GRID_FLOOR_BASE): when the nearest object so far is nearer than the floor, no
+// debris can matter, the common case for a step in open air or near the bricks, walls and floor away from the piles.
+// The grid must exist.
+SHADE_FN float debrisFloor(vec3 p) {
   uint cell = gridCell(p.y, GRID_MIN_Y, GRID_H) * GRID_W + gridCell(p.x, GRID_MIN_X, GRID_W);
-  PRECISE float floorDistance = uintBitsToFloat(sceneGridWord(GRID_FLOOR_BASE + cell));
-  return floorDistance > best + CULL_MARGIN;
+  return uintBitsToFloat(sceneGridWord(GRID_FLOOR_BASE + cell));
 }
 
 // The cells a step must visit: every debris whose centre lies outside the square of half side `reach` around p is
@@ -185,8 +218,7 @@ SHADE_FN SceneHit nearerBrick(SceneHit h, vec3 p, uint i) {
   return h;
 }
 
-SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
-  DebrisShape s = sceneDebris(i);
+SHADE_FN SceneHit nearerDebrisShape(SceneHit h, vec3 p, DebrisShape s, uint i) {
   if (!sceneCulling() || debrisMayBeNearer(s, p, h.d)) {
     float d = boxDistance(debrisParts(s, p));
     if (d < h.d) {
@@ -194,6 +226,10 @@ SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
     }
   }
   return h;
+}
+
+SHADE_FN SceneHit nearerDebris(SceneHit h, vec3 p, uint i) {
+  return nearerDebrisShape(h, p, sceneDebris(i), i);
 }
 
 // Strict kernels' groups of eight (see groupNearest): a culled or gone object gets NO_KEY. Culling tests against the
@@ -254,19 +290,38 @@ SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
   return h;
 }
 
-SHADE_CONST float NO_CAP = 3.0e38f;  // mapOpaque's cap for callers that need the exact distance
-
 // Everything that blocks light: the arena, the paddle, the bricks and the debris, in that order.
 //
 // `cap`: with culling on, the caller needs the distance only below cap and gets min(distance, cap) (material
 // MAT_NONE when cap is the nearer), so everything farther than cap is culled. NO_CAP asks for the distance itself.
 //
+// probeOpaque also returns two lower bounds of the distance at p, however far, from what it computes anyway: `arena`,
+// the arena's own distance, and `clearance` (culling on only; 0 otherwise), every other object's, from the paddle's
+// box, the bricks' group bounds and the debris grid's floor or the debris group bounds. Every such object is farther
+// than it (up to the bounds' rounding, which CULL_MARGIN covers), whether evaluated or culled. The soft shadows use
+// both to prove steps they need not evaluate (see march.h).
+//
 // The object loops take eight objects per iteration. Same objects, same order, same result; but Mesa's lavapipe
 // stops every loop of a shader invocation once their iterations add up to 65535, so fewer, fatter iterations let
 // far longer marches run to completion there.
-SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
+struct OpaqueProbe {
+  SceneHit hit;
+  float arena;      // the arena's distance at p (or, where strict mode skipped the walls' root, the floor's: less)
+  float clearance;  // every other object's lower bound (culling on only)
+};
+
+SHADE_FN OpaqueProbe makeProbe(SceneHit hit, float arena, float clearance) {
+  OpaqueProbe o;
+  o.hit = hit;
+  o.arena = arena;
+  o.clearance = clearance;
+  return o;
+}
+
+SHADE_FN OpaqueProbe probeOpaque(vec3 p, float cap) {
   FrameParams f = sceneFrame();
   SceneHit h = mapArena(p);
+  float arena = h.d;
   PRECISE vec3 paddleP = p - vec3(f.paddle.x, f.paddle.y, 0.0f);
   vec3 paddleHalf = vec3(f.paddle.z, f.paddle.w, PADDLE_HALF_DEPTH);
   BoxParts paddleParts = roundBoxParts(paddleP, paddleHalf, PADDLE_ROUNDING);
@@ -277,12 +332,17 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
     }
   }
   bool cull = sceneCulling();
+  float clearance = cull ? boxGap(paddleP, paddleHalf) : 0.0f;
   if (cull && cap < h.d) {
     h = makeHit(cap, MAT_NONE, 0u);
   }
   for (uint i = 0u; i < BRICK_SLOTS; i += 8u) {
-    if (cull && !brickGroupMayBeNearer(i / 8u, p, h.d)) {
-      continue;
+    if (cull) {
+      float bound = brickGroupBound(i / 8u, p);
+      clearance = min(clearance, bound);
+      if (!(bound <= h.d + CULL_MARGIN)) {
+        continue;
+      }
     }
     if (sparingExactOps()) {
       h = nearestBrickOfGroup(h, p, i);
@@ -298,8 +358,10 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
     h = nearerBrick(h, p, i + 7u);
   }
   if (cull && sceneGridWord(0u) != 0u) {  // the grid and its floors exist (every centre inside the field)
-    if (allDebrisFarther(p, h.d)) {
-      return h;
+    float debrisBound = debrisFloor(p);
+    clearance = min(clearance, debrisBound);
+    if (debrisBound > h.d + CULL_MARGIN) {
+      return makeProbe(h, arena, clearance);
     }
     GridQuery q = queryDebrisGrid(p, h.d, f.debrisCount);
     if (q.usable) {
@@ -310,13 +372,17 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
           h = nearerDebrisAnyOrder(h, p, sceneGridWord(GRID_INDEX_BASE + k));
         }
       }
-      return h;
+      return makeProbe(h, arena, clearance);
     }
   }
   uint i = 0u;
   for (; i + 8u <= f.debrisCount; i += 8u) {
-    if (cull && !debrisGroupMayBeNearer(i / 8u, p, h.d)) {
-      continue;
+    if (cull) {
+      vec3 gaps = debrisGroupGaps(i / 8u, p);
+      clearance = min(clearance, debrisGapsBound(gaps));
+      if (!debrisGapsMayBeNearer(gaps, h.d)) {
+        continue;
+      }
     }
     if (sparingExactOps()) {
       h = nearestDebrisOfGroup(h, p, i);
@@ -332,9 +398,17 @@ SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
     h = nearerDebris(h, p, i + 7u);
   }
   for (; i < f.debrisCount; i++) {
-    h = nearerDebris(h, p, i);
+    DebrisShape s = sceneDebris(i);
+    if (cull) {
+      clearance = min(clearance, debrisGapsBound(debrisGaps(s, p)));
+    }
+    h = nearerDebrisShape(h, p, s, i);
   }
-  return h;
+  return makeProbe(h, arena, clearance);
+}
+
+SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
+  return probeOpaque(p, cap).hit;
 }
 
 // The whole scene: opaque objects plus the emissive balls, four per loop iteration.

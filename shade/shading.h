@@ -111,7 +111,7 @@ SHADE_FN Lighting ballLight(SceneBall b, vec3 p, vec3 origin, vec3 n, vec3 v, Su
   PRECISE float nl = ftz(max(dot3(n, lb), 0.0f));
   if (nl > 0.0f && dist > b.pos.w) {
     ShadowResult sh = softShadow(origin, lb, dist - b.pos.w, noise, f.shadowSteps);
-    L.evals = sh.steps;
+    L.evals = sh.evals;
     L.rays = 1u;
     PRECISE float atten = sdiv(b.colour.w * f.glow * 6.0f, 1.0f + dist * dist * 0.08f);
     PRECISE vec3 c = vec3(b.colour.x, b.colour.y, b.colour.z) * (atten * sh.light);
@@ -133,7 +133,7 @@ SHADE_FN Lighting lightSurface(vec3 p, vec3 n, vec3 v, Surface s, float noise, F
   PRECISE float lambert = ftz(max(dot3(n, l), 0.0f));
   if (lambert > 0.0f) {
     ShadowResult sh = softShadow(origin, l, min(keyDist, 60.0f), noise, f.shadowSteps);
-    L.evals = L.evals + sh.steps;
+    L.evals = L.evals + sh.evals;
     L.rays = L.rays + 1u;
     PRECISE float k = sh.light * f.brightness;
     PRECISE vec3 key = vec3(1.0f, 0.95f, 0.88f) * (k * 0.6f);

@@ -28,6 +28,12 @@ SHADE_CONST float ARENA_HALF_WIDTH = 20.0f;   // inner faces of the side walls
 SHADE_CONST float ARENA_CEILING_Y = 16.0f;    // inner face of the ceiling
 SHADE_CONST float ARENA_FLOOR_Y = -14.5f;     // the glowing grid floor
 SHADE_CONST float ARENA_HALF_DEPTH = 3.0f;    // debris is kept between z = -3 and z = +3
+// The walls are boxes of half thickness WALL_HALF_THICKNESS standing on the floor and reaching ARENA_HALF_DEPTH
+// forward; the back panel is BACK_HALF_THICKNESS thick behind the field (shade/scene.h, mapArena).
+SHADE_CONST float WALL_HALF_THICKNESS = 0.6f;
+SHADE_CONST float WALL_CENTRE_Y = 1.35f;
+SHADE_CONST float WALL_HALF_HEIGHT = 15.85f;  // from the floor (-14.5) to the ceiling's top (17.2)
+SHADE_CONST float BACK_HALF_THICKNESS = 0.4f;
 SHADE_CONST float BALL_RADIUS = 0.7f;
 SHADE_CONST float BRICK_HALF_X = 1.7f;
 SHADE_CONST float BRICK_HALF_Y = 0.6f;
@@ -42,6 +48,16 @@ SHADE_CONST float DEBRIS_BOUND_RADIUS = 0.5197f;  // > DEBRIS_HALF_SIZE * sqrt(3
 SHADE_CONST uint MAX_BALLS = 12u;
 SHADE_CONST uint BRICK_SLOTS = 80u;
 SHADE_CONST uint MAX_DEBRIS = 8192u;
+
+// The box around the arena's walls, ceiling and back panel (frame::packScene grows it into FrameParams.opaqueLo/Hi).
+SHADE_FN vec3 arenaWallsLo() {
+  return vec3(-ARENA_HALF_WIDTH - 2.0f * WALL_HALF_THICKNESS, WALL_CENTRE_Y - WALL_HALF_HEIGHT,
+              -ARENA_HALF_DEPTH - 2.0f * BACK_HALF_THICKNESS);
+}
+
+SHADE_FN vec3 arenaWallsHi() {
+  return vec3(ARENA_HALF_WIDTH + 2.0f * WALL_HALF_THICKNESS, WALL_CENTRE_Y + WALL_HALF_HEIGHT, ARENA_HALF_DEPTH);
+}
 
 SHADE_END
 

@@ -369,8 +369,9 @@ std::uint64_t stageSum(const frame::Profile& p, std::uint32_t counter, bool with
 
 // The counts must add up to the frame's own rays and scene evaluations, must not depend on the thread count, and
 // without culling must be the brute-force products: every scene evaluation tests every live brick, every debris and
-// (where the balls are part of the scene: the primary march and the normals) every ball. With culling a frame does
-// the same scene evaluations (its image is the same) but tests fewer objects.
+// (where the balls are part of the scene: the primary march and the normals) every ball. With the savings a frame does
+// the same primary and normal evaluations (its image is the same) and tests fewer objects; its shadow rays evaluate
+// fewer steps (those proven clear, and none once a ray has left the scene for good), the key light's far fewer.
 TEST(Profile, CountsAddUpAndTheFullWorkloadTestsEveryObject) {
   const replay::Trace t = test::loadTrace("bench_1.rtrace");
   RenderOptions o = sized(40, 24);
@@ -413,11 +414,18 @@ TEST(Profile, CountsAddUpAndTheFullWorkloadTestsEveryObject) {
   const frame::Profile& q = *saved.frame.profile;
   for (std::uint32_t s = 0; s < shade::PROFILE_STAGES; ++s) {
     SCOPED_TRACE(frame::stageName(s));
-    EXPECT_EQ(q.work[s][shade::COUNT_SCENE_EVALS], p.work[s][shade::COUNT_SCENE_EVALS]);
+    if (s < shade::STAGE_KEY_LIGHT) {
+      EXPECT_EQ(q.work[s][shade::COUNT_SCENE_EVALS], p.work[s][shade::COUNT_SCENE_EVALS]);
+    } else {
+      EXPECT_LE(q.work[s][shade::COUNT_SCENE_EVALS], p.work[s][shade::COUNT_SCENE_EVALS]);
+    }
+    EXPECT_EQ(q.work[s][shade::COUNT_RAYS], p.work[s][shade::COUNT_RAYS]);
     EXPECT_LE(q.work[s][shade::COUNT_DEBRIS], p.work[s][shade::COUNT_DEBRIS]);
     EXPECT_LE(q.work[s][shade::COUNT_BRICKS], p.work[s][shade::COUNT_BRICKS]);
   }
   EXPECT_LT(q.work[shade::STAGE_KEY_LIGHT][shade::COUNT_DEBRIS], p.work[shade::STAGE_KEY_LIGHT][shade::COUNT_DEBRIS]);
+  EXPECT_LT(4 * q.work[shade::STAGE_KEY_LIGHT][shade::COUNT_SCENE_EVALS], p.work[shade::STAGE_KEY_LIGHT][shade::COUNT_SCENE_EVALS])
+      << "the key light's shadow rays should leave the scene and stop";
   EXPECT_GT(q.work[shade::STAGE_PRIMARY][shade::COUNT_CULL_GROUPS], 0u);
 }
 
