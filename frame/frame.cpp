@@ -170,6 +170,18 @@ void boundOpaque(PackedScene& scene) {
   scene.data.frame.opaqueHi = glm::vec4(hi, 0.0f);
 }
 
+// The box of every live brick's centre: the union of the brick groups' boxes (FrameParams.bricksLo/Hi).
+void boundBricks(PackedScene& scene) {
+  shade::CullBounds all = scene.cull[0];
+  for (std::uint32_t g = 1; g < shade::BRICK_GROUPS; ++g) {
+    const shade::CullBounds& b = scene.cull[g];
+    all.lo = glm::vec4(glm::min(glm::vec3(all.lo), glm::vec3(b.lo)), std::min(all.lo.w, b.lo.w));
+    all.hi = glm::vec4(glm::max(glm::vec3(all.hi), glm::vec3(b.hi)), 0.0f);
+  }
+  scene.data.frame.bricksLo = all.lo;
+  scene.data.frame.bricksHi = all.hi;
+}
+
 // Each cell's debris floor (shade::GRID_FLOOR_BASE), given each entry's cell: the distance from the cell's column to
 // the nearest debris circumsphere. Debris more than kReach cells away along x or y are at least kReach cells off, which is where every
 // floor starts, so each entry need only lower the floors of the (2 kReach + 1)^2 cells around its own. Border cells
@@ -272,6 +284,7 @@ PackedScene packScene(const sim::State& state, const RenderSettings& settings, c
   scene.cull = cullBounds(scene);
   scene.grid = debrisGrid(scene);
   boundOpaque(scene);
+  boundBricks(scene);
   scene.counts = SceneCounts{bricks, balls, f.debrisCount, f.lightCount};
   return scene;
 }

@@ -23,7 +23,7 @@ SHADE_BEGIN
 
 // ---- Layouts -----------------------------------------------------------------------------------------------------
 
-// The per-frame parameters every shader invocation reads (112 bytes).
+// The per-frame parameters every shader invocation reads (144 bytes).
 struct FrameParams {
   uint width;
   uint height;
@@ -43,7 +43,9 @@ struct FrameParams {
   uint reserved2;
   vec4 paddle;       // centre x, centre y, half width, half height
   vec4 opaqueLo;     // xyz: a box that holds every opaque object but the floor plane (the arena's walls, the paddle,
-  vec4 opaqueHi;     //   the live bricks, every debris cube's circumsphere); w unused. See settledShadow (march.h).
+  vec4 opaqueHi;     //   the live bricks, every debris cube's circumsphere); w unused. See shadowSettled (march.h).
+  vec4 bricksLo;     // the box of every live brick's centre, as a CullBounds group of all bricks (lo.w = 1: none)
+  vec4 bricksHi;
 };
 
 // ---- Savings -----------------------------------------------------------------------------------------------------
@@ -244,10 +246,11 @@ struct SceneData {
   Brick bricks[BRICK_SLOTS];
 };
 }  // namespace rad::shade
-static_assert(offsetof(rad::shade::SceneData, balls) == 112 && offsetof(rad::shade::SceneData, bricks) == 112 + 12 * 32 &&
-              sizeof(rad::shade::SceneData) == 112 + 12 * 32 + 80 * 16, "SceneData must match its std430 layout");
-static_assert(sizeof(rad::shade::FrameParams) == 112 && offsetof(rad::shade::FrameParams, paddle) == 64 &&
-              offsetof(rad::shade::FrameParams, opaqueLo) == 80, "FrameParams must match its std430 layout (112 bytes)");
+static_assert(offsetof(rad::shade::SceneData, balls) == 144 && offsetof(rad::shade::SceneData, bricks) == 144 + 12 * 32 &&
+              sizeof(rad::shade::SceneData) == 144 + 12 * 32 + 80 * 16, "SceneData must match its std430 layout");
+static_assert(sizeof(rad::shade::FrameParams) == 144 && offsetof(rad::shade::FrameParams, paddle) == 64 &&
+              offsetof(rad::shade::FrameParams, opaqueLo) == 80 && offsetof(rad::shade::FrameParams, bricksLo) == 112,
+              "FrameParams must match its std430 layout (144 bytes)");
 static_assert(sizeof(rad::shade::CullBounds) == 32, "CullBounds must match its std430 layout (32 bytes)");
 static_assert(sizeof(rad::shade::SceneBall) == 32, "SceneBall must match its std430 layout (32 bytes)");
 static_assert(sizeof(rad::shade::DebrisShape) == 48, "DebrisShape must match its std430 layout (48 bytes)");

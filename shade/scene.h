@@ -114,16 +114,20 @@ SHADE_FN bool brickMayBeNearer(Brick b, vec3 p, float best) {
 
 // Groups (see CullBounds). A brick group's bound: the largest per-axis gap to the box of its centres grown by a brick's
 // half extents, never more than any of its bricks' distances (NO_CAP when none is live).
-SHADE_FN float brickGroupBound(uint group, vec3 p) {
-  CullBounds g = sceneCullBounds(group);
-  if (g.lo.w != 0.0f) {
+SHADE_FN float brickBoxBound(vec4 lo, vec4 hi, vec3 p) {
+  if (lo.w != 0.0f) {
     return NO_CAP;  // no live brick in the group
   }
-  PRECISE float gapX = max(max(g.lo.x - p.x, p.x - g.hi.x), 0.0f) - BRICK_HALF_X;
-  PRECISE float gapY = max(max(g.lo.y - p.y, p.y - g.hi.y), 0.0f) - BRICK_HALF_Y;
+  PRECISE float gapX = max(max(lo.x - p.x, p.x - hi.x), 0.0f) - BRICK_HALF_X;
+  PRECISE float gapY = max(max(lo.y - p.y, p.y - hi.y), 0.0f) - BRICK_HALF_Y;
   PRECISE float gapZ = abs(p.z) - BRICK_HALF_Z;
   PRECISE float bound = max(max(gapX, gapY), gapZ);
   return bound;
+}
+
+SHADE_FN float brickGroupBound(uint group, vec3 p) {
+  CullBounds g = sceneCullBounds(group);
+  return brickBoxBound(g.lo, g.hi, p);
 }
 
 // A debris group's per-axis gaps from p to the box of its centres (zero inside).
@@ -306,7 +310,7 @@ SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
 // far longer marches run to completion there.
 struct OpaqueProbe {
   SceneHit hit;
-  float arena;      // the arena's distance at p (or, where strict mode skipped the walls' root, the floor's: less)
+  float arena;      // the arena's distance at p (where strict mode skipped the walls' root: the floor's, which they cannot undercut)
   float clearance;  // every other object's lower bound (culling on only)
 };
 
@@ -336,7 +340,17 @@ SHADE_FN OpaqueProbe probeOpaque(vec3 p, float cap) {
   if (cull && cap < h.d) {
     h = makeHit(cap, MAT_NONE, 0u);
   }
-  for (uint i = 0u; i < BRICK_SLOTS; i += 8u) {
+  // One bound for all bricks first (FrameParams.bricksLo/Hi holds every group's box): a step far from the whole field
+  // reads no group at all.
+  uint brickEnd = BRICK_SLOTS;
+  if (cull) {
+    float allBricks = brickBoxBound(f.bricksLo, f.bricksHi, p);
+    if (!(allBricks <= h.d + CULL_MARGIN)) {
+      clearance = min(clearance, allBricks);
+      brickEnd = 0u;
+    }
+  }
+  for (uint i = 0u; i < brickEnd; i += 8u) {
     if (cull) {
       float bound = brickGroupBound(i / 8u, p);
       clearance = min(clearance, bound);
