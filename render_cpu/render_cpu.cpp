@@ -222,6 +222,10 @@ PixelProbe probeRay(const frame::PackedScene& scene, const float origin[3], cons
   p.t = m.t;
   p.steps = m.steps;
   p.material = m.hit ? m.nearest.material : shade::MAT_NONE;
+  const vec3 end = ro + rd * m.t;
+  p.position[0] = end.x;
+  p.position[1] = end.y;
+  p.position[2] = end.z;
   if (m.hit) {
     const vec3 n = shade::sceneNormal(ro + rd * m.t, -rd);
     p.normal[0] = n.x;
@@ -235,6 +239,37 @@ float sceneDistance(const frame::PackedScene& scene, const float point[3]) {
   shade::tlBinding = shade::sceneBinding(scene);
   return shade::mapScene(vec3(point[0], point[1], point[2])).d;
 }
+
+BoundsProbe probeBounds(const frame::PackedScene& scene, const float point[3], float cap) {
+  shade::tlBinding = shade::sceneBinding(scene);
+  const vec3 p(point[0], point[1], point[2]);
+  const shade::FrameParams& f = scene.data.frame;
+  BoundsProbe b;
+  b.arena = shade::mapArena(p).d;
+  const shade::OpaqueProbe o = shade::probeOpaque(p, cap);
+  b.probeArena = o.arena;
+  b.probeObjects = o.clearance;
+  b.capped = o.hit.d;
+  b.cavity = shade::cavityBound(p);
+  // Every object, none culled: the scene's loops with the savings off.
+  frame::PackedScene all = scene;
+  all.data.frame.savings = 0u;
+  shade::tlBinding = shade::sceneBinding(all);
+  const vec3 paddleHalf(f.paddle.z, f.paddle.w, shade::PADDLE_HALF_DEPTH);
+  const shade::BoxParts paddle = shade::roundBoxParts(p - vec3(f.paddle.x, f.paddle.y, 0.0f), paddleHalf, shade::PADDLE_ROUNDING);
+  shade::SceneHit h = shade::makeHit(shade::boxDistance(paddle) - shade::PADDLE_ROUNDING, shade::MAT_PADDLE, 0u);
+  for (shade::uint i = 0; i < shade::BRICK_SLOTS; ++i) h = shade::nearerBrick(h, p, i);
+  for (shade::uint i = 0; i < f.debrisCount; ++i) h = shade::nearerDebris(h, p, i);
+  b.objects = h.d;
+  return b;
+}
+
+bool shadowSettledAt(const frame::PackedScene& scene, const float origin[3], const float direction[3], float t, float res) {
+  shade::tlBinding = shade::sceneBinding(scene);
+  return shade::shadowSettled(vec3(origin[0], origin[1], origin[2]), vec3(direction[0], direction[1], direction[2]), t, res);
+}
+
+float shadowCapAt(float res, float t) { return shade::shadowCap(res, t); }
 
 PixelProbe probePixel(const frame::PackedScene& scene, unsigned x, unsigned y) {
   shade::tlBinding = shade::sceneBinding(scene);

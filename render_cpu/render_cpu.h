@@ -34,6 +34,7 @@ struct PixelProbe {
   unsigned steps = 0;
   unsigned material = 0;
   float normal[3] = {0.0f, 0.0f, 0.0f};  // unit surface normal at the hit (zero on a miss)
+  float position[3] = {0.0f, 0.0f, 0.0f};  // where the ray ended
 };
 PixelProbe probePixel(const frame::PackedScene& scene, unsigned x, unsigned y);
 
@@ -42,5 +43,22 @@ float sceneDistance(const frame::PackedScene& scene, const float point[3]);
 
 // March one arbitrary ray through the scene (budget `maxSteps`), for rays no camera pixel takes.
 PixelProbe probeRay(const frame::PackedScene& scene, const float origin[3], const float direction[3], unsigned maxSteps);
+
+// The lower bounds the soft shadows prove steps with (shade/march.h), at a point, beside the distances they bound: for
+// tests of those proofs. The scene's own savings bits decide whether probeOpaque culls and bounds at all.
+struct BoundsProbe {
+  float arena = 0.0f;          // the arena's distance (mapArena)
+  float objects = 0.0f;        // the nearest paddle, live brick or debris cube, every one evaluated
+  float probeArena = 0.0f;     // probeOpaque's arena bound
+  float probeObjects = 0.0f;   // probeOpaque's clearance (every object but the arena)
+  float cavity = 0.0f;         // cavityBound
+  float capped = 0.0f;         // probeOpaque's distance with the given cap
+};
+BoundsProbe probeBounds(const frame::PackedScene& scene, const float point[3], float cap);
+
+// Whether a shadow ray at distance t with shadow term res counts as settled (shadowSettled: no later step can lower
+// the term), and the cap a step at t would have (shadowCap).
+bool shadowSettledAt(const frame::PackedScene& scene, const float origin[3], const float direction[3], float t, float res);
+float shadowCapAt(float res, float t);
 
 }  // namespace rad::render_cpu

@@ -429,6 +429,111 @@ TEST(Profile, CountsAddUpAndTheFullWorkloadTestsEveryObject) {
   EXPECT_GT(q.work[shade::STAGE_PRIMARY][shade::COUNT_CULL_GROUPS], 0u);
 }
 
+// ---- The soft shadows' proofs (shade/march.h) -------------------------------------------------------------------------
+//
+// The shadow loop skips steps and stops rays on lower bounds of the distance; the images with and without the savings
+// are compared elsewhere. Here the bounds themselves are checked where they are used, against the distances they
+// bound, on scenes with the field full, a pile of debris touching the walls and the floor, and the field empty.
+std::vector<PackedScene> boundScenes() {
+  const replay::Trace t = test::loadTrace("bench_1.rtrace");
+  const RenderOptions o = sized(32, 18);
+  std::vector<PackedScene> scenes{sceneAt(t, 600, o), sceneAt(t, 1800, o)};
+  sim::State pile = fieldState();
+  for (int i = 0; i < 300; ++i) {
+    sim::Particle p;
+    p.pos = {19.5f - 0.6f * static_cast<float>(i % 10), -14.5f + 0.6f * static_cast<float>(i / 30),
+             -2.7f + 0.6f * static_cast<float>((i / 10) % 3), 1.0f};
+    p.color = {1.0f, 0.5f, 0.2f, 0.3f * static_cast<float>(i)};
+    pile.debris.push_back(p);
+  }
+  scenes.push_back(frame::packScene(pile, RenderSettings{}, o));
+  sim::State empty = fieldState();
+  for (sim::Brick& b : empty.bricks) b.hits = 0;
+  scenes.push_back(frame::packScene(empty, RenderSettings{}, o));
+  // Debris where the game never puts any: a sparse curtain in front of the arena, in the key light's way (the opaque
+  // box must grow to hold it; the debris grid is not built, so the groups bound them).
+  sim::State curtain = fieldState();
+  for (int i = 0; i < 64; ++i) {
+    sim::Particle p;
+    p.pos = {-18.0f + 2.5f * static_cast<float>(i % 16), 2.0f + 3.0f * static_cast<float>(i / 16), 7.0f, 1.0f};
+    p.color = {0.3f, 1.0f, 0.4f, 0.2f * static_cast<float>(i)};
+    curtain.debris.push_back(p);
+  }
+  scenes.push_back(frame::packScene(curtain, RenderSettings{}, o));
+  return scenes;
+}
+
+TEST(ShadowBounds, EveryBoundIsBelowTheDistanceItBounds) {
+  // A lattice over the arena and beyond it, offset so that points fall on no symmetry plane.
+  constexpr float kTolerance = 1e-4f;  // rounding; the loop's margin is 1/64
+  int checked = 0, farFromEverything = 0;
+  for (const PackedScene& scene : boundScenes()) {
+    for (float x = -27.3f; x <= 27.0f; x += 1.37f) {
+      for (float y = -16.1f; y <= 22.0f; y += 1.29f) {
+        for (float z = -5.3f; z <= 12.0f; z += 0.83f) {
+          const float p[3] = {x, y, z};
+          for (float cap : {0.5f, 2.0f, 40.0f}) {
+            const render_cpu::BoundsProbe b = render_cpu::probeBounds(scene, p, cap);
+            ASSERT_EQ(b.probeArena, b.arena) << x << "," << y << "," << z;
+            ASSERT_LE(b.cavity, b.arena + kTolerance) << x << "," << y << "," << z;
+            ASSERT_LE(b.probeObjects, b.objects + kTolerance) << x << "," << y << "," << z << " cap " << cap;
+            // The capped distance is min(distance, cap) in the sense the loop needs: exact below the cap.
+            const float full = std::min(b.arena, b.objects);
+            if (full < cap) {
+              ASSERT_EQ(b.capped, full) << x << "," << y << "," << z;
+            } else {
+              ASSERT_GE(b.capped, cap) << x << "," << y << "," << z;
+            }
+            farFromEverything += b.probeObjects > 3.0f ? 1 : 0;
+            ++checked;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(farFromEverything, checked / 10) << "the bounds should be useful, not only safe";
+}
+
+TEST(ShadowBounds, ASettledRayNeverComesWithinItsCapAgain) {
+  // Shadow rays toward the key light and along other directions from surface points of each scene: wherever the
+  // loop would stop, every later step's distance must be at least its cap, up to the march's escape distance.
+  int settled = 0;
+  for (const PackedScene& scene : boundScenes()) {
+    const shade::FrameParams& f = scene.data.frame;
+    for (unsigned py = 0; py < f.height; py += 2) {
+      for (unsigned px = 0; px < f.width; px += 2) {
+        const render_cpu::PixelProbe hit = render_cpu::probePixel(scene, px, py);
+        if (!hit.hit) continue;
+        const glm::vec3 surface = glm::vec3(hit.position[0], hit.position[1], hit.position[2]) +
+                                  glm::vec3(hit.normal[0], hit.normal[1], hit.normal[2]) * 0.01f;
+        // Toward the key light, steeply away, and rays that leave slowly on one axis or rise slowly off the floor
+        // (slower than the cap grows: those must not settle).
+        for (glm::vec3 dir : {glm::vec3(-8.0f, 30.0f, 36.0f) - surface, glm::vec3(0.3f, 1.0f, 0.2f), glm::vec3(-1.0f, 0.2f, 0.5f),
+                              glm::vec3(0.02f, 0.05f, 1.0f), glm::vec3(1.0f, 0.04f, 0.03f), glm::vec3(0.1f, 1.0f, 0.06f)}) {
+          dir = glm::normalize(dir);
+          const float ro[3] = {surface.x, surface.y, surface.z};
+          const float rd[3] = {dir.x, dir.y, dir.z};
+          for (float res : {1.0f, 0.4f}) {
+            for (float t = 0.05f; t < 60.0f; t += 0.5f) {
+              if (!render_cpu::shadowSettledAt(scene, ro, rd, t, res)) continue;
+              ++settled;
+              for (float later = t; later < 100.0f; later += 0.25f) {
+                const glm::vec3 q = surface + dir * later;
+                const float p[3] = {q.x, q.y, q.z};
+                const render_cpu::BoundsProbe b = render_cpu::probeBounds(scene, p, 1.0e30f);
+                ASSERT_GE(std::min(b.arena, b.objects), render_cpu::shadowCapAt(res, later))
+                    << "settled at t " << t << " but near something at " << later;
+              }
+              break;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(settled, 100) << "rays toward the key light should settle";
+}
+
 // ---- The frame set and sizes parsers -----------------------------------------------------------------------------
 
 TEST(Frames, ParsesRangesAndRefusesNonsense) {
