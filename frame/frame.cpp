@@ -151,7 +151,8 @@ std::vector<shade::CullBounds> cullBounds(const PackedScene& scene) {
 }
 
 // The box that holds every opaque object but the floor plane (FrameParams.opaqueLo/Hi): the arena's walls, the paddle,
-// the live bricks and each debris cube's circumsphere. Soft shadows stop once they leave it for good (march.h).
+// the live bricks and each debris cube's circumsphere. Soft shadows stop once they leave it for good (march.h). It holds
+// them up to rounding (the walls' float extents stick out by a few 1e-7), which the shaders' CULL_MARGIN covers.
 void boundOpaque(PackedScene& scene) {
   glm::vec3 lo = shade::arenaWallsLo(), hi = shade::arenaWallsHi();
   const auto include = [&](glm::vec3 centre, glm::vec3 half) {

@@ -204,7 +204,7 @@ SHADE_CONST uint PROFILE_STAGES = STAGE_HALOS + 1u;
 // its floor: a bound test and, unless that culls it, a distance evaluation (without culling every tested object is
 // evaluated). Stages also count the reads of their own shading (the hit object, each ball light, the halos' balls).
 SHADE_CONST uint COUNT_RAYS = 0u;         // pixels whose stage evaluated the scene: rays (STAGE_NORMALS: normals)
-SHADE_CONST uint COUNT_SCENE_EVALS = 1u;  // scene evaluations: march steps, four per normal, shadow steps
+SHADE_CONST uint COUNT_SCENE_EVALS = 1u;  // scene evaluations: march steps, four per normal, evaluated shadow steps
 SHADE_CONST uint COUNT_BRICKS = 2u;       // live bricks tested
 SHADE_CONST uint COUNT_DEBRIS = 3u;       // debris tested
 SHADE_CONST uint COUNT_BALLS = 4u;        // balls tested

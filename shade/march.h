@@ -98,8 +98,9 @@ SHADE_FN bool shadowSettled(vec3 ro, vec3 rd, float t, float res) {
 // `noise` in [0, 1) jitters the start per pixel so that banding becomes fine noise.
 //
 // Steps proven clear (savings only). An evaluation at t_i also bounds from below the arena's distance by a_i and every
-// other object's by c_i (probeOpaque), and a distance field changes by at most the distance moved (every object's
-// distance is 1-Lipschitz: planes, boxes, rounded boxes, and cubes turned by a rotation). So at a later step t_j the
+// other object's by c_i (probeOpaque), and a distance field changes by at most the distance moved (planes, boxes and
+// rounded boxes are 1-Lipschitz; a debris cube is turned by cosines and sines whose squares sum to 1 within 3e-5, so
+// its distance is (1 + 3e-5)-Lipschitz, under 10^-3 of slack over the few units a bound spans). So at a later step t_j the
 // objects are at least c_i - (t_j - t_i) away, and the arena at least a_i - (t_j - t_i) or cavityBound(p_j), computed
 // at the step itself (the better bound inside the arena, where the ray often runs along a wall or the floor). When
 // both are at least the step's cap, the step's evaluation could only have returned a value of at least the cap, which
@@ -107,8 +108,8 @@ SHADE_FN bool shadowSettled(vec3 ro, vec3 rd, float t, float res) {
 // anything, with the same bits. When only the objects are proven farther, the step evaluates the arena alone: the full
 // evaluation's distance is the arena's wherever that is below the cap (ties keep a distance's bits whoever wins them),
 // and at least the cap otherwise. The tests carry CULL_MARGIN, which covers the rounding of the positions (ro + rd t,
-// |rd| = 1 within a few ULPs), of the sums and of the distances themselves, a few ULPs of values below 128 (under
-// 10^-4 together, against 1/64). Once the ray has left the opaque box for good (shadowSettled), no step can change
+// |rd| = 1 within a few ULPs), of the sums and of the distances themselves, a few ULPs of coordinates up to about
+// 150 and t up to about 100, and the cubes' slack above (under 10^-3 together, against 1/64). Once the ray has left the opaque box for good (shadowSettled), no step can change
 // anything and the loop ends. The full workload evaluates every step.
 SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, uint maxSteps) {
   ShadowResult r;

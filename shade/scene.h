@@ -74,7 +74,8 @@ SHADE_FN SceneHit mapArena(vec3 p) {
 
 // A lower bound of the arena's distance (floor, walls, ceiling, back panel) without a root: the distances to the
 // cavity's inner faces (each wall's distance is at least its inner face's wherever that is positive; the floor's is
-// exact). Where the point is not inside the cavity the bound is negative, which bounds nothing a caller can use.
+// exact). Each box lies beyond its own face's plane, so the bound holds wherever it is positive, in front of the arena
+// (z > 3) too; where it is negative it bounds nothing a caller can use.
 SHADE_FN float cavityBound(vec3 p) {
   PRECISE float floorGap = p.y - ARENA_FLOOR_Y;
   PRECISE float ceilingGap = ARENA_CEILING_Y - p.y;
