@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cfenv>
 #include <chrono>
@@ -251,22 +252,21 @@ BoundsProbe probeBounds(const frame::PackedScene& scene, const float point[3], f
   b.probeObjects = o.clearance;
   b.capped = o.hit.d;
   b.cavity = shade::cavityBound(p);
-  // Every object, none culled: the scene's loops with the savings off.
-  frame::PackedScene all = scene;
-  all.data.frame.savings = 0u;
-  shade::tlBinding = shade::sceneBinding(all);
+  // Every object, none culled, each by its own distance.
   const vec3 paddleHalf(f.paddle.z, f.paddle.w, shade::PADDLE_HALF_DEPTH);
   const shade::BoxParts paddle = shade::roundBoxParts(p - vec3(f.paddle.x, f.paddle.y, 0.0f), paddleHalf, shade::PADDLE_ROUNDING);
-  shade::SceneHit h = shade::makeHit(shade::boxDistance(paddle) - shade::PADDLE_ROUNDING, shade::MAT_PADDLE, 0u);
-  for (shade::uint i = 0; i < shade::BRICK_SLOTS; ++i) h = shade::nearerBrick(h, p, i);
-  for (shade::uint i = 0; i < f.debrisCount; ++i) h = shade::nearerDebris(h, p, i);
-  b.objects = h.d;
+  b.objects = shade::boxDistance(paddle) - shade::PADDLE_ROUNDING;
+  for (const shade::Brick& brick : scene.data.bricks) {
+    if (brick.hits != 0u) b.objects = std::min(b.objects, shade::boxDistance(shade::brickParts(brick, p)) - shade::BRICK_ROUNDING);
+  }
+  for (const shade::DebrisShape& d : scene.debris) b.objects = std::min(b.objects, shade::boxDistance(shade::debrisParts(d, p)));
   return b;
 }
 
 bool shadowSettledAt(const frame::PackedScene& scene, const float origin[3], const float direction[3], float t, float res) {
   shade::tlBinding = shade::sceneBinding(scene);
-  return shade::shadowSettled(vec3(origin[0], origin[1], origin[2]), vec3(direction[0], direction[1], direction[2]), t, res);
+  const vec3 ro(origin[0], origin[1], origin[2]), rd(direction[0], direction[1], direction[2]);
+  return shade::shadowSettled(ro + rd * t, rd, shade::shadowCap(res, t) + shade::CULL_MARGIN, res);
 }
 
 float shadowCapAt(float res, float t) { return shade::shadowCap(res, t); }

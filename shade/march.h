@@ -81,10 +81,9 @@ SHADE_FN bool axisClear(float p, float d, float lo, float hi, float need, float 
   return (p - hi >= need && d >= slope) || (lo - p >= need && -d >= slope);
 }
 
-SHADE_FN bool shadowSettled(vec3 ro, vec3 rd, float t, float res) {
+// p: the step's point; need: its cap plus CULL_MARGIN.
+SHADE_FN bool shadowSettled(vec3 p, vec3 rd, float need, float res) {
   FrameParams f = sceneFrame();
-  PRECISE vec3 p = ro + rd * t;
-  PRECISE float need = shadowCap(res, t) + CULL_MARGIN;
   PRECISE float slope = res * SETTLE_SLOPE;
   if (!(p.y - ARENA_FLOOR_Y >= need && rd.y >= slope)) {
     return false;
@@ -123,6 +122,9 @@ SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, u
     PRECISE float cap = shadowCap(res, t);
     PRECISE float need = cap + CULL_MARGIN;
     PRECISE vec3 p = ro + rd * t;
+    if (skips && shadowSettled(p, rd, need, res)) {
+      break;
+    }
     PRECISE float reach = t + need;
     bool objectsClear = skips && reach <= clearUntil;
     if (objectsClear && (reach <= arenaUntil || need <= cavityBound(p))) {
@@ -144,7 +146,7 @@ SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, u
       }
       t = t + min(max(h, SHADOW_MIN_STEP), SHADOW_MAX_STEP);
     }
-    if (res < 0.001f || t > maxDist || (skips && shadowSettled(ro, rd, t, res))) {
+    if (res < 0.001f || t > maxDist) {
       break;
     }
   }

@@ -104,12 +104,9 @@ SHADE_CONST float NO_CAP = 3.0e38f;  // mapOpaque's cap for callers that need th
 // Whether this frame culls is sceneCulling(), which each side defines: the CPU from the frame (cullingAllowed), the
 // GPU as a specialization constant, so that the full-workload variant compiles without any culling code.
 
-// A box's distance is at least its largest per-axis gap; rounding only shrinks the box inside that.
+// A box's distance is at least its largest per-axis gap (boxGap); rounding only shrinks the box inside that.
 SHADE_FN bool brickMayBeNearer(Brick b, vec3 p, float best) {
-  PRECISE float gapX = abs(p.x - b.x) - BRICK_HALF_X;
-  PRECISE float gapY = abs(p.y - b.y) - BRICK_HALF_Y;
-  PRECISE float gapZ = abs(p.z) - BRICK_HALF_Z;
-  PRECISE float bound = max(max(gapX, gapY), gapZ);
+  float bound = boxGap(p - vec3(b.x, b.y, 0.0f), vec3(BRICK_HALF_X, BRICK_HALF_Y, BRICK_HALF_Z));
   return bound <= best + CULL_MARGIN;
 }
 
