@@ -57,6 +57,16 @@ inline constexpr float kMaxGlow = 10.0f;
 inline constexpr std::uint32_t kProfileRepeats = 3;     // renders per truncated kernel: the fastest counts
 inline constexpr std::uint32_t kMaxProfileRepeats = 9;
 
+// ---- The GPU render kernel's workgroup (`--workgroup WxH`) ------------------------------------------------------
+// A tuning knob for occupancy: every shape renders the same bits (each invocation shades one pixel on its own).
+// 8x8 is the guide's tile. Sides are powers of two up to 64, at least 8 invocations, at most 1024 (and at most what
+// the device allows); the render kernel's bands stay whole workgroups.
+inline constexpr std::uint32_t kDefaultWorkgroupWidth = 8;
+inline constexpr std::uint32_t kDefaultWorkgroupHeight = 8;
+inline constexpr std::uint32_t kMaxWorkgroupSide = 64;
+inline constexpr std::uint32_t kMinWorkgroupInvocations = 8;
+inline constexpr std::uint32_t kMaxWorkgroupInvocations = 1024;
+
 // ---- Time --------------------------------------------------------------------------------------------------------
 inline constexpr int kTicksPerSecond = 60;
 inline constexpr std::uint32_t kDefaultKeyframeInterval = 600;  // 10 s of game time

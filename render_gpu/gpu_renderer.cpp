@@ -47,11 +47,12 @@ struct Variant {
     return std::uint32_t{bloom} | std::uint32_t{culling} << 1 | std::uint32_t{countWork} << 2 | stopAfter << 3;
   }
 };
-// The specialization data of a Variant, in constant_id order.
+// The specialization data of a Variant and the renderer's workgroup, in constant_id order.
 struct SpecData {
   VkBool32 bloom, culling;
   std::uint32_t stopAfter;
   VkBool32 countWork;
+  std::uint32_t workgroupWidth, workgroupHeight;  // constant_id 4 and 5 (the render kernel's local size)
 };
 constexpr int kBindings = static_cast<int>(shade::BINDING_COUNT);
 constexpr double kBandTargetMs = 100.0;  // aim for submissions far below any driver watchdog (typically 2 s)
@@ -196,9 +197,21 @@ class VulkanRenderer final : public GpuRenderer {
   const DeviceInfo& device() const override { return ctx_->info; }
   std::uint32_t validationMessages() const override { return ctx_->validationMessages.load(); }
   std::uint64_t physicsTicksVerified() const override { return physicsTicks_; }
-  std::string name() const override { return fmt::format("gpu: {} ({}, Vulkan {})", ctx_->info.name, ctx_->info.driverName.empty() ? ctx_->info.type : ctx_->info.driverName, ctx_->info.apiVersion); }
+  std::string name() const override {
+    const Workgroup& wg = options_.workgroup;
+    return fmt::format("gpu: {} ({}, Vulkan {}){}", ctx_->info.name, ctx_->info.driverName.empty() ? ctx_->info.type : ctx_->info.driverName,
+                       ctx_->info.apiVersion, wg == Workgroup{} ? std::string() : fmt::format(", workgroup {}x{}", wg.width, wg.height));
+  }
 
   Status init() {
+    const Workgroup& wg = options_.workgroup;
+    const VkPhysicalDeviceLimits& l = ctx_->limits;
+    if (wg.width > l.maxComputeWorkGroupSize[0] || wg.height > l.maxComputeWorkGroupSize[1] ||
+        wg.width * wg.height > l.maxComputeWorkGroupInvocations) {
+      return badInput(fmt::format("workgroup {}x{} exceeds what {} allows ({}x{}, {} invocations)", wg.width, wg.height,
+                                  ctx_->info.name, l.maxComputeWorkGroupSize[0], l.maxComputeWorkGroupSize[1],
+                                  l.maxComputeWorkGroupInvocations));
+    }
     VkDescriptorSetLayoutBinding b[kBindings]{};
     for (int i = 0; i < kBindings; ++i) {
       b[i].binding = static_cast<std::uint32_t>(i);
@@ -309,13 +322,17 @@ class VulkanRenderer final : public GpuRenderer {
     si.pCode = spv.words;
     VkShaderModule module = VK_NULL_HANDLE;
     VK_CHECK(vkCreateShaderModule(dev(), &si, nullptr, &module));
-    // constant_id 0: BLOOM_ENABLED, 1: CULL_OBJECTS, 2: STOP_AFTER_STAGE, 3: COUNT_WORK (radiance.comp)
-    const SpecData constants{variant.bloom, variant.culling, variant.stopAfter, variant.countWork};
-    const VkSpecializationMapEntry entries[4] = {{0, offsetof(SpecData, bloom), sizeof(VkBool32)},
+    // constant_id 0: BLOOM_ENABLED, 1: CULL_OBJECTS, 2: STOP_AFTER_STAGE, 3: COUNT_WORK, 4 and 5: the render
+    // kernel's local size (radiance.comp; a kernel ignores the constants it does not declare)
+    const SpecData constants{variant.bloom, variant.culling, variant.stopAfter, variant.countWork,
+                             options_.workgroup.width, options_.workgroup.height};
+    const VkSpecializationMapEntry entries[6] = {{0, offsetof(SpecData, bloom), sizeof(VkBool32)},
                                                  {1, offsetof(SpecData, culling), sizeof(VkBool32)},
                                                  {2, offsetof(SpecData, stopAfter), sizeof(std::uint32_t)},
-                                                 {3, offsetof(SpecData, countWork), sizeof(VkBool32)}};
-    VkSpecializationInfo spec{4, entries, sizeof constants, &constants};
+                                                 {3, offsetof(SpecData, countWork), sizeof(VkBool32)},
+                                                 {4, offsetof(SpecData, workgroupWidth), sizeof(std::uint32_t)},
+                                                 {5, offsetof(SpecData, workgroupHeight), sizeof(std::uint32_t)}};
+    VkSpecializationInfo spec{6, entries, sizeof constants, &constants};
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -336,8 +353,9 @@ class VulkanRenderer final : public GpuRenderer {
     if (w == width_ && h == height_) return success();
     const VkDeviceSize pixels = VkDeviceSize{w} * h;
     const VkDeviceSize half = VkDeviceSize{shade::halfSize(w)} * shade::halfSize(h);
-    if (pixels * 16 > ctx_->limits.maxStorageBufferRange || groups(w, 8) > ctx_->limits.maxComputeWorkGroupCount[0] ||
-        groups(h, 8) > ctx_->limits.maxComputeWorkGroupCount[1]) {
+    const Workgroup& wg = options_.workgroup;
+    if (pixels * 16 > ctx_->limits.maxStorageBufferRange || groups(w, std::min(8u, wg.width)) > ctx_->limits.maxComputeWorkGroupCount[0] ||
+        groups(h, std::min(8u, wg.height)) > ctx_->limits.maxComputeWorkGroupCount[1]) {
       return badInput(fmt::format("{}x{} exceeds what {} can address in one storage buffer or dispatch", w, h, ctx_->info.name));
     }
     vkDeviceWaitIdle(dev());
@@ -584,14 +602,16 @@ class VulkanRenderer final : public GpuRenderer {
     return v;
   }
 
-  // The render kernel in bands of whole 8-row tiles, one command buffer each: their spans.
+  // The render kernel in bands of whole workgroups, one command buffer each: their spans.
   Result<Spans> recordBands(Slot& s, FrameSize size, Variant variant) {
     Spans spans;
+    const Workgroup& wg = options_.workgroup;
     for (std::uint32_t row = 0; row < size.height; row += bandRows_) {
       auto band = beginCommands(s);
       if (!band) return band.error();
       const std::uint32_t rows = std::min(bandRows_, size.height - row);
-      if (auto e = dispatch(band->cmd, s, kRender, variant, bandPush(row), groups(size.width, 8), groups(rows, 8)); !e) {
+      if (auto e = dispatch(band->cmd, s, kRender, variant, bandPush(row), groups(size.width, wg.width), groups(rows, wg.height));
+          !e) {
         return e.error();
       }
       auto span = endCommands(s, *band);
@@ -726,9 +746,12 @@ class VulkanRenderer final : public GpuRenderer {
   void adaptBands(const Spans& bands) {
     double slowest = 0.0;
     for (const Span& band : bands) slowest = std::max(slowest, spanMs({band}));
-    if (slowest > kBandTargetMs && bandRows_ > 8) bandRows_ = std::max(8u, bandRows_ / 2);
+    if (slowest > kBandTargetMs && bandRows_ > minBandRows()) bandRows_ = std::max(minBandRows(), bandRows_ / 2);
     else if (slowest < kBandTargetMs / 4 && bandRows_ < 4096) bandRows_ *= 2;
   }
+
+  // Bands of at least 8 rows (kMaxBands), and whole workgroups: both are powers of two, and so is bandRows_.
+  std::uint32_t minBandRows() const { return std::max(8u, options_.workgroup.height); }
 
   // The frame's times: the sum of its own command buffers, each pass's spans, and the GPU clock at its start and end.
   void timeFrame(PendingFrame& p) {
@@ -869,6 +892,23 @@ class VulkanRenderer final : public GpuRenderer {
 };
 
 }  // namespace
+
+Result<Workgroup> parseWorkgroup(const std::string& text) {
+  const auto usage = [&] {
+    return badInput(fmt::format("workgroup '{}': expected WxH, each side a power of two up to {}, {} to {} invocations "
+                                "(default {}x{})", text, limits::kMaxWorkgroupSide, limits::kMinWorkgroupInvocations,
+                                limits::kMaxWorkgroupInvocations, limits::kDefaultWorkgroupWidth,
+                                limits::kDefaultWorkgroupHeight));
+  };
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x') return usage();
+  const auto side = [](unsigned v) { return v >= 1 && v <= limits::kMaxWorkgroupSide && (v & (v - 1)) == 0; };
+  if (!side(w) || !side(h) || w * h < limits::kMinWorkgroupInvocations || w * h > limits::kMaxWorkgroupInvocations) {
+    return usage();
+  }
+  return Workgroup{w, h};
+}
 
 Result<std::unique_ptr<GpuRenderer>> makeGpuRenderer(const GpuOptions& options) {
   auto ctx = GpuContext::create(options.device);

@@ -35,8 +35,18 @@ Result<std::vector<DeviceInfo>> listDevices();
 // shaderRoundingModeRTEFloat32 guarantees. An environment error (exit status 3) with the reason otherwise.
 Status strictModeAllowed(const DeviceInfo& device);
 
+// The render kernel's workgroup shape (specialization constants): a knob for occupancy, never for the image.
+struct Workgroup {
+  std::uint32_t width = limits::kDefaultWorkgroupWidth, height = limits::kDefaultWorkgroupHeight;
+  bool operator==(const Workgroup&) const = default;
+};
+// "WxH" with both sides powers of two within base/limits.h's bounds; a usage error (exit status 2) otherwise. The
+// device's own limits are checked when the renderer starts.
+Result<Workgroup> parseWorkgroup(const std::string& text);
+
 struct GpuOptions {
   std::string device;  // index, UUID or part of the name; empty: a real GPU if present, else lavapipe
+  Workgroup workgroup;
 };
 
 class GpuRenderer : public frame::Renderer {

@@ -14,6 +14,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <vector>
@@ -220,6 +221,36 @@ TEST_F(Gpu, PhysicsKernelMatchesTheCpuSimEveryTick) {
     const std::uint64_t sparse = gpu_->physicsTicksVerified();
     EXPECT_EQ(render(*gpu_, t, {0, t.meta.ticks / 3, t.meta.ticks}, sized(8, 8, frame::Accuracy::Strict)).size(), 3u);
     EXPECT_EQ(gpu_->physicsTicksVerified() - sparse, t.meta.ticks);
+  }
+}
+
+// The render kernel's workgroup shape is a knob for speed alone: each invocation shades its own pixel, so every
+// shape must give the default's bits. The frame is taller than a band (64 rows) and neither side is a multiple of
+// any shape's, so bands and partial workgroups at both edges are covered; a dispatch that missed rows or columns,
+// or a band that overlapped the next, would change the image.
+TEST_F(Gpu, EveryWorkgroupShapeRendersTheDefaultsBits) {
+  const replay::Trace t = test::loadTrace("bench_1.rtrace");
+  struct Case {
+    render_gpu::Workgroup shape;
+    frame::Accuracy accuracy;
+  };
+  for (const Case& c : {Case{{16, 8}, frame::Accuracy::Strict}, Case{{8, 4}, frame::Accuracy::Strict},
+                        Case{{32, 1}, frame::Accuracy::Strict}, Case{{16, 8}, frame::Accuracy::Fast}}) {
+    SCOPED_TRACE(fmt::format("{}x{} {}", c.shape.width, c.shape.height, frame::accuracyName(c.accuracy)));
+    auto shaped = render_gpu::makeGpuRenderer({"", c.shape});
+    ASSERT_TRUE(shaped.ok()) << shaped.error().message;
+    EXPECT_NE((*shaped)->name().find(fmt::format("workgroup {}x{}", c.shape.width, c.shape.height)), std::string::npos);
+    const auto expected = render(*gpu_, t, {600, 1200}, sized(45, 70, c.accuracy));
+    const auto frames = render(**shaped, t, {600, 1200}, sized(45, 70, c.accuracy));
+    ASSERT_EQ(frames.size(), expected.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      EXPECT_EQ(frames[i].hdr, expected[i].hdr);
+      EXPECT_EQ(frames[i].display, expected[i].display);
+      EXPECT_EQ(frames[i].depth, expected[i].depth);
+      EXPECT_EQ(frames[i].steps, expected[i].steps);
+      EXPECT_EQ(frames[i].evals, expected[i].evals);
+    }
+    EXPECT_EQ((*shaped)->validationMessages(), 0u);
   }
 }
 
@@ -666,6 +697,22 @@ TEST(GpuCli, UnknownDeviceNoDeviceAndBadSizes) {
   EXPECT_NE(err.find("size 0x8 is outside"), std::string::npos) << err;
   EXPECT_EQ(radianceStatus("", "render --backend gpu --trace " + trace + " --size 7680x4320 -o /tmp/rgx", &err), 2);
   EXPECT_NE(err.find("outside 1x1..3840x2160"), std::string::npos) << err;
+}
+
+TEST(GpuCli, BadWorkgroupShapesAreRefused) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  std::string err;
+  for (const char* shape : {"7x8", "2x2", "128x8", "64x32", "8X8", "8x8x", "x8", "-8x8"}) {
+    SCOPED_TRACE(shape);
+    EXPECT_EQ(radianceStatus("", fmt::format("render --backend gpu --trace {} --size 8x8 --workgroup {} -o /tmp/rgwx",
+                                             trace, shape), &err), 2);
+    EXPECT_NE(err.find(fmt::format("workgroup '{}': expected WxH", shape)), std::string::npos) << err;
+  }
+  EXPECT_EQ(radianceStatus("", "bench --preset quick --workgroup 9x9 -o /tmp/rgwb", &err), 2);
+  EXPECT_NE(err.find("workgroup '9x9'"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/rgwb")) << "a usage error must not leave an output folder";
+  EXPECT_EQ(radianceStatus("", "render --trace " + trace + " --size 8x8 --workgroup 16x8 -o /tmp/rgwx", &err), 2);
+  EXPECT_NE(err.find("--workgroup applies to the gpu back end only"), std::string::npos) << err;
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "tools/bench/bench.h"
 #include "tools/play/play.h"
 #include "cli.h"
+#include "render_args.h"
 #include "render_cpu/render_cpu.h"
 #include "render_gpu/render_gpu.h"
 
@@ -31,6 +32,7 @@ struct BenchArgs {
   std::int64_t debris = -1, steps = -1, runs = -1, frameStep = -1, verifyFrames = -1;
   std::string backend = "gpu";
   std::string device;
+  std::string workgroup;
   std::string mode;  // empty: fast on the GPU; the CPU reference renders strict only
   std::string effects = "all";
   std::string traces = "traces";
@@ -183,16 +185,23 @@ Exit runBench(const BenchArgs& a) {
   if (!a.writeReference.empty() && !bench::hashesFrames(*settings)) {
     return report(badInput("--write-reference needs --mode strict (fast frames are not exact)"));
   }
+  auto options = gpuOptions(a.device, a.workgroup);
+  if (!options) return report(options.error());
   if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
   bench::Environment env;
   std::unique_ptr<frame::Renderer> renderer;
   if (a.backend == "gpu") {
-    auto gpu = render_gpu::makeGpuRenderer({a.device});
+    auto gpu = render_gpu::makeGpuRenderer(*options);
     if (!gpu) return report(gpu.error());
     env = benchEnvironment(&(*gpu)->device());
+    // A shape other than the default is a tuning run: the result says so where it names the device.
+    if (!(options->workgroup == render_gpu::Workgroup{})) {
+      env.device += fmt::format(" (workgroup {}x{})", options->workgroup.width, options->workgroup.height);
+    }
     renderer = std::move(*gpu);
   } else {
     if (!a.device.empty()) return report(badInput("--device applies to the gpu back end only"));
+    if (!a.workgroup.empty()) return report(badInput("--workgroup applies to the gpu back end only"));
     renderer = render_cpu::makeCpuRenderer();
     env = benchEnvironment(nullptr);
   }
@@ -292,6 +301,7 @@ void addBenchCommands(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"cpu", "gpu"}))
       ->capture_default_str();
   cmd->add_option("--device", args->device, "GPU device: index, name or UUID (see `radiance devices`)");
+  addWorkgroupOption(cmd, args->workgroup);
   cmd->add_option("--mode", args->mode, "Accuracy of the measured frames: fast (native GPU arithmetic; the GPU's "
                                         "default) or strict (the CPU reference's only mode)")
       ->check(CLI::IsMember({"strict", "fast"}));

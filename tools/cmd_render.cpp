@@ -132,7 +132,7 @@ Exit runRender(const RenderCommandArgs& a) {
   job->options.diagnostics = a.diagnostics;
   job->options.profile = a.profile;
   job->options.profileRepeats = a.profileRepeats;
-  auto renderer = makeRenderer(a.render.backend, a.render.device);
+  auto renderer = makeRenderer(a.render.backend, a.render.device, a.render.workgroup);
   if (!renderer) return report(renderer.error());
   if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
 

@@ -37,7 +37,7 @@ Exit runCreate(const CreateArgs& a) {
   if (std::filesystem::is_directory(a.output)) return report(badInput(fmt::format("{}: is a directory; -o names the report file", a.output)));
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
-  auto renderer = makeRenderer(a.render.backend, a.render.device);
+  auto renderer = makeRenderer(a.render.backend, a.render.device, a.render.workgroup);
   if (!renderer) return report(renderer.error());
   std::unique_ptr<frame::Renderer> reference;
   if (a.withReference) {

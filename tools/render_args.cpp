@@ -40,6 +40,25 @@ void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
       ->check(CLI::IsMember({"cpu", "gpu"}))
       ->capture_default_str();
   cmd->add_option("--device", a.device, "GPU back end: device index, name or UUID (see `radiance devices`)");
+  addWorkgroupOption(cmd, a.workgroup);
+}
+
+void addWorkgroupOption(CLI::App* cmd, std::string& workgroup) {
+  cmd->add_option("--workgroup", workgroup,
+                  fmt::format("GPU back end: the render kernel's workgroup WxH (default {}x{}; sides powers of two); "
+                              "the images are identical, only the speed changes",
+                              limits::kDefaultWorkgroupWidth, limits::kDefaultWorkgroupHeight));
+}
+
+Result<render_gpu::GpuOptions> gpuOptions(const std::string& device, const std::string& workgroup) {
+  render_gpu::GpuOptions options;
+  options.device = device;
+  if (!workgroup.empty()) {
+    auto wg = render_gpu::parseWorkgroup(workgroup);
+    if (!wg) return wg.error();
+    options.workgroup = *wg;
+  }
+  return options;
 }
 
 Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
@@ -64,14 +83,16 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   return job;
 }
 
-Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device) {
+Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device,
+                                                      const std::string& workgroup) {
   if (backend == "cpu") {
     if (!device.empty()) return badInput("--device applies to the gpu back end only");
+    if (!workgroup.empty()) return badInput("--workgroup applies to the gpu back end only");
     return render_cpu::makeCpuRenderer();
   }
-  render_gpu::GpuOptions options;
-  options.device = device;
-  auto gpu = render_gpu::makeGpuRenderer(options);
+  auto options = gpuOptions(device, workgroup);
+  if (!options) return options.error();
+  auto gpu = render_gpu::makeGpuRenderer(*options);
   if (!gpu) return gpu.error();
   return std::unique_ptr<frame::Renderer>(std::move(*gpu));
 }

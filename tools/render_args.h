@@ -7,6 +7,7 @@
 #include <string>
 
 #include "frame/frame.h"
+#include "render_gpu/render_gpu.h"
 
 namespace rad::cli {
 
@@ -23,11 +24,13 @@ struct RenderArgs {
   std::string effects = "needed";  // "all": the full reference workload, no savings
   std::string backend = "cpu";
   std::string device;
+  std::string workgroup;  // the GPU render kernel's WxH; empty: base/limits.h's default
 };
 
 // Registers --trace, --frames, --size, --steps, --shadow-steps, --hit-epsilon, --mode and --threads.
 void addRenderOptions(CLI::App* cmd, RenderArgs& args);
-void addBackendOptions(CLI::App* cmd, RenderArgs& args);
+void addBackendOptions(CLI::App* cmd, RenderArgs& args);  // --backend, --device, --workgroup
+void addWorkgroupOption(CLI::App* cmd, std::string& workgroup);
 
 struct RenderJob {
   replay::Trace trace;
@@ -36,7 +39,10 @@ struct RenderJob {
 };
 Result<RenderJob> prepareRenderJob(const RenderArgs& args);
 
-// "cpu" or "gpu" (with an optional device index, name or UUID).
-Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device);
+// "cpu" or "gpu" (with an optional device index, name or UUID, and the render kernel's workgroup shape).
+Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device,
+                                                      const std::string& workgroup = {});
+// The options of the GPU back end; a usage error for a bad --workgroup.
+Result<render_gpu::GpuOptions> gpuOptions(const std::string& device, const std::string& workgroup);
 
 }  // namespace rad::cli

@@ -8,6 +8,11 @@
 
 #if defined(KERNEL_PHYSICS) || defined(KERNEL_SHAPES)
 layout(local_size_x = 64) in;
+#elif defined(KERNEL_RENDER)
+// The render kernel's shape is the host's choice (`--workgroup`, constant_id 4 and 5; 8x8 unless told): every
+// invocation shades its own pixel, so the shape moves only occupancy and divergence, never a bit.
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x_id = 4, local_size_y_id = 5) in;
 #else
 layout(local_size_x = 8, local_size_y = 8) in;
 #endif

@@ -193,7 +193,7 @@ Exit runSession(SessionOptions& o) {
   if (!watching && o.recordPath.empty()) o.recordPath = defaultTraceName();
 
   cli::InterruptWatch interrupt;
-  auto renderer = render_gpu::makeGpuRenderer(render_gpu::GpuOptions{o.device});
+  auto renderer = render_gpu::makeGpuRenderer(render_gpu::GpuOptions{o.device, {}});
   if (!renderer) return cli::report(renderer.error());
   PresenterOptions po;
   po.kind = o.presenter;
