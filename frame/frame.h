@@ -108,10 +108,17 @@ bool stageExists(std::uint32_t stage, std::uint32_t lights);
 // kernel is the whole one), and `stageMs[s]` its difference from the previous existing stage's. Truncated kernels
 // may compile a little leaner than their part of the whole, and the times carry noise, so a small stage can come
 // out slightly negative. The counts are exact.
+// One statistic a driver reports about the compiled render kernel (names and meanings are the driver's own).
+struct KernelStatistic {
+  std::string name, value, description;
+};
+
 struct Profile {
   bool timed = false;  // stage times measured (the GPU back end); the CPU reference counts only
   std::array<double, shade::PROFILE_STAGES> truncatedMs{}, stageMs{};
   std::array<StageWork, shade::PROFILE_STAGES> work{};
+  // The render kernel that rendered the frame, as the driver compiled it (a GPU whose driver reports statistics).
+  std::vector<KernelStatistic> kernel;
 };
 
 struct Frame {

@@ -150,6 +150,14 @@ DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
   d.timestamps = props.limits.timestampComputeAndGraphics == VK_TRUE;
   d.timestampPeriodNs = props.limits.timestampPeriod;
   d.maxStorageBufferRange = props.limits.maxStorageBufferRange;
+  if (hasDeviceExtension(pd, VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME)) {
+    VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR pe{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR};
+    VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    f2.pNext = &pe;
+    vkGetPhysicalDeviceFeatures2(pd, &f2);
+    d.kernelStatistics = pe.pipelineExecutableInfo == VK_TRUE;
+  }
 
   VkPhysicalDeviceIDProperties id{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES};
   VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
@@ -312,6 +320,14 @@ Result<std::unique_ptr<GpuContext>> GpuContext::create(const std::string& device
   if (std::min(kInstanceApiVersion, props.apiVersion) < VK_API_VERSION_1_2 &&
       hasDeviceExtension(ctx->physical_, VK_KHR_SHADER_FLOAT_CONTROLS_EXTENSION_NAME)) {
     deviceExtensions.push_back(VK_KHR_SHADER_FLOAT_CONTROLS_EXTENSION_NAME);
+  }
+  // Kernel statistics for `render --profile`, where the driver offers them.
+  VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR executableInfo{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR};
+  if (ctx->info.kernelStatistics) {
+    deviceExtensions.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+    executableInfo.pipelineExecutableInfo = VK_TRUE;
+    di.pNext = &executableInfo;
   }
   di.enabledExtensionCount = static_cast<std::uint32_t>(deviceExtensions.size());
   di.ppEnabledExtensionNames = deviceExtensions.data();

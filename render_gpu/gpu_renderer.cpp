@@ -43,8 +43,11 @@ struct Variant {
   bool culling = true;                           // constant_id 1 (render)
   std::uint32_t stopAfter = shade::STAGE_HALOS;  // constant_id 2 (render): truncated after this stage
   bool countWork = false;                        // constant_id 3 (render): counts its work per stage
+  // Not a constant: the pipeline keeps the driver's statistics of its code (profiles, where the device offers them).
+  bool captureStatistics = false;
   std::uint32_t key() const {
-    return std::uint32_t{bloom} | std::uint32_t{culling} << 1 | std::uint32_t{countWork} << 2 | stopAfter << 3;
+    return std::uint32_t{bloom} | std::uint32_t{culling} << 1 | std::uint32_t{countWork} << 2 |
+           std::uint32_t{captureStatistics} << 3 | stopAfter << 4;
   }
 };
 // The specialization data of a Variant and the renderer's workgroup, in constant_id order.
@@ -166,6 +169,7 @@ struct PendingFrame {
   std::array<Spans, frame::kPassCount> passes;  // per frame::Pass (render: one span per band)
   std::vector<TruncatedRun> truncated;  // a profile's truncated renders
   bool images = false, displayOnly = false, diagnostics = false, checkPhysics = false, profiled = false;
+  VkPipeline renderKernel = VK_NULL_HANDLE;  // the pipeline that rendered the frame (a profile reports its statistics)
   Spans& pass(frame::Pass p) { return passes[static_cast<std::size_t>(p)]; }
 };
 
@@ -340,6 +344,7 @@ class VulkanRenderer final : public GpuRenderer {
     ci.stage.pName = "main";
     ci.stage.pSpecializationInfo = &spec;
     ci.layout = pipelineLayout_;
+    if (variant.captureStatistics && ctx_->info.kernelStatistics) ci.flags |= VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR;
     const VkResult r = vkCreateComputePipelines(dev(), VK_NULL_HANDLE, 1, &ci, nullptr, &target);
     vkDestroyShaderModule(dev(), module, nullptr);
     if (r != VK_SUCCESS) {
@@ -527,8 +532,14 @@ class VulkanRenderer final : public GpuRenderer {
     if (options.profile) {
       if (auto e = recordProfile(s, scene.data.frame, size, options.profileRepeats); !e) return e.error();
     }
-    auto bands = recordBands(s, size, renderVariant(scene.data.frame));
+    const Variant real = renderVariant(scene.data.frame, options.profile);
+    auto bands = recordBands(s, size, real);
     if (!bands) return bands.error();
+    if (options.profile) {
+      auto kernel = pipeline(kRender, real);
+      if (!kernel) return kernel.error();
+      p.renderKernel = *kernel;
+    }
     p.commands.insert(p.commands.end(), bands->begin(), bands->end());
     p.pass(frame::Pass::Render) = std::move(*bands);
     if (auto e = recordPost(s, scene.data.frame, size, options); !e) return e.error();
@@ -590,14 +601,17 @@ class VulkanRenderer final : public GpuRenderer {
     return success();
   }
 
-  static Variant renderVariant(const shade::FrameParams& f) {
+  // A profile's variants all keep their statistics, so that its last truncated kernel (the whole one) is the real
+  // render's pipeline, compiled once.
+  static Variant renderVariant(const shade::FrameParams& f, bool profile) {
     Variant v;
     v.culling = shade::cullingAllowed(f);
+    v.captureStatistics = profile;
     return v;
   }
 
   static Variant truncatedAfter(const shade::FrameParams& f, std::uint32_t stage) {
-    Variant v = renderVariant(f);
+    Variant v = renderVariant(f, true);
     v.stopAfter = stage;
     return v;
   }
@@ -651,7 +665,7 @@ class VulkanRenderer final : public GpuRenderer {
         run.repeats.push_back(std::move(*bands));
       }
     }
-    Variant counting = renderVariant(f);
+    Variant counting = renderVariant(f, true);
     counting.countWork = true;
     auto bands = recordBands(s, size, counting);
     if (!bands) return bands.error();
@@ -792,6 +806,48 @@ class VulkanRenderer final : public GpuRenderer {
     return out;
   }
 
+  // What the driver reports about a pipeline's compiled code (VK_KHR_pipeline_executable_properties), every
+  // executable's statistics by name; nothing where the device does not report them.
+  Result<std::vector<frame::KernelStatistic>> kernelStatistics(VkPipeline pipeline) const {
+    std::vector<frame::KernelStatistic> out;
+    if (!ctx_->info.kernelStatistics || pipeline == VK_NULL_HANDLE) return out;
+    const auto properties = reinterpret_cast<PFN_vkGetPipelineExecutablePropertiesKHR>(
+        vkGetDeviceProcAddr(dev(), "vkGetPipelineExecutablePropertiesKHR"));
+    const auto statistics = reinterpret_cast<PFN_vkGetPipelineExecutableStatisticsKHR>(
+        vkGetDeviceProcAddr(dev(), "vkGetPipelineExecutableStatisticsKHR"));
+    if (properties == nullptr || statistics == nullptr) return out;
+    VkPipelineInfoKHR info{VK_STRUCTURE_TYPE_PIPELINE_INFO_KHR};
+    info.pipeline = pipeline;
+    std::uint32_t executables = 0;
+    VK_CHECK(properties(dev(), &info, &executables, nullptr));
+    std::vector<VkPipelineExecutablePropertiesKHR> names(executables, {VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_PROPERTIES_KHR});
+    VK_CHECK(properties(dev(), &info, &executables, names.data()));
+    for (std::uint32_t e = 0; e < executables; ++e) {
+      VkPipelineExecutableInfoKHR which{VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_INFO_KHR};
+      which.pipeline = pipeline;
+      which.executableIndex = e;
+      std::uint32_t n = 0;
+      VK_CHECK(statistics(dev(), &which, &n, nullptr));
+      std::vector<VkPipelineExecutableStatisticKHR> stats(n, {VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_STATISTIC_KHR});
+      VK_CHECK(statistics(dev(), &which, &n, stats.data()));
+      const std::string prefix = executables > 1 ? fmt::format("{}: ", names[e].name) : std::string();
+      for (const VkPipelineExecutableStatisticKHR& st : stats) {
+        out.push_back({prefix + st.name, statisticText(st), st.description});
+      }
+    }
+    return out;
+  }
+
+  static std::string statisticText(const VkPipelineExecutableStatisticKHR& st) {
+    switch (st.format) {
+      case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_BOOL32_KHR: return st.value.b32 ? "true" : "false";
+      case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_INT64_KHR: return fmt::format("{}", st.value.i64);
+      case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_UINT64_KHR: return fmt::format("{}", st.value.u64);
+      case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_FLOAT64_KHR: return fmt::format("{:g}", st.value.f64);
+      default: return "?";
+    }
+  }
+
   Status complete(Slot& s, const frame::FrameSink& sink) {
     if (auto w = waitFor(s); !w) return w;
     PendingFrame& p = s.what;
@@ -800,7 +856,12 @@ class VulkanRenderer final : public GpuRenderer {
                                    stamps_.data(), sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     adaptBands(p.pass(frame::Pass::Render));
     timeFrame(p);
-    if (p.profiled) p.frame.profile = profileOf(p, s);
+    if (p.profiled) {
+      p.frame.profile = profileOf(p, s);
+      auto statistics = kernelStatistics(p.renderKernel);
+      if (!statistics) return statistics.error();
+      p.frame.profile->kernel = std::move(*statistics);
+    }
 
     const ReadbackLayout layout(VkDeviceSize{p.frame.width} * p.frame.height);
     const auto* bytes = static_cast<const std::uint8_t*>(s.readback.mapped);

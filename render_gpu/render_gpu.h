@@ -24,6 +24,9 @@ struct DeviceInfo {
   bool denormPreserveFloat32 = false, denormFlushToZeroFloat32 = false;
   bool roundingModeRteFloat32 = false, signedZeroInfNanPreserveFloat32 = false;
   bool timestamps = false;
+  // VK_KHR_pipeline_executable_properties: the driver reports statistics of the compiled kernels (registers, code
+  // size; what each driver names), which `render --profile` prints.
+  bool kernelStatistics = false;
   double timestampPeriodNs = 0.0;
   std::uint64_t maxStorageBufferRange = 0;
 };

@@ -319,6 +319,11 @@ TEST_F(Gpu, ProfileCountsEqualTheCpuAndItsTimesAddUp) {
     stages += f.profile->stageMs[s];
   }
   EXPECT_NEAR(stages, f.profile->truncatedMs[shade::STAGE_HALOS], 1e-9) << "the stage differences must add up";
+  // The driver's statistics of the compiled kernel come exactly where the device reports them (NVIDIA's include the
+  // registers per invocation, which bound occupancy); the CPU reference has none.
+  EXPECT_EQ(!f.profile->kernel.empty(), gpu_->device().kernelStatistics);
+  for (const frame::KernelStatistic& k : f.profile->kernel) EXPECT_FALSE(k.name.empty() || k.value.empty() || k.value == "?");
+  EXPECT_TRUE(reference[0].profile->kernel.empty());
 }
 
 // The physical device of `instance` whose UUID (32 hex digits, as DeviceInfo::uuid) is `uuid`; null when none.

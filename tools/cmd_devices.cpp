@@ -19,6 +19,7 @@ nlohmann::json deviceJson(const render_gpu::DeviceInfo& d) {
           {"driver_version", d.driverVersion}, {"vulkan", d.apiVersion}, {"uuid", d.uuid},
           {"vendor_id", fmt::format("{:#06x}", d.vendorId)}, {"device_id", fmt::format("{:#06x}", d.deviceId)},
           {"subgroup_size", d.subgroupSize}, {"timestamps", d.timestamps}, {"timestamp_period_ns", d.timestampPeriodNs},
+          {"kernel_statistics", d.kernelStatistics},
           {"max_storage_buffer_range", d.maxStorageBufferRange}, {"float_controls", fc}};
 }
 
@@ -33,7 +34,8 @@ Exit runDevices(bool asJson) {
   }
   for (const auto& d : *devices) {
     fmt::print("[{}] {} ({}), Vulkan {}, driver {} {}\n", d.index, d.name, d.type, d.apiVersion, d.driverName, d.driverInfo);
-    fmt::print("    uuid {}, subgroup {}, timestamps {}\n", d.uuid, d.subgroupSize, d.timestamps ? "yes" : "no");
+    fmt::print("    uuid {}, subgroup {}, timestamps {}, kernel statistics {}\n", d.uuid, d.subgroupSize,
+               d.timestamps ? "yes" : "no", d.kernelStatistics ? "yes" : "no");
     // Strict mode needs it (render_gpu::strictModeAllowed): its kernels declare RoundingModeRTE 32.
     fmt::print("    rounding RTE: {}{}\n", d.roundingModeRteFloat32 ? "yes" : "no",
                d.roundingModeRteFloat32 ? "" : " (strict mode refused on this device)");

@@ -124,6 +124,11 @@ void printProfile(const frame::Frame& f) {
                w[shade::COUNT_SCENE_EVALS], objectsTested(w), w[shade::COUNT_BRICKS], w[shade::COUNT_DEBRIS],
                w[shade::COUNT_BALLS], w[shade::COUNT_CULL_GROUPS], w[shade::COUNT_GRID_WORDS]);
   }
+  if (!p.kernel.empty()) {
+    fmt::print("  render kernel, as the driver compiled it:");
+    for (const frame::KernelStatistic& k : p.kernel) fmt::print(" {} {};", k.name, k.value);
+    fmt::print("\n");
+  }
 }
 
 Exit runRender(const RenderCommandArgs& a) {
@@ -153,6 +158,11 @@ Exit runRender(const RenderCommandArgs& a) {
     if (f.profile) {
       frames.back()["passes_ms"] = frame::byPassName(f.passMs);
       frames.back()["stages"] = profileJson(*f.profile, f.counts.lights);
+      json kernel = json::array();
+      for (const frame::KernelStatistic& k : f.profile->kernel) {
+        kernel.push_back({{"name", k.name}, {"value", k.value}, {"description", k.description}});
+      }
+      frames.back()["kernel_statistics"] = kernel;
       if (tty) std::fprintf(stderr, "\r");
       printProfile(f);
     }
