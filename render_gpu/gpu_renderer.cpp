@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
@@ -65,7 +66,8 @@ constexpr std::uint64_t BRICK_LOOP_ITERATIONS = shade::BRICK_SLOTS / 8;  // mapO
 using Push = shade::KernelPush;
 Push physicsPush(std::uint32_t particles, float paddleX) { return {0, particles, paddleX, 0}; }
 Push shapesPush(std::uint32_t particles) { return {0, particles, 0.0f, 0}; }
-Push bandPush(std::uint32_t rowOffset) { return {rowOffset, 0, 0.0f, 0}; }
+Push bandPush(std::uint32_t rowOffset, std::uint32_t rows) { return {rowOffset, rows, 0.0f, 0}; }
+constexpr Push kPostPush{0, 0, 0.0f, 0};  // the post kernels cover the whole frame in one dispatch
 
 struct FrameSize {
   std::uint32_t width, height;
@@ -601,16 +603,16 @@ class VulkanRenderer final : public GpuRenderer {
     return success();
   }
 
-  // A profile's variants all keep their statistics, so that its last truncated kernel (the whole one) is the real
-  // render's pipeline, compiled once.
-  static Variant renderVariant(const shade::FrameParams& f, bool profile) {
+  // A profile's variants all keep their statistics (where the device reports them), so that its last truncated
+  // kernel (the whole one) is the real render's pipeline, compiled once.
+  Variant renderVariant(const shade::FrameParams& f, bool profile) const {
     Variant v;
     v.culling = shade::cullingAllowed(f);
-    v.captureStatistics = profile;
+    v.captureStatistics = profile && ctx_->info.kernelStatistics;
     return v;
   }
 
-  static Variant truncatedAfter(const shade::FrameParams& f, std::uint32_t stage) {
+  Variant truncatedAfter(const shade::FrameParams& f, std::uint32_t stage) {
     Variant v = renderVariant(f, true);
     v.stopAfter = stage;
     return v;
@@ -624,7 +626,7 @@ class VulkanRenderer final : public GpuRenderer {
       auto band = beginCommands(s);
       if (!band) return band.error();
       const std::uint32_t rows = std::min(bandRows_, size.height - row);
-      if (auto e = dispatch(band->cmd, s, kRender, variant, bandPush(row), groups(size.width, wg.width), groups(rows, wg.height));
+      if (auto e = dispatch(band->cmd, s, kRender, variant, bandPush(row, rows), groups(size.width, wg.width), groups(rows, wg.height));
           !e) {
         return e.error();
       }
@@ -640,7 +642,7 @@ class VulkanRenderer final : public GpuRenderer {
   Status warmUp(Slot& s, Variant variant) {
     auto c = beginCommands(s);
     if (!c) return c.error();
-    if (auto e = dispatch(c->cmd, s, kRender, variant, bandPush(0), 1, 1); !e) return e;
+    if (auto e = dispatch(c->cmd, s, kRender, variant, bandPush(0, options_.workgroup.height), 1, 1); !e) return e;
     auto span = endCommands(s, *c);  // belongs to no pass and not to the frame's time
     if (!span) return span.error();
     return success();
@@ -686,7 +688,7 @@ class VulkanRenderer final : public GpuRenderer {
     if (bloom) {
       for (auto [k, pass] : {std::pair{kBloomDown, frame::Pass::BloomDown}, std::pair{kBlurX, frame::Pass::BlurX},
                              std::pair{kBlurY, frame::Pass::BlurY}}) {
-        if (auto e = dispatch(post, s, k, Variant{}, bandPush(0), groups(hw, 8), groups(hh, 8)); !e) return e;
+        if (auto e = dispatch(post, s, k, Variant{}, kPostPush, groups(hw, 8), groups(hh, 8)); !e) return e;
         barrier(post);
         const std::uint32_t to = stamp(s, post);
         p.pass(pass).push_back({from, to});
@@ -695,7 +697,7 @@ class VulkanRenderer final : public GpuRenderer {
     }
     Variant composite;
     composite.bloom = bloom;
-    if (auto e = dispatch(post, s, kComposite, composite, bandPush(0), groups(size.width, 8), groups(size.height, 8));
+    if (auto e = dispatch(post, s, kComposite, composite, kPostPush, groups(size.width, 8), groups(size.height, 8));
         !e) {
       return e;
     }
@@ -961,10 +963,14 @@ Result<Workgroup> parseWorkgroup(const std::string& text) {
                                 limits::kMaxWorkgroupInvocations, limits::kDefaultWorkgroupWidth,
                                 limits::kDefaultWorkgroupHeight));
   };
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x') return usage();
-  const auto side = [](unsigned v) { return v >= 1 && v <= limits::kMaxWorkgroupSide && (v & (v - 1)) == 0; };
+  // Digits only (no signs, spaces or wrap-around): from_chars, and nothing may be left over.
+  const char* const end = text.data() + text.size();
+  std::uint32_t w = 0, h = 0;
+  const auto [afterW, errW] = std::from_chars(text.data(), end, w);
+  if (errW != std::errc{} || afterW == end || *afterW != 'x') return usage();
+  const auto [afterH, errH] = std::from_chars(afterW + 1, end, h);
+  if (errH != std::errc{} || afterH != end) return usage();
+  const auto side = [](std::uint32_t v) { return v >= 1 && v <= limits::kMaxWorkgroupSide && (v & (v - 1)) == 0; };
   if (!side(w) || !side(h) || w * h < limits::kMinWorkgroupInvocations || w * h > limits::kMaxWorkgroupInvocations) {
     return usage();
   }

@@ -155,7 +155,7 @@ SHADE_CONST uint BINDING_COUNT = 11u;
 // come from FrameParams alone, so a kernel's bounds check and its camera mapping cannot disagree.
 struct KernelPush {
   uint rowOffset;  // render: first row of this dispatch (heavy frames are split into bands)
-  uint count;      // physics, shapes: particles to process
+  uint count;      // physics, shapes: particles to process; render: rows of this dispatch
   float paddleX;   // physics: the paddle's centre after this tick's move
   uint reserved;
 };

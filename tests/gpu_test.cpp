@@ -226,16 +226,17 @@ TEST_F(Gpu, PhysicsKernelMatchesTheCpuSimEveryTick) {
 
 // The render kernel's workgroup shape is a knob for speed alone: each invocation shades its own pixel, so every
 // shape must give the default's bits. The frame is taller than a band (64 rows) and neither side is a multiple of
-// any shape's, so bands and partial workgroups at both edges are covered; a dispatch that missed rows or columns,
-// or a band that overlapped the next, would change the image.
+// any shape's, so bands and partial workgroups at both edges are covered: a dispatch that missed rows or columns
+// would change the image. (One that reached into the next band's rows would only repeat work, writing the same
+// pixels again; the kernel clips each dispatch to its band's rows, and no image can show whether it does.)
 TEST_F(Gpu, EveryWorkgroupShapeRendersTheDefaultsBits) {
   const replay::Trace t = test::loadTrace("bench_1.rtrace");
   struct Case {
     render_gpu::Workgroup shape;
     frame::Accuracy accuracy;
   };
-  for (const Case& c : {Case{{16, 8}, frame::Accuracy::Strict}, Case{{8, 4}, frame::Accuracy::Strict},
-                        Case{{32, 1}, frame::Accuracy::Strict}, Case{{16, 8}, frame::Accuracy::Fast}}) {
+  for (const Case& c : {Case{{16, 8}, frame::Accuracy::Strict}, Case{{32, 1}, frame::Accuracy::Strict},
+                        Case{{4, 32}, frame::Accuracy::Strict}, Case{{16, 8}, frame::Accuracy::Fast}}) {
     SCOPED_TRACE(fmt::format("{}x{} {}", c.shape.width, c.shape.height, frame::accuracyName(c.accuracy)));
     auto shaped = render_gpu::makeGpuRenderer({"", c.shape});
     ASSERT_TRUE(shaped.ok()) << shaped.error().message;
@@ -249,6 +250,7 @@ TEST_F(Gpu, EveryWorkgroupShapeRendersTheDefaultsBits) {
       EXPECT_EQ(frames[i].depth, expected[i].depth);
       EXPECT_EQ(frames[i].steps, expected[i].steps);
       EXPECT_EQ(frames[i].evals, expected[i].evals);
+      EXPECT_EQ(frames[i].rays, expected[i].rays);
     }
     EXPECT_EQ((*shaped)->validationMessages(), 0u);
   }
@@ -707,17 +709,25 @@ TEST(GpuCli, UnknownDeviceNoDeviceAndBadSizes) {
 TEST(GpuCli, BadWorkgroupShapesAreRefused) {
   const std::string trace = test::tracePath("test_short.rtrace");
   std::string err;
-  for (const char* shape : {"7x8", "2x2", "128x8", "64x32", "8X8", "8x8x", "x8", "-8x8"}) {
+  const std::string out = "/tmp/radiance_workgroup_test";
+  std::filesystem::remove_all(out);
+  for (const char* shape : {"7x8", "2x2", "128x8", "64x32", "8X8", "8x8x", "x8", "-8x8", "+8x8", "8x+8", "' 8x8'",
+                            "'8x 8'", "4294967304x1", "8x"}) {
     SCOPED_TRACE(shape);
-    EXPECT_EQ(radianceStatus("", fmt::format("render --backend gpu --trace {} --size 8x8 --workgroup {} -o /tmp/rgwx",
-                                             trace, shape), &err), 2);
-    EXPECT_NE(err.find(fmt::format("workgroup '{}': expected WxH", shape)), std::string::npos) << err;
+    EXPECT_EQ(radianceStatus("", fmt::format("render --backend gpu --trace {} --size 8x8 --workgroup {} -o {}", trace,
+                                             shape, out), &err), 2);
+    std::string quoted = shape;
+    quoted.erase(std::remove(quoted.begin(), quoted.end(), '\''), quoted.end());
+    EXPECT_NE(err.find(fmt::format("workgroup '{}': expected WxH", quoted)), std::string::npos) << err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << "a usage error must not leave an output folder";
   }
-  EXPECT_EQ(radianceStatus("", "bench --preset quick --workgroup 9x9 -o /tmp/rgwb", &err), 2);
+  EXPECT_EQ(radianceStatus("", "bench --preset quick --workgroup 9x9 -o " + out, &err), 2);
   EXPECT_NE(err.find("workgroup '9x9'"), std::string::npos) << err;
-  EXPECT_FALSE(std::filesystem::exists("/tmp/rgwb")) << "a usage error must not leave an output folder";
-  EXPECT_EQ(radianceStatus("", "render --trace " + trace + " --size 8x8 --workgroup 16x8 -o /tmp/rgwx", &err), 2);
+  EXPECT_EQ(radianceStatus("", "bench --preset quick --backend cpu --workgroup 16x8 -o " + out, &err), 2);
   EXPECT_NE(err.find("--workgroup applies to the gpu back end only"), std::string::npos) << err;
+  EXPECT_EQ(radianceStatus("", "render --trace " + trace + " --size 8x8 --workgroup 16x8 -o " + out, &err), 2);
+  EXPECT_NE(err.find("--workgroup applies to the gpu back end only"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "a usage error must not leave an output folder";
 }
 
 }  // namespace

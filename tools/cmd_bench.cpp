@@ -187,6 +187,10 @@ Exit runBench(const BenchArgs& a) {
   }
   auto options = gpuOptions(a.device, a.workgroup);
   if (!options) return report(options.error());
+  if (a.backend == "cpu") {
+    if (!a.device.empty()) return report(badInput("--device applies to the gpu back end only"));
+    if (!a.workgroup.empty()) return report(badInput("--workgroup applies to the gpu back end only"));
+  }
   if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
   bench::Environment env;
   std::unique_ptr<frame::Renderer> renderer;
@@ -200,8 +204,6 @@ Exit runBench(const BenchArgs& a) {
     }
     renderer = std::move(*gpu);
   } else {
-    if (!a.device.empty()) return report(badInput("--device applies to the gpu back end only"));
-    if (!a.workgroup.empty()) return report(badInput("--workgroup applies to the gpu back end only"));
     renderer = render_cpu::makeCpuRenderer();
     env = benchEnvironment(nullptr);
   }

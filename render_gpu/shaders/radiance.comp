@@ -134,7 +134,9 @@ void main() {
 #elif defined(KERNEL_RENDER)
   uint x = gl_GlobalInvocationID.x;
   uint y = gl_GlobalInvocationID.y + pc.rowOffset;
-  if (x >= frameWidth() || y >= frameHeight()) {
+  // A band's last workgroups may reach past its rows (a shape taller than the rows left): those rows are the next
+  // band's, or outside the frame.
+  if (x >= frameWidth() || y >= frameHeight() || gl_GlobalInvocationID.y >= pc.count) {
     return;
   }
   if (COUNT_WORK) {
