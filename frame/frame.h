@@ -103,16 +103,16 @@ std::string_view counterName(std::uint32_t counter);  // shade::COUNT_*: "rays",
 // Whether a frame with `lights` ball lights runs the stage at all (ball lights past the frame's own do not exist).
 bool stageExists(std::uint32_t stage, std::uint32_t lights);
 
-// The render kernel stage by stage. The times are not in-kernel timestamps: `truncatedMs[s]` is the GPU time of the
-// render kernel truncated after stage s (the fastest of RenderOptions::profileRepeats renders; the last stage's
-// kernel is the whole one), and `stageMs[s]` its difference from the previous existing stage's. Truncated kernels
-// may compile a little leaner than their part of the whole, and the times carry noise, so a small stage can come
-// out slightly negative. The counts are exact.
 // One statistic a driver reports about the compiled render kernel (names and meanings are the driver's own).
 struct KernelStatistic {
   std::string name, value, description;
 };
 
+// The render kernel stage by stage. The times are not in-kernel timestamps: `truncatedMs[s]` is the GPU time of the
+// render kernel truncated after stage s (the fastest of RenderOptions::profileRepeats renders; the last stage's
+// kernel is the whole one), and `stageMs[s]` its difference from the previous existing stage's. Truncated kernels
+// may compile a little leaner than their part of the whole, and the times carry noise, so a small stage can come
+// out slightly negative. The counts are exact.
 struct Profile {
   bool timed = false;  // stage times measured (the GPU back end); the CPU reference counts only
   std::array<double, shade::PROFILE_STAGES> truncatedMs{}, stageMs{};

@@ -185,12 +185,8 @@ Exit runBench(const BenchArgs& a) {
   if (!a.writeReference.empty() && !bench::hashesFrames(*settings)) {
     return report(badInput("--write-reference needs --mode strict (fast frames are not exact)"));
   }
-  auto options = gpuOptions(a.device, a.workgroup);
+  auto options = checkBackendChoice(a.backend, a.device, a.workgroup);
   if (!options) return report(options.error());
-  if (a.backend == "cpu") {
-    if (!a.device.empty()) return report(badInput("--device applies to the gpu back end only"));
-    if (!a.workgroup.empty()) return report(badInput("--workgroup applies to the gpu back end only"));
-  }
   if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
   bench::Environment env;
   std::unique_ptr<frame::Renderer> renderer;
@@ -199,7 +195,7 @@ Exit runBench(const BenchArgs& a) {
     if (!gpu) return report(gpu.error());
     env = benchEnvironment(&(*gpu)->device());
     // A shape other than the default is a tuning run: the result says so where it names the device.
-    if (!(options->workgroup == render_gpu::Workgroup{})) {
+    if (options->workgroup != render_gpu::Workgroup{}) {
       env.device += fmt::format(" (workgroup {}x{})", options->workgroup.width, options->workgroup.height);
     }
     renderer = std::move(*gpu);

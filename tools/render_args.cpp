@@ -83,15 +83,22 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   return job;
 }
 
-Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device,
-                                                      const std::string& workgroup) {
+Result<render_gpu::GpuOptions> checkBackendChoice(const std::string& backend, const std::string& device,
+                                                  const std::string& workgroup) {
+  auto options = gpuOptions(device, workgroup);
+  if (!options) return options.error();
   if (backend == "cpu") {
     if (!device.empty()) return badInput("--device applies to the gpu back end only");
     if (!workgroup.empty()) return badInput("--workgroup applies to the gpu back end only");
-    return render_cpu::makeCpuRenderer();
   }
-  auto options = gpuOptions(device, workgroup);
+  return options;
+}
+
+Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device,
+                                                      const std::string& workgroup) {
+  auto options = checkBackendChoice(backend, device, workgroup);
   if (!options) return options.error();
+  if (backend == "cpu") return render_cpu::makeCpuRenderer();
   auto gpu = render_gpu::makeGpuRenderer(*options);
   if (!gpu) return gpu.error();
   return std::unique_ptr<frame::Renderer>(std::move(*gpu));

@@ -44,5 +44,9 @@ Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend
                                                       const std::string& workgroup = {});
 // The options of the GPU back end; a usage error for a bad --workgroup.
 Result<render_gpu::GpuOptions> gpuOptions(const std::string& device, const std::string& workgroup);
+// The GPU options, after refusing GPU-only options (--device, --workgroup) given with the cpu back end: a usage
+// error a command can report before it writes anything.
+Result<render_gpu::GpuOptions> checkBackendChoice(const std::string& backend, const std::string& device,
+                                                  const std::string& workgroup);
 
 }  // namespace rad::cli
