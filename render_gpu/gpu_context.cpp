@@ -47,24 +47,43 @@ Error vkError(VkResult r, const char* call) {
   return environmentError(fmt::format("Vulkan call failed: {} returned {}", call, vkResultName(r)));
 }
 
-namespace {
-
-// ---- Instance ----------------------------------------------------------------------------------------------------
-
 bool validationRequested() {
   const char* v = std::getenv("RADIANCE_VK_VALIDATION");
   return v != nullptr && std::strcmp(v, "0") != 0 && *v != '\0';
 }
 
+namespace {
+
 VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                    VkDebugUtilsMessageTypeFlagsEXT, const VkDebugUtilsMessengerCallbackDataEXT* data,
                                                    void* user) {
   if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
-    static_cast<std::atomic<std::uint32_t>*>(user)->fetch_add(1);
-    std::fprintf(stderr, "radiance: Vulkan validation: %s\n", data->pMessage);
+    auto* sink = static_cast<ValidationSink*>(user);
+    sink->messages.fetch_add(1);
+    std::fprintf(stderr, "radiance: Vulkan validation (%s): %s\n", sink->source, data->pMessage);
   }
   return VK_FALSE;
 }
+
+}  // namespace
+
+Status createValidationMessenger(VkInstance instance, ValidationSink& sink, VkDebugUtilsMessengerEXT& messenger) {
+  VkDebugUtilsMessengerCreateInfoEXT m{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+  m.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  m.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                  VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+  m.pfnUserCallback = onValidationMessage;
+  m.pUserData = &sink;
+  auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+      vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
+  if (create != nullptr) VK_CHECK(create(instance, &m, nullptr, &messenger));
+  return success();
+}
+
+namespace {
+
+// ---- Instance ----------------------------------------------------------------------------------------------------
+
 
 constexpr std::uint32_t kInstanceApiVersion = VK_API_VERSION_1_1;
 
@@ -267,15 +286,7 @@ Result<std::unique_ptr<GpuContext>> GpuContext::create(const std::string& device
   if (!setup) return setup.error();
   ctx->instance_ = setup->instance;
   if (setup->validation) {
-    VkDebugUtilsMessengerCreateInfoEXT m{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    m.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    m.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                    VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
-    m.pfnUserCallback = onValidationMessage;
-    m.pUserData = &ctx->validationMessages;
-    auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-        vkGetInstanceProcAddr(ctx->instance_, "vkCreateDebugUtilsMessengerEXT"));
-    if (create != nullptr) VK_CHECK(create(ctx->instance_, &m, nullptr, &ctx->messenger_));
+    if (auto m = createValidationMessenger(ctx->instance_, ctx->validation, ctx->messenger_); !m) return m.error();
   }
   auto devices = physicalDevices(ctx->instance_);
   if (!devices) return devices.error();

@@ -39,7 +39,7 @@ class GpuContext {
   std::uint32_t queueFamily = 0;
   DeviceInfo info;
   VkPhysicalDeviceLimits limits{};
-  std::atomic<std::uint32_t> validationMessages{0};
+  ValidationSink validation{{0}, "renderer"};
 
  private:
   GpuContext() = default;

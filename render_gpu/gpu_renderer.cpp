@@ -201,7 +201,7 @@ class VulkanRenderer final : public GpuRenderer {
   ~VulkanRenderer() override { destroy(); }
 
   const DeviceInfo& device() const override { return ctx_->info; }
-  std::uint32_t validationMessages() const override { return ctx_->validationMessages.load(); }
+  std::uint32_t validationMessages() const override { return ctx_->validation.messages.load(); }
   std::uint64_t physicsTicksVerified() const override { return physicsTicks_; }
   std::string name() const override {
     const Workgroup& wg = options_.workgroup;

@@ -8,6 +8,8 @@
 // forgotten field; -Wextra would flag each one.
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
+#include <atomic>
+#include <cstdint>
 #include <string>
 
 #include "base/result.h"
@@ -16,6 +18,22 @@ namespace rad::render_gpu {
 
 const char* vkResultName(VkResult r);
 Error vkError(VkResult r, const char* call);
+
+// ---- Validation (every Vulkan instance in Radiance: the renderer's and the presenters') ----------------------------
+
+// RADIANCE_VK_VALIDATION set to anything but "" or "0" asks for the Khronos validation layer.
+bool validationRequested();
+
+// Where one instance's validation warnings and errors go: counted (tests assert none) and printed to stderr,
+// prefixed "radiance: Vulkan validation (<source>): ".
+struct ValidationSink {
+  std::atomic<std::uint32_t> messages{0};
+  const char* source = "";
+};
+
+// A debug messenger on `instance` (created with VK_EXT_debug_utils) that reports warnings and errors to `sink`,
+// which must outlive it. Leaves `messenger` null where the loader lacks the entry point.
+Status createValidationMessenger(VkInstance instance, ValidationSink& sink, VkDebugUtilsMessengerEXT& messenger);
 
 }  // namespace rad::render_gpu
 

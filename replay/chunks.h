@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace rad::replay {
@@ -45,6 +46,11 @@ struct ChunkScan {
   bool ok() const { return error.empty(); }
 };
 ChunkScan scanChunks(std::span<const std::uint8_t> file, std::size_t at, std::size_t maxChunks);
+
+// Both containers carry JSON metadata of at most kMaxJsonDepth nested brackets. A chunk nested deeper is not one we
+// wrote; refusing it before parsing bounds the JSON parser's work (and its recursion) on a hostile file.
+inline constexpr int kMaxJsonDepth = 8;
+bool shallowJson(std::string_view text);
 
 }  // namespace rad::replay
 

@@ -277,26 +277,6 @@ class Decoder {
     return success();
   }
 
-  // Brackets nested deeper than this are not metadata we wrote; refusing them bounds the JSON parser's work.
-  static bool shallowJson(std::string_view text) {
-    int depth = 0;
-    bool inString = false;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      const char c = text[i];
-      if (inString) {
-        if (c == '\\') ++i;
-        else if (c == '"') inString = false;
-      } else if (c == '"') {
-        inString = true;
-      } else if (c == '{' || c == '[') {
-        if (++depth > 8) return false;
-      } else if (c == '}' || c == ']') {
-        --depth;
-      }
-    }
-    return true;
-  }
-
   Status metadata(Trace& t) {
     const Chunk& c = chunks_[0];
     if (c.payload.size() > kMaxMetadataBytes) return fail(c.offset, "metadata is {} bytes, over the 64 KiB limit", c.payload.size());

@@ -36,7 +36,7 @@ class HeadlessSurfacePresenter final : public SwapchainPresenter {
     auto create = reinterpret_cast<PFN_vkCreateHeadlessSurfaceEXT>(vkGetInstanceProcAddr(instance_, "vkCreateHeadlessSurfaceEXT"));
     if (create == nullptr) return environmentError("play: vkCreateHeadlessSurfaceEXT is missing");
     VkHeadlessSurfaceCreateInfoEXT hi{VK_STRUCTURE_TYPE_HEADLESS_SURFACE_CREATE_INFO_EXT};
-    PLAY_VK(create(instance_, &hi, nullptr, &surface_));
+    VK_CHECK(create(instance_, &hi, nullptr, &surface_));
     if (auto s = createDevice([this](VkPhysicalDevice pd, std::uint32_t f) { return canPresent(pd, f); },
                               {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
         !s) {

@@ -55,7 +55,7 @@ class RingPresenter final : public VulkanPresenter {
         ii.samples = VK_SAMPLE_COUNT_1_BIT;
         ii.tiling = VK_IMAGE_TILING_OPTIMAL;
         ii.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-        PLAY_VK(vkCreateImage(device_, &ii, nullptr, &t.image));
+        VK_CHECK(vkCreateImage(device_, &ii, nullptr, &t.image));
         VkMemoryRequirements req{};
         vkGetImageMemoryRequirements(device_, t.image, &req);
         auto type = memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
@@ -63,8 +63,8 @@ class RingPresenter final : public VulkanPresenter {
         VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
         ai.allocationSize = req.size;
         ai.memoryTypeIndex = *type;
-        PLAY_VK(vkAllocateMemory(device_, &ai, nullptr, &t.memory));
-        PLAY_VK(vkBindImageMemory(device_, t.image, t.memory, 0));
+        VK_CHECK(vkAllocateMemory(device_, &ai, nullptr, &t.memory));
+        VK_CHECK(vkBindImageMemory(device_, t.image, t.memory, 0));
       }
       if (auto s = createTargetViews(format_); !s) return s;
     }

@@ -67,11 +67,11 @@ bool SwapchainPresenter::canPresent(VkPhysicalDevice pd, std::uint32_t family) c
 
 Status SwapchainPresenter::createTargets() {
   VkSurfaceCapabilitiesKHR caps{};
-  PLAY_VK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(physical_, surface_, &caps));
+  VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(physical_, surface_, &caps));
   std::uint32_t nf = 0;
-  PLAY_VK(vkGetPhysicalDeviceSurfaceFormatsKHR(physical_, surface_, &nf, nullptr));
+  VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(physical_, surface_, &nf, nullptr));
   std::vector<VkSurfaceFormatKHR> formats(nf);
-  PLAY_VK(vkGetPhysicalDeviceSurfaceFormatsKHR(physical_, surface_, &nf, formats.data()));
+  VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(physical_, surface_, &nf, formats.data()));
   // UNORM, so the sRGB bytes the renderer wrote are shown as they are (an _SRGB format would encode them again).
   VkSurfaceFormatKHR chosen{VK_FORMAT_UNDEFINED, VK_COLOR_SPACE_SRGB_NONLINEAR_KHR};
   for (VkFormat want : {VK_FORMAT_B8G8R8A8_UNORM, VK_FORMAT_R8G8B8A8_UNORM}) {
@@ -130,14 +130,14 @@ Status SwapchainPresenter::createTargets() {
   sc.clipped = VK_TRUE;
   sc.oldSwapchain = swapchain_;
   VkSwapchainKHR fresh = VK_NULL_HANDLE;
-  PLAY_VK(vkCreateSwapchainKHR(device_, &sc, nullptr, &fresh));
+  VK_CHECK(vkCreateSwapchainKHR(device_, &sc, nullptr, &fresh));
   if (swapchain_ != VK_NULL_HANDLE) vkDestroySwapchainKHR(device_, swapchain_, nullptr);
   swapchain_ = fresh;
   extent_ = extent;
   std::uint32_t n = 0;
-  PLAY_VK(vkGetSwapchainImagesKHR(device_, swapchain_, &n, nullptr));
+  VK_CHECK(vkGetSwapchainImagesKHR(device_, swapchain_, &n, nullptr));
   std::vector<VkImage> imgs(n);
-  PLAY_VK(vkGetSwapchainImagesKHR(device_, swapchain_, &n, imgs.data()));
+  VK_CHECK(vkGetSwapchainImagesKHR(device_, swapchain_, &n, imgs.data()));
   targets_.assign(n, Target{});
   for (std::uint32_t i = 0; i < n; ++i) targets_[i].image = imgs[i];
   return createTargetViews(chosen.format);

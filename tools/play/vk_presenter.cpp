@@ -13,10 +13,6 @@
 
 namespace rad::play {
 
-Error vkFailure(VkResult r, const char* call) {
-  return environmentError(fmt::format("play: Vulkan call failed: {} returned {}", call, static_cast<int>(r)));
-}
-
 std::string_view vsyncName(Vsync v) {
   switch (v) {
     case Vsync::Off: return "off";
@@ -52,11 +48,6 @@ std::string presentModeName(VkPresentModeKHR m) {
   }
 }
 
-bool validationRequested() {
-  const char* v = std::getenv("RADIANCE_VK_VALIDATION");
-  return v != nullptr && *v != '\0' && std::strcmp(v, "0") != 0;
-}
-
 std::string uuidText(VkPhysicalDevice pd) {
   VkPhysicalDeviceIDProperties id{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES};
   VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
@@ -68,16 +59,6 @@ std::string uuidText(VkPhysicalDevice pd) {
 }
 
 namespace {
-
-VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                         VkDebugUtilsMessageTypeFlagsEXT, const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                         void* user) {
-  if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
-    static_cast<std::atomic<std::uint32_t>*>(user)->fetch_add(1);
-    std::fprintf(stderr, "radiance: Vulkan validation (presenter): %s\n", data->pMessage);
-  }
-  return VK_FALSE;
-}
 
 void imageBarrier(VkCommandBuffer c, VkImage image, VkImageLayout from, VkImageLayout to, VkAccessFlags srcAccess,
                   VkAccessFlags dstAccess, VkPipelineStageFlags srcStage, VkPipelineStageFlags dstStage) {
@@ -106,7 +87,7 @@ Status VulkanPresenter::createInstance(std::vector<const char*> extensions) {
   app.pEngineName = "radiance";
   app.apiVersion = VK_API_VERSION_1_1;
   std::vector<const char*> layers;
-  const bool validation = validationRequested();
+  const bool validation = render_gpu::validationRequested();
   if (validation) {
     layers.push_back("VK_LAYER_KHRONOS_validation");
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
@@ -125,27 +106,17 @@ Status VulkanPresenter::createInstance(std::vector<const char*> extensions) {
   if (r == VK_ERROR_EXTENSION_NOT_PRESENT) {
     return environmentError("play: the Vulkan loader lacks the surface extensions this presenter needs");
   }
-  PLAY_VK(r);
-  if (validation) {
-    VkDebugUtilsMessengerCreateInfoEXT m{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    m.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    m.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                    VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
-    m.pfnUserCallback = onMessage;
-    m.pUserData = &validationMessages_;
-    auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-        vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
-    if (create != nullptr) PLAY_VK(create(instance_, &m, nullptr, &messenger_));
-  }
+  VK_CHECK(r);
+  if (validation) return render_gpu::createValidationMessenger(instance_, validation_, messenger_);
   return success();
 }
 
 Status VulkanPresenter::createDevice(const std::function<bool(VkPhysicalDevice, std::uint32_t)>& canPresent,
                                      std::vector<const char*> deviceExtensions) {
   std::uint32_t n = 0;
-  PLAY_VK(vkEnumeratePhysicalDevices(instance_, &n, nullptr));
+  VK_CHECK(vkEnumeratePhysicalDevices(instance_, &n, nullptr));
   std::vector<VkPhysicalDevice> devices(n);
-  PLAY_VK(vkEnumeratePhysicalDevices(instance_, &n, devices.data()));
+  VK_CHECK(vkEnumeratePhysicalDevices(instance_, &n, devices.data()));
   // A device qualifies with a graphics queue family that can present (ImGui draws with a graphics pipeline).
   auto family = [&](VkPhysicalDevice pd) -> int {
     std::uint32_t nq = 0;
@@ -200,12 +171,12 @@ Status VulkanPresenter::createDevice(const std::function<bool(VkPhysicalDevice, 
   di.pQueueCreateInfos = &q;
   di.enabledExtensionCount = static_cast<std::uint32_t>(deviceExtensions.size());
   di.ppEnabledExtensionNames = deviceExtensions.data();
-  PLAY_VK(vkCreateDevice(physical_, &di, nullptr, &device_));
+  VK_CHECK(vkCreateDevice(physical_, &di, nullptr, &device_));
   vkGetDeviceQueue(device_, family_, 0, &queue_);
   VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   pi.queueFamilyIndex = family_;
-  PLAY_VK(vkCreateCommandPool(device_, &pi, nullptr, &pool_));
+  VK_CHECK(vkCreateCommandPool(device_, &pi, nullptr, &pool_));
   return success();
 }
 
@@ -222,7 +193,7 @@ Status VulkanPresenter::ensureBuffer(Buffer& b, VkDeviceSize size) {
   VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bi.size = size;
   bi.usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  PLAY_VK(vkCreateBuffer(device_, &bi, nullptr, &b.buffer));
+  VK_CHECK(vkCreateBuffer(device_, &bi, nullptr, &b.buffer));
   VkMemoryRequirements req{};
   vkGetBufferMemoryRequirements(device_, b.buffer, &req);
   auto type = memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
@@ -230,9 +201,9 @@ Status VulkanPresenter::ensureBuffer(Buffer& b, VkDeviceSize size) {
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
   ai.memoryTypeIndex = *type;
-  PLAY_VK(vkAllocateMemory(device_, &ai, nullptr, &b.memory));
-  PLAY_VK(vkBindBufferMemory(device_, b.buffer, b.memory, 0));
-  PLAY_VK(vkMapMemory(device_, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+  VK_CHECK(vkAllocateMemory(device_, &ai, nullptr, &b.memory));
+  VK_CHECK(vkBindBufferMemory(device_, b.buffer, b.memory, 0));
+  VK_CHECK(vkMapMemory(device_, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
   b.size = size;
   return success();
 }
@@ -259,7 +230,7 @@ Status VulkanPresenter::ensureSourceImage(std::uint32_t w, std::uint32_t h) {
   ii.samples = VK_SAMPLE_COUNT_1_BIT;
   ii.tiling = VK_IMAGE_TILING_OPTIMAL;
   ii.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  PLAY_VK(vkCreateImage(device_, &ii, nullptr, &source_));
+  VK_CHECK(vkCreateImage(device_, &ii, nullptr, &source_));
   VkMemoryRequirements req{};
   vkGetImageMemoryRequirements(device_, source_, &req);
   auto type = memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
@@ -267,8 +238,8 @@ Status VulkanPresenter::ensureSourceImage(std::uint32_t w, std::uint32_t h) {
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
   ai.memoryTypeIndex = *type;
-  PLAY_VK(vkAllocateMemory(device_, &ai, nullptr, &sourceMemory_));
-  PLAY_VK(vkBindImageMemory(device_, source_, sourceMemory_, 0));
+  VK_CHECK(vkAllocateMemory(device_, &ai, nullptr, &sourceMemory_));
+  VK_CHECK(vkBindImageMemory(device_, source_, sourceMemory_, 0));
   sourceW_ = w;
   sourceH_ = h;
   return success();
@@ -314,7 +285,7 @@ Status VulkanPresenter::createTargetViews(VkFormat format) {
     rp.pSubpasses = &sp;
     rp.dependencyCount = 2;
     rp.pDependencies = deps;
-    PLAY_VK(vkCreateRenderPass(device_, &rp, nullptr, &renderPass_));
+    VK_CHECK(vkCreateRenderPass(device_, &rp, nullptr, &renderPass_));
   }
   for (Target& t : targets_) {
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
@@ -322,7 +293,7 @@ Status VulkanPresenter::createTargetViews(VkFormat format) {
     vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
     vi.format = format;
     vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    PLAY_VK(vkCreateImageView(device_, &vi, nullptr, &t.view));
+    VK_CHECK(vkCreateImageView(device_, &vi, nullptr, &t.view));
     VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
     fi.renderPass = renderPass_;
     fi.attachmentCount = 1;
@@ -330,9 +301,9 @@ Status VulkanPresenter::createTargetViews(VkFormat format) {
     fi.width = extent_.width;
     fi.height = extent_.height;
     fi.layers = 1;
-    PLAY_VK(vkCreateFramebuffer(device_, &fi, nullptr, &t.framebuffer));
+    VK_CHECK(vkCreateFramebuffer(device_, &fi, nullptr, &t.framebuffer));
     VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    PLAY_VK(vkCreateSemaphore(device_, &si, nullptr, &t.rendered));
+    VK_CHECK(vkCreateSemaphore(device_, &si, nullptr, &t.rendered));
   }
   state_.targetWidth = extent_.width;
   state_.targetHeight = extent_.height;
@@ -373,12 +344,12 @@ Status VulkanPresenter::createCommon() {
     ca.commandPool = pool_;
     ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ca.commandBufferCount = 1;
-    PLAY_VK(vkAllocateCommandBuffers(device_, &ca, &f.cmd));
+    VK_CHECK(vkAllocateCommandBuffers(device_, &ca, &f.cmd));
     VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-    PLAY_VK(vkCreateFence(device_, &fi, nullptr, &f.fence));
+    VK_CHECK(vkCreateFence(device_, &fi, nullptr, &f.fence));
     VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    PLAY_VK(vkCreateSemaphore(device_, &si, nullptr, &f.acquired));
+    VK_CHECK(vkCreateSemaphore(device_, &si, nullptr, &f.acquired));
   }
   if (options_.hud) return initImGui();
   return success();
@@ -404,7 +375,7 @@ Status VulkanPresenter::initImGui() {
   dp.maxSets = 16;
   dp.poolSizeCount = 1;
   dp.pPoolSizes = sizes;
-  PLAY_VK(vkCreateDescriptorPool(device_, &dp, nullptr, &descriptors_));
+  VK_CHECK(vkCreateDescriptorPool(device_, &dp, nullptr, &descriptors_));
   ImGui_ImplVulkan_InitInfo info{};
   info.Instance = instance_;
   info.PhysicalDevice = physical_;
@@ -421,17 +392,17 @@ Status VulkanPresenter::initImGui() {
   imgui_ = true;
   // Fonts: one submission, waited for.
   FrameContext& f = frames_[0];
-  PLAY_VK(vkResetCommandBuffer(f.cmd, 0));
+  VK_CHECK(vkResetCommandBuffer(f.cmd, 0));
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  PLAY_VK(vkBeginCommandBuffer(f.cmd, &bi));
+  VK_CHECK(vkBeginCommandBuffer(f.cmd, &bi));
   ImGui_ImplVulkan_CreateFontsTexture(f.cmd);
-  PLAY_VK(vkEndCommandBuffer(f.cmd));
+  VK_CHECK(vkEndCommandBuffer(f.cmd));
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.commandBufferCount = 1;
   si.pCommandBuffers = &f.cmd;
-  PLAY_VK(vkQueueSubmit(queue_, 1, &si, VK_NULL_HANDLE));
-  PLAY_VK(vkQueueWaitIdle(queue_));
+  VK_CHECK(vkQueueSubmit(queue_, 1, &si, VK_NULL_HANDLE));
+  VK_CHECK(vkQueueWaitIdle(queue_));
   ImGui_ImplVulkan_DestroyFontUploadObjects();
   return success();
 }
@@ -489,7 +460,7 @@ Status VulkanPresenter::present(const std::uint8_t* rgb, std::uint32_t width, st
   }
   FrameContext& f = frames_[frameNumber_ % frames_.size()];
   const auto waitStart = std::chrono::steady_clock::now();
-  PLAY_VK(vkWaitForFences(device_, 1, &f.fence, VK_TRUE, UINT64_MAX));
+  VK_CHECK(vkWaitForFences(device_, 1, &f.fence, VK_TRUE, UINT64_MAX));
   times_.waitMs = msSince(waitStart);
 
   // Upload: the display bytes unchanged, in the target format's byte order (B,G,R,A or R,G,B,A), alpha opaque.
@@ -517,7 +488,7 @@ Status VulkanPresenter::present(const std::uint8_t* rgb, std::uint32_t width, st
     if (auto s = recreateTargets(); !s) return s;
     r = acquire(f.acquired, index, waitAcquired);
   }
-  if (r != VK_SUCCESS && r != VK_SUBOPTIMAL_KHR) return vkFailure(r, "acquire");
+  if (r != VK_SUCCESS && r != VK_SUBOPTIMAL_KHR) return render_gpu::vkError(r, "acquire");
   if (r == VK_SUBOPTIMAL_KHR) targetStale_ = true;
   Target& t = targets_[index];
 
@@ -529,11 +500,11 @@ Status VulkanPresenter::present(const std::uint8_t* rgb, std::uint32_t width, st
     ImGui::Render();
   }
 
-  PLAY_VK(vkResetFences(device_, 1, &f.fence));
-  PLAY_VK(vkResetCommandBuffer(f.cmd, 0));
+  VK_CHECK(vkResetFences(device_, 1, &f.fence));
+  VK_CHECK(vkResetCommandBuffer(f.cmd, 0));
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  PLAY_VK(vkBeginCommandBuffer(f.cmd, &bi));
+  VK_CHECK(vkBeginCommandBuffer(f.cmd, &bi));
   VkCommandBuffer c = f.cmd;
   const VkPipelineStageFlags transfer = VK_PIPELINE_STAGE_TRANSFER_BIT;
   imageBarrier(c, t.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
@@ -600,7 +571,7 @@ Status VulkanPresenter::present(const std::uint8_t* rgb, std::uint32_t width, st
                  VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, 0,
                  transfer | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT);
   }
-  PLAY_VK(vkEndCommandBuffer(c));
+  VK_CHECK(vkEndCommandBuffer(c));
   const VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.waitSemaphoreCount = waitAcquired ? 1 : 0;
@@ -610,20 +581,20 @@ Status VulkanPresenter::present(const std::uint8_t* rgb, std::uint32_t width, st
   si.pCommandBuffers = &c;
   si.signalSemaphoreCount = waitAcquired ? 1 : 0;
   si.pSignalSemaphores = &t.rendered;
-  PLAY_VK(vkQueueSubmit(queue_, 1, &si, f.fence));
+  VK_CHECK(vkQueueSubmit(queue_, 1, &si, f.fence));
   t.lastUse = f.fence;
   ++frameNumber_;
   r = presentTarget(index, waitAcquired);
   if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) {
     targetStale_ = true;
   } else if (r != VK_SUCCESS) {
-    return vkFailure(r, "vkQueuePresentKHR");
+    return render_gpu::vkError(r, "vkQueuePresentKHR");
   }
   times_.recordMs = msSince(start) - times_.uploadMs - times_.waitMs;
 
   if (screenshot != nullptr) {
     if (!shoot) return environmentError("play: this surface's images cannot be read back (no TRANSFER_SRC usage)");
-    PLAY_VK(vkWaitForFences(device_, 1, &f.fence, VK_TRUE, UINT64_MAX));
+    VK_CHECK(vkWaitForFences(device_, 1, &f.fence, VK_TRUE, UINT64_MAX));
     const std::size_t n = std::size_t{extent_.width} * extent_.height;
     screenshot->resize(n * 3);
     const auto* in = static_cast<const std::uint8_t*>(readback_.mapped);

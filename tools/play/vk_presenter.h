@@ -5,8 +5,6 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -14,18 +12,10 @@
 #include <vector>
 
 #include "presenter.h"
+#include "render_gpu/vk_check.h"
 
 namespace rad::play {
 
-Error vkFailure(VkResult r, const char* call);
-
-#define PLAY_VK(call)                                                            \
-  do {                                                                           \
-    const VkResult playVkResult_ = (call);                                       \
-    if (playVkResult_ != VK_SUCCESS) return ::rad::play::vkFailure(playVkResult_, #call); \
-  } while (0)
-
-bool validationRequested();
 std::string uuidText(VkPhysicalDevice pd);
 std::string presentModeName(VkPresentModeKHR m);
 
@@ -43,7 +33,7 @@ class VulkanPresenter : public Presenter {
   PresentState state() const override { return state_; }
   PresentTimes lastTimes() const override { return times_; }
   std::string describe() const override { return description_; }
-  std::uint32_t validationMessages() const override { return validationMessages_.load(); }
+  std::uint32_t validationMessages() const override { return validation_.messages.load(); }
 
  protected:
   struct Target {
@@ -93,7 +83,7 @@ class VulkanPresenter : public Presenter {
   PresentState state_;
   PresentTimes times_;
   std::string description_;
-  std::atomic<std::uint32_t> validationMessages_{0};
+  render_gpu::ValidationSink validation_{{0}, "presenter"};
 
   VkInstance instance_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;

@@ -39,7 +39,7 @@ class WindowPresenter final : public SwapchainPresenter {
     const char** required = glfwGetRequiredInstanceExtensions(&n);
     if (required == nullptr) return environmentError("play: GLFW names no Vulkan surface extension for this display");
     if (auto s = createInstance(std::vector<const char*>(required, required + n)); !s) return s;
-    PLAY_VK(glfwCreateWindowSurface(instance_, window_, nullptr, &surface_));
+    VK_CHECK(glfwCreateWindowSurface(instance_, window_, nullptr, &surface_));
     if (auto s = createDevice([this](VkPhysicalDevice pd, std::uint32_t f) { return canPresent(pd, f); },
                               {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
         !s) {

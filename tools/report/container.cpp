@@ -28,6 +28,7 @@ using replay::ChunkScan;
 using replay::fourcc;
 using replay::fourccText;
 using replay::scanChunks;
+using replay::shallowJson;
 
 // ---- Layout ------------------------------------------------------------------------------------------------------
 
@@ -58,25 +59,6 @@ json deviceObject(const Device& d) {
           {"denorm_preserve_float32", d.denormPreserveFloat32}, {"denorm_flush_to_zero_float32", d.denormFlushToZeroFloat32},
           {"rounding_mode_rte_float32", d.roundingModeRteFloat32},
           {"signed_zero_inf_nan_preserve_float32", d.signedZeroInfNanPreserveFloat32}};
-}
-
-bool shallowJson(std::string_view text) {
-  int depth = 0;
-  bool inString = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (inString) {
-      if (c == '\\') ++i;
-      else if (c == '"') inString = false;
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '{' || c == '[') {
-      if (++depth > 8) return false;
-    } else if (c == '}' || c == ']') {
-      --depth;
-    }
-  }
-  return true;
 }
 
 // Reads the manifest's fields with one message style: "<name>: manifest field 'x' ...".
