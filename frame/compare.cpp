@@ -1,4 +1,5 @@
 // replay/compare.cpp — frame comparison for validation and the benchmark's self-verification.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
@@ -69,6 +70,23 @@ FrameDiff compareFrames(const Frame& ref, const Frame& test) {
   }
   d.displayMeanLevels = d.pixels ? static_cast<double>(levelSum) / static_cast<double>(3 * d.pixels) : 0.0;
   return d;
+}
+
+std::vector<std::uint8_t> ulpHeatmap(const std::vector<std::uint32_t>& ulpMap) {
+  std::vector<std::uint8_t> rgb(ulpMap.size() * 3);
+  for (std::size_t i = 0; i < ulpMap.size(); ++i) {
+    const std::uint32_t u = ulpMap[i];
+    if (u == UINT32_MAX) {
+      rgb[3 * i] = 255, rgb[3 * i + 1] = 0, rgb[3 * i + 2] = 255;
+      continue;
+    }
+    // 1 ULP starts the ramp at 1/24; 2^23 ULPs (values a factor of two apart) reach its top.
+    const double t = u == 0 ? 0.0 : std::min(1.0, (std::log2(static_cast<double>(u)) + 1.0) / 24.0);
+    rgb[3 * i] = static_cast<std::uint8_t>(255.0 * std::min(1.0, t * 2.0));
+    rgb[3 * i + 1] = static_cast<std::uint8_t>(255.0 * std::max(0.0, t * 2.0 - 1.0));
+    rgb[3 * i + 2] = static_cast<std::uint8_t>(u == 0 ? 0 : 60);
+  }
+  return rgb;
 }
 
 }  // namespace rad::frame

@@ -164,6 +164,9 @@ struct FrameDiff {
   bool identical() const { return hdrDifferingPixels == 0 && displayDifferingPixels == 0 && nonFinite == 0; }
 };
 FrameDiff compareFrames(const Frame& reference, const Frame& test);
+// A heat map of FrameDiff::ulpMap as 8-bit RGB, one pixel per entry: black where equal, brighter with log2 of the
+// ULP distance, magenta for NaN or infinity (`validate --heatmaps` and the bug report's check page).
+std::vector<std::uint8_t> ulpHeatmap(const std::vector<std::uint32_t>& ulpMap);
 // ULP distance between two finite floats (ordered-integer metric; +0 and -0 are 1 apart).
 std::uint64_t ulpDistance(float a, float b);
 

@@ -550,5 +550,21 @@ TEST(Frames, ParsesRangesAndRefusesNonsense) {
   for (const char* bad : {"0x5", "5x0", "4000x100", "x", "12", "axb"}) EXPECT_FALSE(frame::parseSize(bad).ok()) << bad;
 }
 
+// The heat map's colours as its comment states them: black where equal, magenta for NaN or infinity, red rising
+// with log2 of the distance ((log2 u + 1) / 24 of the ramp: 1 ULP at 1/24, 2^11 at one half, 2^23 at the top),
+// then green over red; blue marks every differing pixel.
+TEST(Frames, UlpHeatmapColours) {
+  const std::vector<std::uint8_t> rgb = frame::ulpHeatmap({0u, UINT32_MAX, 1u, 2048u, 1u << 23, 1u << 30});
+  ASSERT_EQ(rgb.size(), 18u);
+  const std::vector<std::uint8_t> expected = {
+      0, 0, 0,          // equal
+      255, 0, 255,      // NaN or infinity
+      21, 0, 60,        // 1 ULP: 255 * 2/24
+      255, 0, 60,       // 2^11: t = 1/2, red full, no green yet
+      255, 255, 60,     // 2^23: t = 1
+      255, 255, 60};    // beyond: clamped
+  EXPECT_EQ(rgb, expected);
+}
+
 }  // namespace
 }  // namespace rad

@@ -33,23 +33,6 @@ bool withinTolerance(const frame::FrameDiff& d, frame::Accuracy mode) {
   return d.nonFinite == 0 && share <= kFastMaxShareOverOneLevel && d.displayMeanLevels <= kFastMaxMeanLevels;
 }
 
-// Black where equal; brighter with log2 of the ULP distance; magenta for NaN or infinity.
-std::vector<std::uint8_t> heatmap(const frame::FrameDiff& d) {
-  std::vector<std::uint8_t> rgb(d.ulpMap.size() * 3);
-  for (std::size_t i = 0; i < d.ulpMap.size(); ++i) {
-    const std::uint32_t u = d.ulpMap[i];
-    if (u == UINT32_MAX) {
-      rgb[3 * i] = 255, rgb[3 * i + 1] = 0, rgb[3 * i + 2] = 255;
-      continue;
-    }
-    const double t = u == 0 ? 0.0 : std::min(1.0, (std::log2(static_cast<double>(u)) + 1.0) / 24.0);
-    rgb[3 * i] = static_cast<std::uint8_t>(255.0 * std::min(1.0, t * 2.0));
-    rgb[3 * i + 1] = static_cast<std::uint8_t>(255.0 * std::max(0.0, t * 2.0 - 1.0));
-    rgb[3 * i + 2] = static_cast<std::uint8_t>(u == 0 ? 0 : 60);
-  }
-  return rgb;
-}
-
 Exit runValidate(const ValidateArgs& a) {
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
@@ -91,7 +74,7 @@ Exit runValidate(const ValidateArgs& a) {
     json files = json::array();
     if (!a.heatmaps.empty()) {
       const std::string path = fmt::format("{}/diff_{:06}.png", a.heatmaps, f.tick);
-      if (auto s = images::writePng(path, f.width, f.height, 3, heatmap(d)); !s) return s;
+      if (auto s = images::writePng(path, f.width, f.height, 3, frame::ulpHeatmap(d.ulpMap)); !s) return s;
       files.push_back(path);
     }
     frames.push_back({{"tick", f.tick}, {"pixels", d.pixels}, {"hdr_differing_pixels", d.hdrDifferingPixels},

@@ -30,23 +30,6 @@ Status stopped(const std::atomic<bool>* stop) {
   return success();
 }
 
-// Black where equal; brighter with log2 of the ULP distance; magenta for NaN or infinity (as `validate --heatmaps`).
-std::vector<std::uint8_t> ulpHeat(const std::vector<std::uint32_t>& ulp) {
-  std::vector<std::uint8_t> rgb(ulp.size() * 3);
-  for (std::size_t i = 0; i < ulp.size(); ++i) {
-    const std::uint32_t u = ulp[i];
-    if (u == UINT32_MAX) {
-      rgb[3 * i] = 255, rgb[3 * i + 1] = 0, rgb[3 * i + 2] = 255;
-      continue;
-    }
-    const double t = u == 0 ? 0.0 : std::min(1.0, (std::log2(static_cast<double>(u)) + 1.0) / 24.0);
-    rgb[3 * i] = static_cast<std::uint8_t>(255.0 * std::min(1.0, t * 2.0));
-    rgb[3 * i + 1] = static_cast<std::uint8_t>(255.0 * std::max(0.0, t * 2.0 - 1.0));
-    rgb[3 * i + 2] = static_cast<std::uint8_t>(u == 0 ? 0 : 60);
-  }
-  return rgb;
-}
-
 // Display against display (8-bit levels): the largest channel difference per pixel, black where equal, red from the
 // first level to yellow at 64 levels and more.
 struct DisplayDiff {
@@ -299,7 +282,7 @@ Result<CheckResult> checkReport(const Report& report, frame::Renderer& gpu, std:
         }
         c.reporterVsLocalPixels = displayDiff(c.reporterImage, f.display).pixels;
         c.local = frame::compareFrames(ref, f);
-        c.localHeat = ulpHeat(c.local.ulpMap);
+        c.localHeat = frame::ulpHeatmap(c.local.ulpMap);
         c.local.ulpMap.clear();
         c.local.ulpMap.shrink_to_fit();
         if (result.mode == frame::Accuracy::Fast) {
