@@ -10,6 +10,30 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 add_executable(spirv_tool spirv_tool.cpp)
 
+# One GLSL compute shader to an embedded C++ array: glslang compiles SOURCE (with DEFINES) to a .raw.spv beside HEADER,
+# spirv_tool applies PASSES (--no-contraction, --rte) and writes HEADER with the words as SYMBOL (and HEADER.spv, the
+# module as embedded). Two commands, because a depfile must name its command's first output: glslang's lists the
+# headers the .raw.spv was compiled from (one command with HEADER first never matched it, so every build redid every
+# kernel and relinked everything). Also used by tests/.
+function(radiance_spirv)
+  cmake_parse_arguments(ARG "" "SOURCE;HEADER;SYMBOL;LABEL" "DEFINES;PASSES" ${ARGN})
+  string(REGEX REPLACE "\\.h$" ".raw.spv" raw ${ARG_HEADER})
+  add_custom_command(
+    OUTPUT ${raw}
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 ${ARG_DEFINES} -I${CMAKE_BINARY_DIR}/include/shade
+            --depfile ${raw}.d ${ARG_SOURCE} -o ${raw} --quiet
+    DEPENDS ${ARG_SOURCE}
+    DEPFILE ${raw}.d
+    COMMENT "SPIR-V: ${ARG_LABEL}"
+    VERBATIM)
+  add_custom_command(
+    OUTPUT ${ARG_HEADER} ${ARG_HEADER}.spv
+    COMMAND spirv_tool ${ARG_PASSES} ${raw} ${ARG_HEADER} ${ARG_SYMBOL}
+    DEPENDS ${raw} spirv_tool
+    COMMENT "SPIR-V: ${ARG_LABEL}, marked and embedded"
+    VERBATIM)
+endfunction()
+
 set(shader_source ${CMAKE_CURRENT_SOURCE_DIR}/shaders/radiance.comp)
 set(shader_dir ${CMAKE_CURRENT_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${shader_dir})
@@ -41,17 +65,9 @@ foreach(kernel PHYSICS SHAPES RENDER BLOOM_DOWN BLOOM_BLUR_X BLOOM_BLUR_Y COMPOS
       set(strict 0)
       set(pass)
     endif()
-    set(raw ${shader_dir}/${lower}_${mode}.raw.spv)
     set(header ${shader_dir}/${lower}_${mode}.h)
-    add_custom_command(
-      OUTPUT ${header} ${header}.spv
-      COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -DKERNEL_${kernel}=1 -DSTRICT=${strict}
-              -I${CMAKE_BINARY_DIR}/include/shade --depfile ${raw}.d ${shader_source} -o ${raw} --quiet
-      COMMAND spirv_tool ${pass} ${raw} ${header} kSpv${camel}${mode}
-      DEPENDS ${shader_source} spirv_tool
-      DEPFILE ${raw}.d
-      COMMENT "SPIR-V: ${lower} (${mode})"
-      VERBATIM)
+    radiance_spirv(SOURCE ${shader_source} HEADER ${header} SYMBOL kSpv${camel}${mode} LABEL "${lower} (${mode})"
+                   DEFINES -DKERNEL_${kernel}=1 -DSTRICT=${strict} PASSES ${pass})
     list(APPEND kernel_headers ${header})
     string(APPEND kernels_h "#include \"${lower}_${mode}.h\"\n")
   endforeach()

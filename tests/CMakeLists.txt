@@ -22,16 +22,8 @@ target_compile_definitions(radiance_gpu_tests PRIVATE RADIANCE_TRACES_DIR="${PRO
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")
 # The kernel that runs shade/exact.h alone (compiled, marked NoContraction and declared RoundingModeRTE like the strict
 # kernels).
-set(exact_spv ${CMAKE_CURRENT_BINARY_DIR}/exact_check.raw.spv)
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h
-  COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 -I${CMAKE_BINARY_DIR}/include/shade
-          --depfile ${exact_spv}.d ${CMAKE_CURRENT_SOURCE_DIR}/glsl/exact_check.comp -o ${exact_spv} --quiet
-  COMMAND spirv_tool --no-contraction --rte ${exact_spv} ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h kSpvExactCheck
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/glsl/exact_check.comp spirv_tool
-  DEPFILE ${exact_spv}.d
-  COMMENT "SPIR-V: exact_check (strict)"
-  VERBATIM)
+radiance_spirv(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/glsl/exact_check.comp HEADER ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h
+               SYMBOL kSpvExactCheck LABEL "exact_check (strict)" PASSES --no-contraction --rte)
 target_sources(radiance_gpu_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/exact_check_spv.h)
 target_include_directories(radiance_gpu_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME gpu.Suite COMMAND radiance_gpu_tests)
