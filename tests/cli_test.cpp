@@ -159,7 +159,7 @@ TEST_F(Cli, DumpPrintsFloatsThatReadBackBitExact) {
 // A write that fails half way (the file-size limit cuts the temporary file short: the write reports EFBIG) must leave
 // neither the target nor the temporary file behind; the directory holds exactly what it held before.
 TEST_F(Cli, FailedWriteLeavesNothingBehind) {
-  expectRefused(radiance("record --seed 1 --ticks 10 -o " + path("no/such/dir/x.rtrace")), 2, "cannot create");
+  expectRefused(radiance("record --seed 1 --ticks 10 -o " + path("no/such/dir/x.rtrace")), 2, "does not exist");
   EXPECT_FALSE(fs::exists(dir_ / "no"));
   fs::create_directories(dir_ / "w");
   const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 4; exec " + test::radianceBinary() +
@@ -187,6 +187,36 @@ TEST_F(Cli, UnwritableOutputFoldersAreBadInputNotACrash) {
                 "/proc/x: cannot create output directory");
   expectRefused(radiance("render --trace " + trace + " --frames 10 --size 16x9 -o /proc/x"), 2,
                 "/proc/x: cannot create output directory");
+}
+
+// /proc is a folder that takes no new file, even for root: what a read-only mount looks like to a command. Each is
+// refused before any work (the benchmark and the accuracy sweep would otherwise run to the end and lose it all).
+TEST_F(Cli, OutputsThatCannotBeWrittenAreRefusedBeforeTheWork) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  expectRefused(radiance("bench --preset quick --backend cpu --size 8x8 -o /proc"), 2, "/proc: cannot write there");
+  expectRefused(radiance("accuracy --trace " + trace + " --frames 10 --size 8x8 --knobs steps -o /proc"), 2,
+                "/proc: cannot write there");
+  expectRefused(radiance("render --trace " + trace + " --frames 10 --size 8x8 -o /proc"), 2, "/proc: cannot write there");
+  expectRefused(radiance("bench --preset quick --backend cpu --size 8x8 --write-reference /proc/x.hashes -o " + path("b")),
+                2, "/proc/x.hashes: cannot write there");
+  EXPECT_FALSE(fs::exists(dir_ / "b")) << "refused, yet the output folder was made";
+  expectRefused(radiance("bench --preset quick --backend cpu --size 8x8 --write-reference " + dir_.string() + " -o " +
+                         path("b")), 2, "is a folder");
+  expectRefused(radiance("record --seed 1 --ticks 10 -o /proc/x.rtrace"), 2, "/proc/x.rtrace: cannot write there");
+  expectRefused(radiance("record --seed 1 --ticks 10 -o " + dir_.string()), 2, "is a folder");
+  expectRefused(radiance("report create --trace " + trace + " --frames 10 --size 8x8 -o /proc/x.rreport"), 2,
+                "/proc/x.rreport: cannot write there");
+}
+
+// CLI11 would read -1 into an unsigned seed as 2^64 - 1 and clamp 10^20 to the same: two different inputs, one trace.
+TEST_F(Cli, SeedsAreDecimalDigitsThatFit) {
+  for (const char* seed : {"-1", "99999999999999999999", "0x10", "1e3", "+5", " 7"}) {
+    const Outcome r = radiance(std::string("record --seed '") + seed + "' --ticks 10 -o " + path("s.rtrace"));
+    EXPECT_EQ(r.status, 2) << seed << ": " << r.err;
+    EXPECT_NE(r.err.find("is not a seed"), std::string::npos) << seed << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "s.rtrace")) << seed;
+  }
+  EXPECT_EQ(radiance("record --seed 18446744073709551615 --ticks 10 -o " + path("s.rtrace")).status, 0);
 }
 
 TEST_F(Cli, StepsOutsideTheirRangeAreRefused) {
@@ -246,10 +276,19 @@ TEST_F(Cli, RenderProfilePrintsATableAndWritesItIntoRenderJson) {
                      path("q")).status, 2);
 }
 
-TEST_F(Cli, BenchOnTheCpuRefusesFastMode) {
-  expectRefused(radiance("bench --backend cpu --mode fast --preset quick -o " + path("b")), 2,
-                "the CPU reference renders strict only");
-  EXPECT_FALSE(fs::exists(dir_ / "b"));
+TEST_F(Cli, TheCpuRefusesFastMode) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  for (const std::string& command :
+       {std::string("bench --backend cpu --mode fast --preset quick"), "render --backend cpu --mode fast --trace " + trace,
+        "report create --backend cpu --mode fast --trace " + trace + " --size 8x8",
+        "accuracy --backend cpu --mode fast --trace " + trace + " --size 8x8"}) {
+    expectRefused(radiance(command + " -o " + path("b")), 2, "the CPU reference renders strict only");
+    EXPECT_FALSE(fs::exists(dir_ / "b")) << command;
+  }
+  // The accuracy sweep's mode knob sets fast against strict: on the CPU it is refused when named.
+  expectRefused(radiance("accuracy --backend cpu --knobs mode --trace " + trace + " -o " + path("b")), 2,
+                "the mode knob needs --backend gpu");
+  expectRefused(radiance("accuracy --knobs steps,steps --trace " + trace + " -o " + path("b")), 2, "named twice");
 }
 
 TEST_F(Cli, RenderWithoutOutputWritesIntoRadianceResults) {
@@ -299,6 +338,16 @@ TEST_F(Cli, BenchRefusesBadSettingsBeforeRendering) {
   expectRefused(radiance("bench --size 5000x5000 -o " + path("b")), 2, "outside");
   expectRefused(radiance("bench --backend cpu --debris 3 -o " + path("b")), 2, "--debris must be");
   expectRefused(radiance("bench --backend cpu --traces " + path("none") + " -o " + path("b")), 2, "cannot open canonical trace");
+  for (const char* option : {"--steps -2", "--debris -5", "--runs -1", "--frame-step -1", "--verify-frames -1",
+                             "--debris 4294967296"}) {
+    expectRefused(radiance(std::string("bench --backend cpu ") + option + " -o " + path("b")), 2, "must be a whole number");
+  }
+  // bench_2 under bench_1's name replays (it is a good trace) but is not the benchmark's bench_1.
+  fs::create_directories(dir_ / "swapped");
+  fs::copy_file(test::tracePath("bench_warmup.rtrace"), dir_ / "swapped" / "bench_warmup.rtrace");
+  fs::copy_file(test::tracePath("bench_2.rtrace"), dir_ / "swapped" / "bench_1.rtrace");
+  expectRefused(radiance("bench --preset quick --size 8x8 --backend cpu --traces " + path("swapped") + " -o " + path("b")),
+                2, "is not the canonical bench_1");
   EXPECT_TRUE(!fs::exists(path("b")) || fs::is_empty(path("b")));
 }
 

@@ -9,6 +9,7 @@
 
 #include "replay/replay.h"
 #include "test_paths.h"
+#include "tools/bench/bench.h"
 
 namespace rad::replay {
 namespace {
@@ -47,6 +48,16 @@ Trace small(std::uint32_t ticks, std::uint32_t keyframeInterval) {
 }
 
 // ---- Golden hashes -----------------------------------------------------------------------------------------------
+
+// The benchmark refuses canonical traces that end anywhere but here; golden.txt is the contract they must agree with.
+TEST(Golden, TheBenchmarksCanonicalHashesAreTheGoldenOnes) {
+  const auto golden = goldenHashes();
+  for (const char* name : {"bench_warmup", "bench_1", "bench_2", "bench_3", "bench_4"}) {
+    ASSERT_EQ(golden.count(std::string(name) + ".rtrace"), 1u) << name;
+    EXPECT_EQ(hex(bench::canonicalFinalHash(name)), golden.at(std::string(name) + ".rtrace")) << name;
+  }
+  EXPECT_EQ(bench::canonicalFinalHash("test_short"), 0u);
+}
 
 TEST(Golden, EveryShippedTraceVerifiesToItsGoldenHash) {
   const auto golden = goldenHashes();

@@ -2,26 +2,71 @@
 // atomic text files, the Ctrl-C watch and the build description recorded into traces and results.
 #include "cli.h"
 
+#include <cerrno>
+#include <charconv>
+#include <cstdint>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <sys/utsname.h>
+#include <unistd.h>
 
 namespace rad::cli {
+
+CLI::Validator seedDigits() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [at, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || text[0] < '0' || text[0] > '9' || ec != std::errc() || at != end) {
+          return fmt::format("'{}' is not a seed: 0 to {} in decimal digits", text, UINT64_MAX);
+        }
+        return {};
+      },
+      "UINT64");
+}
 
 Exit report(const Error& error) {
   std::fprintf(stderr, "radiance: %s\n", error.message.c_str());
   return error.exit;
 }
 
+namespace {
+
+// Whether a file can be made in `dir`: the only test that sees read-only mounts, permissions and quotas alike.
+Status takesFiles(const std::filesystem::path& dir, const std::string& shown) {
+  const std::filesystem::path probe = dir / fmt::format(".radiance-probe-{}", ::getpid());
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (f == nullptr) return badInput(fmt::format("{}: cannot write there: {}", shown, std::strerror(errno)));
+  std::fclose(f);
+  std::remove(probe.c_str());
+  return success();
+}
+
+}  // namespace
+
 Status makeOutputDirectory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) return badInput(fmt::format("{}: cannot create output directory", dir));
-  return success();
+  return takesFiles(dir, dir);
+}
+
+Status checkOutputFile(const std::string& path) {
+  std::error_code ec;
+  if (path.empty()) return badInput("an output file name is empty");
+  if (std::filesystem::is_directory(path, ec)) return badInput(fmt::format("{}: is a folder, not a file name", path));
+  std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (parent.empty()) parent = ".";
+  if (!std::filesystem::is_directory(parent, ec)) {
+    return badInput(fmt::format("{}: folder {} does not exist", path, parent.string()));
+  }
+  return takesFiles(parent, path);
 }
 
 Status writeTextFile(const std::string& path, const std::string& text) {

@@ -23,14 +23,22 @@ void addValidateCommand(CLI::App& app, Runner& run);
 void addBenchCommands(CLI::App& app, Runner& run);
 void addAccuracyCommand(CLI::App& app, Runner& run);
 
+// For a 64-bit seed: CLI11 would read "-1" into an unsigned option as 2^64 - 1 and clamp a number that overflows, so
+// a seed must be plain decimal digits that fit in 64 bits.
+CLI::Validator seedDigits();
+
 // Prints "radiance: <message>" on stderr and returns the error's exit status.
 Exit report(const Error& error);
 
 // Where bench, render, accuracy and validate --heatmaps write when not given -o: a folder in the current directory.
 inline constexpr const char* kDefaultOutputRoot = "radiance-results";
 
-// Creates `dir` (and its parents) for a command's output; exit status 2 when it cannot.
+// Creates `dir` (and its parents) for a command's output and proves that it takes a file (one made and removed), so
+// that a read-only or foreign folder is refused before the work rather than after it; exit status 2 when it cannot.
 Status makeOutputDirectory(const std::string& dir);
+// The same proof for one output file named by an option (--write-reference, --record, record -o, report create -o):
+// its folder exists and takes a file, and the path is no folder. Exit status 2 otherwise.
+Status checkOutputFile(const std::string& path);
 // Writes text atomically (temporary file, then rename): nothing half-written.
 Status writeTextFile(const std::string& path, const std::string& text);
 

@@ -28,8 +28,15 @@ struct AccuracyArgs {
   std::string output = std::string(kDefaultOutputRoot) + "/accuracy";
 };
 
-Result<std::vector<std::string>> splitKnobs(const std::string& list) {
-  if (list == "all") return bench::accuracyKnobs();
+// On the CPU back end there is no fast mode to set against strict: "all" leaves the mode knob out, and naming it is a
+// usage error.
+Result<std::vector<std::string>> splitKnobs(const std::string& list, const std::string& backend) {
+  const bool cpu = backend == "cpu";
+  if (list == "all") {
+    std::vector<std::string> all = bench::accuracyKnobs();
+    if (cpu) all.erase(std::remove(all.begin(), all.end(), "mode"), all.end());
+    return all;
+  }
   std::vector<std::string> out;
   std::size_t start = 0;
   while (start <= list.size()) {
@@ -40,6 +47,8 @@ Result<std::vector<std::string>> splitKnobs(const std::string& list) {
       return badInput(fmt::format("unknown knob '{}': choose all or a comma list of steps, shadow-steps, epsilon, mode, "
                                   "debris, effects", knob));
     }
+    if (std::find(out.begin(), out.end(), knob) != out.end()) return badInput(fmt::format("knob '{}' is named twice", knob));
+    if (cpu && knob == "mode") return badInput("the mode knob needs --backend gpu: the CPU reference renders strict only");
     out.push_back(knob);
     start = comma + 1;
   }
@@ -80,7 +89,8 @@ void printTable(const bench::AccuracyReport& r) {
 }
 
 Exit runAccuracy(const AccuracyArgs& a) {
-  auto knobs = splitKnobs(a.knobs);
+  if (auto s = checkCpuMode(a.backend, a.mode); !s) return report(s.error());
+  auto knobs = splitKnobs(a.knobs, a.backend);
   if (!knobs) return report(knobs.error());
   // The default trace is found from anywhere, as `bench` finds the canonical traces.
   std::string tracePath = a.trace;

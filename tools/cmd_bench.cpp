@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 #include "tools/bench/bench.h"
 #include "tools/play/play.h"
@@ -29,7 +30,8 @@ namespace {
 struct BenchArgs {
   std::string preset = "default";
   std::string size;
-  std::int64_t debris = -1, steps = -1, runs = -1, frameStep = -1, verifyFrames = -1;
+  // Given or not: a preset's value stands unless the option names another.
+  std::optional<std::int64_t> debris, steps, runs, frameStep, verifyFrames;
   std::string backend = "gpu";
   std::string device;
   std::string workgroup;
@@ -40,6 +42,16 @@ struct BenchArgs {
   std::string output = kDefaultOutputRoot;
 };
 
+// A count given on the command line replaces the preset's; a negative one is refused (checkSettings bounds the rest).
+Status overrideCount(const std::optional<std::int64_t>& given, const char* option, std::uint32_t& value) {
+  if (!given) return success();
+  if (*given < 0 || *given > std::int64_t{UINT32_MAX}) {
+    return badInput(fmt::format("{} must be a whole number from 0 to {}, not {}", option, UINT32_MAX, *given));
+  }
+  value = static_cast<std::uint32_t>(*given);
+  return success();
+}
+
 Result<bench::Settings> settingsFrom(const BenchArgs& a) {
   auto s = bench::presetSettings(a.preset);
   if (!s) return s.error();
@@ -49,14 +61,12 @@ Result<bench::Settings> settingsFrom(const BenchArgs& a) {
     s->width = size->width;
     s->height = size->height;
   }
-  if (a.debris >= 0) s->debris = static_cast<std::uint32_t>(a.debris);
-  if (a.steps >= 0) s->steps = static_cast<std::uint32_t>(a.steps);
-  if (a.runs >= 0) s->runs = static_cast<std::uint32_t>(a.runs);
-  if (a.frameStep >= 0) s->frameStep = static_cast<std::uint32_t>(a.frameStep);
-  if (a.verifyFrames >= 0) s->verifyFrames = static_cast<std::uint32_t>(a.verifyFrames);
-  if (a.backend == "cpu" && a.mode == "fast") {
-    return badInput("--mode fast: the CPU reference renders strict only (use --backend gpu for fast mode)");
-  }
+  if (auto st = overrideCount(a.debris, "--debris", s->debris); !st) return st.error();
+  if (auto st = overrideCount(a.steps, "--steps", s->steps); !st) return st.error();
+  if (auto st = overrideCount(a.runs, "--runs", s->runs); !st) return st.error();
+  if (auto st = overrideCount(a.frameStep, "--frame-step", s->frameStep); !st) return st.error();
+  if (auto st = overrideCount(a.verifyFrames, "--verify-frames", s->verifyFrames); !st) return st.error();
+  if (auto st = checkCpuMode(a.backend, a.mode); !st) return st.error();
   const bool strict = a.mode == "strict" || (a.mode.empty() && a.backend == "cpu");
   s->accuracy = strict ? frame::Accuracy::Strict : frame::Accuracy::Fast;
   s->savings = frame::savingsOf(a.effects);
@@ -187,6 +197,9 @@ Exit runBench(const BenchArgs& a) {
   }
   auto options = checkBackendChoice(a.backend, a.device, a.workgroup);
   if (!options) return report(options.error());
+  if (!a.writeReference.empty()) {
+    if (auto s = checkOutputFile(a.writeReference); !s) return report(s.error());
+  }
   if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
   bench::Environment env;
   std::unique_ptr<frame::Renderer> renderer;

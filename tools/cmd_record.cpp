@@ -20,6 +20,7 @@ struct RecordArgs {
 };
 
 Exit runRecord(const RecordArgs& a) {
+  if (auto s = checkOutputFile(a.output); !s) return report(s.error());
   replay::Metadata meta;
   meta.name = a.name.empty() ? std::filesystem::path(a.output).stem().string() : a.name;
   meta.seed = a.seed;
@@ -55,7 +56,7 @@ Exit runRecord(const RecordArgs& a) {
 void addRecordCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<RecordArgs>();
   CLI::App* cmd = app.add_subcommand("record", "Simulate a run from a seed and inputs and write it as a trace (.rtrace)");
-  cmd->add_option("--seed", args->seed, "RNG seed")->required();
+  cmd->add_option("--seed", args->seed, "RNG seed")->required()->check(seedDigits());
   cmd->add_option("--ticks", args->ticks, "Number of ticks to simulate (60 per second of game time)")
       ->required()
       ->check(CLI::Range(1u, replay::kMaxTicks));

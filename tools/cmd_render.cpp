@@ -132,6 +132,7 @@ void printProfile(const frame::Frame& f) {
 }
 
 Exit runRender(const RenderCommandArgs& a) {
+  if (auto s = checkCpuMode(a.render.backend, a.render.mode); !s) return report(s.error());
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
   job->options.diagnostics = a.diagnostics;

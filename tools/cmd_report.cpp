@@ -34,7 +34,8 @@ struct CreateArgs {
 };
 
 Exit runCreate(const CreateArgs& a) {
-  if (std::filesystem::is_directory(a.output)) return report(badInput(fmt::format("{}: is a directory; -o names the report file", a.output)));
+  if (auto s = checkCpuMode(a.render.backend, a.render.mode); !s) return report(s.error());
+  if (auto s = checkOutputFile(a.output); !s) return report(s.error());
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
   auto renderer = makeRenderer(a.render.backend, a.render.device, a.render.workgroup);

@@ -83,6 +83,13 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   return job;
 }
 
+Status checkCpuMode(const std::string& backend, const std::string& mode) {
+  if (backend == "cpu" && mode == "fast") {
+    return badInput("--mode fast: the CPU reference renders strict only (use --backend gpu for fast mode)");
+  }
+  return success();
+}
+
 Result<render_gpu::GpuOptions> checkBackendChoice(const std::string& backend, const std::string& device,
                                                   const std::string& workgroup) {
   auto options = gpuOptions(device, workgroup);

@@ -42,6 +42,9 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& args);
 // "cpu" or "gpu" (with an optional device index, name or UUID, and the render kernel's workgroup shape).
 Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device,
                                                       const std::string& workgroup = {});
+// The CPU reference renders strict only: --mode fast with the cpu back end is a usage error (render, report create,
+// bench, accuracy), not a strict render labelled fast.
+Status checkCpuMode(const std::string& backend, const std::string& mode);
 // The options of the GPU back end; a usage error for a bad --workgroup.
 Result<render_gpu::GpuOptions> gpuOptions(const std::string& device, const std::string& workgroup);
 // The GPU options, after refusing GPU-only options (--device, --workgroup) given with the cpu back end: a usage

@@ -107,6 +107,11 @@ struct TraceInfo {
   std::uint32_t ticks = 0;
 };
 
+// The final state hash each canonical trace (bench_warmup, bench_1..4) must end in; 0 for any other name. The same
+// hashes are traces/golden.txt's (Bench.CanonicalHashesAreTheGoldenOnes keeps them equal). Scores are comparable only
+// over these very traces, so the benchmark refuses a file under their names that ends elsewhere.
+std::uint64_t canonicalFinalHash(std::string_view name);
+
 struct Verification {
   std::uint32_t run = 0, tick = 0;
   std::uint64_t referenceHash = 0, testHash = 0;  // HDR hashes: CPU reference, back end under test

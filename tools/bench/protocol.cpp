@@ -89,6 +89,15 @@ double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 
 // ---- Traces ------------------------------------------------------------------------------------------------------
 
+struct CanonicalTrace {
+  const char* name;
+  std::uint64_t finalHash;
+};
+constexpr CanonicalTrace kCanonicalTraces[] = {
+    {"bench_warmup", 0x130f8d2d4e8ad8e9}, {"bench_1", 0x6f72d79ca485f39b}, {"bench_2", 0xaae4677cd628008d},
+    {"bench_3", 0xe2a6cde8b4e84b34},      {"bench_4", 0x86b8f159f282ec38},
+};
+
 struct LoadedTrace {
   TraceInfo info;
   replay::Trace trace;
@@ -110,6 +119,11 @@ Result<LoadedTrace> loadCanonical(const std::string& dir, const std::string& nam
     return checkFailed(fmt::format("canonical trace {} does not replay on this build: {}", path,
                                    replay::describe(*verified->divergence)));
   }
+  if (verified->finalHash != canonicalFinalHash(name)) {
+    return badInput(fmt::format("{} is not the canonical {}: it ends in state {:#018x}, the benchmark's in {:#018x} "
+                                "(scores compare only over the shipped traces)",
+                                path, name, verified->finalHash, canonicalFinalHash(name)));
+  }
   LoadedTrace out;
   out.info = {name, XXH3_64bits(bytes.data(), bytes.size()), verified->finalHash, trace->meta.ticks};
   out.trace = traceWithDebris(*trace, debris);
@@ -123,6 +137,13 @@ frame::FrameSet runFrames(std::uint32_t firstTick, std::uint32_t lastTick, std::
 }
 
 }  // namespace
+
+std::uint64_t canonicalFinalHash(std::string_view name) {
+  for (const CanonicalTrace& t : kCanonicalTraces) {
+    if (name == t.name) return t.finalHash;
+  }
+  return 0;
+}
 
 replay::Trace traceWithDebris(const replay::Trace& trace, std::uint32_t debris) {
   if (debris != 0) return replay::withDebrisCap(trace, debris);

@@ -164,7 +164,7 @@ void addPlayCommand(CLI::App& app, Runner& run) {
                                          "the frame is scaled to it, letterboxed");
   cmd->add_option("--debris", a->debris, "Debris particle cap")->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
   cmd->add_option("--level", a->level, "Starting level")->check(CLI::Range(0, sim::kLevelCount - 1));
-  cmd->add_option("--seed", a->seed, "RNG seed (default: from the clock; the trace keeps it)");
+  cmd->add_option("--seed", a->seed, "RNG seed (default: from the clock; the trace keeps it)")->check(cli::seedDigits());
   cmd->add_flag("--autoplay", a->autoplay, "Start with autoplay on");
   cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE, default), on (FIFO) or triple (MAILBOX); F2 cycles");
   cmd->add_option("--mode", a->mode, "fast (default) or strict (bit-identical to the CPU reference)");

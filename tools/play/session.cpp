@@ -191,6 +191,13 @@ std::string defaultTraceName() {
 Exit runSession(SessionOptions& o) {
   const bool watching = o.watch.has_value();
   if (!watching && o.recordPath.empty()) o.recordPath = defaultTraceName();
+  // What the session will write must be writable before it starts: a session cannot be played again.
+  if (!watching) {
+    if (auto s = cli::checkOutputFile(o.recordPath); !s) return cli::report(s.error());
+  }
+  for (const auto& [tick, path] : o.screenshots) {
+    if (auto s = cli::checkOutputFile(path); !s) return cli::report(s.error());
+  }
 
   cli::InterruptWatch interrupt;
   auto renderer = render_gpu::makeGpuRenderer(render_gpu::GpuOptions{o.device, {}});
