@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <zstd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -121,6 +122,28 @@ Result<Trace> readTraceFile(const std::string& path) {
   return decodeTrace(bytes, path);
 }
 
+namespace {
+// One write at a time holds the name (the commands write their files one after another); a lock-free flag and a
+// fixed buffer, because a signal handler reads them.
+char gTemporaryName[4096];
+std::atomic<bool> gWritingTemporary{false};
+
+struct TemporaryInProgress {
+  explicit TemporaryInProgress(const std::string& name) {
+    if (name.size() >= sizeof gTemporaryName || gWritingTemporary.load()) return;
+    std::memcpy(gTemporaryName, name.c_str(), name.size() + 1);
+    gWritingTemporary.store(true);
+    held = true;
+  }
+  ~TemporaryInProgress() {
+    if (held) gWritingTemporary.store(false);
+  }
+  bool held = false;
+};
+}  // namespace
+
+const char* temporaryFileInProgress() { return gWritingTemporary.load() ? gTemporaryName : nullptr; }
+
 Status writeFileAtomically(const std::string& path, std::span<const std::uint8_t> bytes) {
   std::error_code ec;
   const auto existing = std::filesystem::status(path, ec);
@@ -129,6 +152,7 @@ Status writeFileAtomically(const std::string& path, std::span<const std::uint8_t
     return badInput(fmt::format("{}: exists and is not a regular file", path));
   }
   const std::string tmp = fmt::format("{}.tmp-{}", path, ::getpid());
+  const TemporaryInProgress inProgress(tmp);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return badInput(fmt::format("{}: cannot create: {}", path, std::strerror(errno)));

@@ -103,6 +103,9 @@ Keyframe encodeKeyframe(const sim::State& state);
 Result<Trace> readTraceFile(const std::string& path);
 // Writes through a temporary file and a rename, so a failed write never leaves a half-written trace behind.
 Status writeFileAtomically(const std::string& path, std::span<const std::uint8_t> bytes);
+// The temporary file writeFileAtomically is writing now, or null: a process ended mid-write (a second Ctrl-C) removes
+// it, so that nothing half-written stays behind. Safe to read from a signal handler.
+const char* temporaryFileInProgress();
 Status writeTraceFile(const std::string& path, const Trace& trace);
 
 // ---- Scripts -----------------------------------------------------------------------------------------------------

@@ -45,6 +45,26 @@ ls "$out"/stopped/benchmark_*.html "$out"/stopped/benchmark_*.csv >/dev/null || 
 grep -q 'INCOMPLETE' "$out/stopped.log" || fail "the summary does not say incomplete"
 echo "interrupted bench: exit 1, $(($(wc -l <"${stopped%.json}.csv") - 1)) samples kept, marked incomplete"
 
+# ---- 1c. one Ctrl-C delivered twice, as `timeout -s INT` does (to the process, then to its group) ------------------
+"$radiance" bench --preset quick --size 24x14 --verify-frames 0 -o "$out/twice" >"$out/twice.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do grep -q 'run 1/1' "$out/twice.log" && break; sleep 0.1; done
+kill -INT "$pid"; kill -INT "$pid"
+status=0
+wait "$pid" || status=$?
+[ "$status" = 1 ] || { cat "$out/twice.log"; fail "one Ctrl-C delivered twice ends the bench with $status, expected 1 (stopped)"; }
+grep -q '"complete": false' "$out"/twice/benchmark_*.json || fail "one Ctrl-C delivered twice: no incomplete result"
+# A real second Ctrl-C ends at once (130), or finds the files already written (1); either way nothing half-written.
+"$radiance" bench --preset quick --size 24x14 --verify-frames 0 -o "$out/second" >"$out/second.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do grep -q 'run 1/1' "$out/second.log" && break; sleep 0.1; done
+kill -INT "$pid"; sleep 0.6; kill -INT "$pid" 2>/dev/null || true
+status=0
+wait "$pid" || status=$?
+[ "$status" = 130 ] || [ "$status" = 1 ] || { cat "$out/second.log"; fail "a second Ctrl-C: exit $status"; }
+[ -z "$(ls "$out/second" | grep '\.tmp-')" ] || fail "a second Ctrl-C left a temporary file: $(ls "$out/second")"
+echo "Ctrl-C delivered twice: exit 1, incomplete result; a second Ctrl-C: exit $status, no temporary file"
+
 # ---- 2. known outliers -------------------------------------------------------------------------------------------
 {
   echo "run,time_s,fps,gpu_ms,bricks,debris,balls"

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -75,9 +76,27 @@ Status writeTextFile(const std::string& path, const std::string& text) {
 
 namespace {
 std::atomic<bool> gStopRequested{false};
+std::atomic<std::int64_t> gFirstInterruptNs{0};
+
+std::int64_t monotonicNs() {
+  timespec t{};
+  ::clock_gettime(CLOCK_MONOTONIC, &t);  // async-signal-safe, unlike std::chrono's clocks by the letter
+  return std::int64_t{t.tv_sec} * 1000000000 + t.tv_nsec;
+}
+
+// The first SIGINT asks the command to stop after its frame. A second one ends the process at once, removing the
+// temporary file being written if any; but not one within half a second of the first, because `timeout -s INT` (and a
+// shell's job control) signal the process and then its process group, which delivers one Ctrl-C twice.
 extern "C" void onInterrupt(int) {
-  gStopRequested.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process
+  const std::int64_t now = monotonicNs();
+  if (!gStopRequested.load()) {
+    gFirstInterruptNs.store(now);
+    gStopRequested.store(true);
+    return;
+  }
+  if (now - gFirstInterruptNs.load() < 500000000) return;
+  if (const char* temporary = replay::temporaryFileInProgress()) ::unlink(temporary);
+  ::_exit(130);
 }
 }  // namespace
 

@@ -43,7 +43,8 @@ Status checkOutputFile(const std::string& path);
 Status writeTextFile(const std::string& path, const std::string& text);
 
 // Ctrl-C while one lives: the first SIGINT sets stop() (the command finishes its frame and keeps what it has), a
-// second ends the process.
+// second (half a second later or more: one Ctrl-C can arrive twice) ends the process with status 130 and removes
+// the temporary file being written.
 class InterruptWatch {
  public:
   InterruptWatch();
