@@ -269,7 +269,7 @@ TEST(InterleavedTimer, NeverStopsOnTheSpreadOfFewerThanThreeRounds) {
   auto once = timeInterleaved(2, plan(1, 20, 0), run.pass(), run.clock());  // --time-limit 0: the minimum, exactly
   ASSERT_TRUE(once.ok());
   EXPECT_EQ(once->rounds, 1u);
-  EXPECT_EQ(once->stoppedBy, "time limit");
+  EXPECT_EQ(once->stoppedBy, "repeats");
 }
 
 TEST(InterleavedTimer, StoppedMidRoundKeepsWhatWasTimed) {
@@ -325,6 +325,11 @@ TEST(TimeSpread, QuartilesLinearBetweenRanks) {
   EXPECT_FALSE(indistinguishable(spreadOf({1, 2, 3}), spreadOf({3.5, 4, 5})));
   EXPECT_FALSE(indistinguishable(spreadOf({3.5, 4, 5}), spreadOf({1, 2, 3})));
   EXPECT_TRUE(indistinguishable(spreadOf({1, 2, 3}), spreadOf({2.2, 3, 4})));
+  // One or two rounds rank nothing, however far apart (a single round has min == max).
+  EXPECT_TRUE(indistinguishable(spreadOf({8.29}), spreadOf({8.37})));
+  EXPECT_TRUE(indistinguishable(spreadOf({1, 1}), spreadOf({5, 5})));
+  EXPECT_TRUE(indistinguishable(spreadOf({1, 1, 1}), spreadOf({5, 5})));
+  EXPECT_FALSE(indistinguishable(spreadOf({1, 1, 1}), spreadOf({5, 5, 5})));
 }
 
 TEST(ImageErrorP99, NearestRankOfTheWorstChannel) {

@@ -39,7 +39,12 @@ TimeSpread spreadOf(std::vector<double> ms) {
   return t;
 }
 
-bool indistinguishable(const TimeSpread& a, const TimeSpread& b) { return a.min <= b.max && b.min <= a.max; }
+// Fewer rounds than the spread is judged from cannot tell two times apart either: one round each has min == max, and
+// would rank settings by a single draw of the noise.
+bool indistinguishable(const TimeSpread& a, const TimeSpread& b) {
+  if (a.ms.size() < limits::kAccuracySpreadRounds || b.ms.size() < limits::kAccuracySpreadRounds) return true;
+  return a.min <= b.max && b.min <= a.max;
+}
 
 namespace {
 
@@ -76,6 +81,7 @@ Result<Interleaved> timeInterleaved(std::size_t settings, const TimingPlan& plan
     }
     ++out.rounds;
     if (out.rounds < plan.minRounds) continue;
+    if (plan.timeLimitS <= 0.0) return finish("repeats", true);  // --time-limit 0: exactly --repeats rounds
     // One or two rounds have no spread worth the name: they never end the timing on it.
     const bool judged = out.rounds >= limits::kAccuracySpreadRounds;
     if (judged && spreadsSmall(times, plan.targetSpread)) return finish("spread", true);
