@@ -5,6 +5,7 @@
 #ifndef RADIANCE_REPLAY_CHUNKS_H
 #define RADIANCE_REPLAY_CHUNKS_H
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -13,6 +14,11 @@
 #include <vector>
 
 namespace rad::replay {
+
+// The first eight bytes of each container (PNG-style: a high byte, the letters, CR LF, ^Z, LF, so that a text-mode
+// transfer shows as damage). Both readers know both, so each can tell a user which command reads the other.
+inline constexpr std::array<std::uint8_t, 8> kTraceMagic = {0x89, 'R', 'T', 'R', '\r', '\n', 0x1a, '\n'};
+inline constexpr std::array<std::uint8_t, 8> kReportMagic = {0x89, 'R', 'R', 'P', '\r', '\n', 0x1a, '\n'};
 
 inline constexpr std::size_t kChunkHeadSize = 16;
 inline constexpr std::size_t kChunkTailSize = 8;

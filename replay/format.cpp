@@ -25,7 +25,7 @@ namespace {
 // ---- Layout ------------------------------------------------------------------------------------------------------
 
 // PNG-style magic: a high-bit byte catches 7-bit transfers, CR LF catches line-ending conversion, ^Z stops DOS `type`.
-constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'R', 'T', 'R', '\r', '\n', 0x1a, '\n'};
+constexpr std::array<std::uint8_t, 8> kMagic = kTraceMagic;
 constexpr std::uint32_t kByteOrderMark = 0x0A0B0C0Du;
 constexpr std::size_t kHeaderSize = 48;
 constexpr std::size_t kTickHashBytes = 8 + 2 * sim::kPartCount;
@@ -201,6 +201,9 @@ class Decoder {
     if (!std::equal(kMagic.begin(), kMagic.end(), bytes_.begin())) {
       if (bytes_[0] == kMagic[0] && bytes_[1] == 'R' && bytes_[2] == 'T' && bytes_[3] == 'R') {
         return fail(0, "damaged magic bytes: the file was probably transferred in text mode (line endings changed)");
+      }
+      if (bytes_.size() >= 4 && std::equal(kReportMagic.begin(), kReportMagic.begin() + 4, bytes_.begin())) {
+        return fail(0, "this is a bug report (.rreport), not a trace: see `radiance report info`");
       }
       return fail(0, "not a Radiance trace (wrong magic bytes)");
     }

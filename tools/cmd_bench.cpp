@@ -151,10 +151,12 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
     row(st, fmt::format("run {} {}", st.run, trace));
   }
   row(r.scored.overall, "overall");
-  fmt::print("GPU ms per frame: p50 {:.2f}, p95 {:.2f}, p99 {:.2f}\n", r.scored.overall.gpuMsP50,
+  // The CPU reference's times are wall-clock ms of its passes, not GPU time.
+  const char* clock = r.environment.backend.rfind("cpu", 0) == 0 ? "CPU" : "GPU";
+  fmt::print("{} ms per frame: p50 {:.2f}, p95 {:.2f}, p99 {:.2f}\n", clock, r.scored.overall.gpuMsP50,
              r.scored.overall.gpuMsP95, r.scored.overall.gpuMsP99);
   if (!r.rescored) {
-    fmt::print("GPU ms per pass (p50):");
+    fmt::print("{} ms per pass (p50):", clock);
     for (std::size_t k = 0; k < frame::kPassCount; ++k) {
       fmt::print(" {} {:.3f}", frame::passName(static_cast<frame::Pass>(k)), r.scored.overall.passMsP50[k]);
     }

@@ -201,8 +201,8 @@ Exit runRender(const RenderCommandArgs& a) {
   if (auto s = writeTextFile(a.output + "/render.json", text); !s) {
     return report(s.error());
   }
-  fmt::print("rendered {} frames of {} at {}x{} on {} in {:.1f} s ({:.0f} ms/frame); wrote {}/render.json\n", total,
-             job->trace.meta.name, o.width, o.height, (*renderer)->name(), totalMs / 1000.0,
+  fmt::print("rendered {} frame{} of {} at {}x{} on {} in {:.1f} s ({:.0f} ms/frame); wrote {}/render.json\n", total,
+             total == 1 ? "" : "s", job->trace.meta.name, o.width, o.height, (*renderer)->name(), totalMs / 1000.0,
              total ? totalMs / static_cast<double>(total) : 0.0, a.output);
   return Exit::Ok;
 }

@@ -135,7 +135,7 @@ Exit runCheck(const CheckArgs& a) {
     fmt::print("page: {}\n", path);
   }
   if (c.reproduced()) {
-    fmt::print("{}: REPRODUCED exactly ({} frames)\n", a.file, c.frames.size());
+    fmt::print("{}: REPRODUCED exactly ({} frame{})\n", a.file, c.frames.size(), c.frames.size() == 1 ? "" : "s");
     return Exit::Ok;
   }
   fmt::print("{}: DIFFERS ({} of {} frames)\n", a.file, differing, c.frames.size());

@@ -45,9 +45,10 @@ void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
 
 void addWorkgroupOption(CLI::App* cmd, std::string& workgroup) {
   cmd->add_option("--workgroup", workgroup,
-                  fmt::format("GPU back end: the render kernel's workgroup WxH (default {}x{}; sides powers of two); "
-                              "the images are identical, only the speed changes",
-                              limits::kDefaultWorkgroupWidth, limits::kDefaultWorkgroupHeight));
+                  fmt::format("GPU back end: the render kernel's workgroup WxH (default {}x{}; sides powers of two up to "
+                              "{}, {} to {} invocations); the images are identical, only the speed changes",
+                              limits::kDefaultWorkgroupWidth, limits::kDefaultWorkgroupHeight, limits::kMaxWorkgroupSide,
+                              limits::kMinWorkgroupInvocations, limits::kMaxWorkgroupInvocations));
 }
 
 Result<render_gpu::GpuOptions> gpuOptions(const std::string& device, const std::string& workgroup) {

@@ -69,6 +69,10 @@ for n in 0 7 39 40 100 $((size / 2)) $((size - 1)); do
   refused "$out/cut_$n.rreport" "truncated\|empty\|claims\|checksum"
 done
 refused "$trace" "this is a trace"
+# ... and the other way round: the trace commands name the report's.
+s=$(status "$radiance" trace info "$out/strict.rreport")
+[ "$s" = 2 ] && grep -q 'this is a bug report (.rreport), not a trace: see `radiance report info`' "$out/last.err" ||
+  { cat "$out/last.err"; fail "trace info on a report: exit $s"; }
 echo "just some text, long enough to fill a header and then some more" >"$out/text.rreport"
 refused "$out/text.rreport" "not a Radiance bug report"
 cp "$out/strict.rreport" "$out/newer.rreport"

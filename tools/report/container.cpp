@@ -32,8 +32,7 @@ using replay::shallowJson;
 
 // ---- Layout ------------------------------------------------------------------------------------------------------
 
-constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'R', 'R', 'P', '\r', '\n', 0x1a, '\n'};
-constexpr std::array<std::uint8_t, 4> kTraceMagicStart = {0x89, 'R', 'T', 'R'};
+constexpr std::array<std::uint8_t, 8> kMagic = replay::kReportMagic;
 constexpr std::uint32_t kByteOrderMark = 0x0A0B0C0Du;
 constexpr std::size_t kHeaderSize = 40;
 constexpr std::size_t kMaxManifestBytes = 1024 * 1024;
@@ -306,7 +305,7 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
   };
   // ---- header: magic, byte order and version before the checksum, so that a newer file says so
   if (b.empty()) return badInput(fmt::format("{}: empty file, not a bug report", name));
-  if (b.size() >= 4 && std::equal(kTraceMagicStart.begin(), kTraceMagicStart.end(), b.begin())) {
+  if (b.size() >= 4 && std::equal(replay::kTraceMagic.begin(), replay::kTraceMagic.begin() + 4, b.begin())) {
     return fail(0, "this is a trace (.rtrace), not a bug report: see `radiance trace info`");
   }
   if (b.size() < kHeaderSize) {
