@@ -289,6 +289,7 @@ Exit runScore(const ScoreArgs& a) {
     fmt::print("{}: {} samples in {} run{}, {} outliers; cleaned average {:.3f} FPS; stability {:.3f}\nscore {:.3f}\n",
                a.telemetry, o.samples, r.scored.runs.size(), r.scored.runs.size() == 1 ? "" : "s", o.outliers,
                o.cleanedAvgFps, r.scored.stability, o.score);
+    if (!a.html.empty()) fmt::print("Report: {}\n", a.html);
   }
   return Exit::Ok;
 }

@@ -104,6 +104,7 @@ Exit runValidate(const ValidateArgs& a) {
   fmt::print("{}: {} frames, {} mode on {}: {}\n", a.render.trace, frames.size(), frame::accuracyName(mode),
              (*gpu)->name(), failures == 0 ? "PASS" : fmt::format("FAIL ({} frames out of tolerance)", failures));
   if (!a.heatmaps.empty()) fmt::print("heat maps in {}/\n", a.heatmaps);
+  if (!a.jsonPath.empty()) fmt::print("wrote {}\n", a.jsonPath);
   return failures == 0 ? Exit::Ok : Exit::CheckFailed;
 }
 
