@@ -93,6 +93,7 @@ Exit runCheck(const CheckArgs& a) {
   o.keepImages = !a.output.empty();
   o.stop = watch.stop();
   o.progress = progress;
+  o.build = currentBuild();
   auto checked = report::checkReport(*rep, **gpu, deviceOf(**gpu), **cpu, o);
   if (!checked) return report(checked.error());
   const report::CheckResult& c = *checked;

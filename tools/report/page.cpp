@@ -152,9 +152,12 @@ img.zoom{width:840px}figcaption{color:#9aa3d6;font-size:12px;max-width:232px}
                       r.note.empty() ? "" : " · note: " + escapeHtml(r.note));
   page += "<h2>Devices</h2>\n<table><thead><tr><th></th><th>device</th><th>Vulkan</th><th>driver</th><th>UUID</th>"
           "<th>float32 controls</th><th>build and machine</th></tr></thead><tbody>\n";
-  page += fmt::format("<tr><th>reporter</th>{}<td>radiance {} ({}, {}); {}</td></tr>\n", deviceRows(r.device),
-                      escapeHtml(r.build.version), escapeHtml(r.build.compiler), escapeHtml(r.build.buildType), escapeHtml(r.build.machine));
-  page += fmt::format("<tr><th>local GPU</th>{}<td>{}</td></tr>\n", deviceRows(c.localDevice), escapeHtml(c.localRenderer));
+  const auto buildText = [](const replay::BuildInfo& b) {
+    return b.version.empty() ? std::string("unknown")
+                             : escapeHtml(fmt::format("radiance {} ({}, {}); {}", b.version, b.compiler, b.buildType, b.machine));
+  };
+  page += fmt::format("<tr><th>reporter</th>{}<td>{}</td></tr>\n", deviceRows(r.device), buildText(r.build));
+  page += fmt::format("<tr><th>local GPU</th>{}<td>{}</td></tr>\n", deviceRows(c.localDevice), buildText(c.localBuild));
   page += fmt::format("<tr><th>reference</th><td colspan=\"5\">{}</td><td></td></tr>\n</tbody></table>\n",
                       escapeHtml(c.referenceRenderer));
   page += "<h2>Frames</h2>\n<p class=\"meta\">Each row: the reporter's image, this machine's GPU, the CPU reference, and "

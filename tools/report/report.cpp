@@ -205,6 +205,7 @@ Result<CheckResult> checkReport(const Report& report, frame::Renderer& gpu, std:
   result.localRenderer = gpu.name();
   result.referenceRenderer = cpu.name();
   result.localDevice = std::move(gpuDevice);
+  result.localBuild = o.build;
   if (o.progress) o.progress(report.trace.meta.ticks, "verify");
   auto verified = replay::verify(report.trace);
   if (!verified) return verified.error();

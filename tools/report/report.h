@@ -148,6 +148,7 @@ struct CheckOptions {
   bool keepImages = true;               // keep each frame's images and heat maps (for checkPage); off: counts only
   const std::atomic<bool>* stop = nullptr;
   std::function<void(std::uint32_t tick, const char* what)> progress;
+  replay::BuildInfo build;  // this machine's (cli::currentBuild()), shown beside the reporter's on the page
 };
 
 struct CheckResult {
@@ -156,6 +157,7 @@ struct CheckResult {
   frame::Accuracy mode = frame::Accuracy::Strict;
   std::string localRenderer, referenceRenderer;
   std::optional<Device> localDevice;
+  replay::BuildInfo localBuild;
   std::vector<FrameCheck> frames;
   bool reproduced() const;  // no desync and every frame AllAgree
 };
