@@ -218,6 +218,8 @@ class Renderer {
  public:
   virtual ~Renderer() = default;
   virtual std::string name() const = 0;  // "cpu (oneTBB, 2 threads)", "gpu: NVIDIA H100 ...", ...
+  // What Frame::milliseconds measures: GPU timestamps (true) or the host's steady clock around the passes (false).
+  virtual bool timesOnGpu() const = 0;
   // Renders every frame `frames` yields until End, calling `sink` for each in order.
   virtual Status renderFrames(FrameSource& frames, const RenderOptions& options, const FrameSink& sink) = 0;
   // The frames `frames` of `trace`.

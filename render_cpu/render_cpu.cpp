@@ -181,6 +181,7 @@ class CpuRenderer final : public frame::Renderer {
  public:
   // The thread count of the latest render (every core until one ran), so that result files name what ran.
   std::string name() const override { return fmt::format("cpu reference (oneTBB, {} threads)", threads_); }
+  bool timesOnGpu() const override { return false; }
 
   Status renderFrames(frame::FrameSource& frames, const frame::RenderOptions& options,
                       const frame::FrameSink& sink) override {

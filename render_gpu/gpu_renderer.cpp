@@ -203,6 +203,7 @@ class VulkanRenderer final : public GpuRenderer {
   const DeviceInfo& device() const override { return ctx_->info; }
   std::uint32_t validationMessages() const override { return ctx_->validation.messages.load(); }
   std::uint64_t physicsTicksVerified() const override { return physicsTicks_; }
+  bool timesOnGpu() const override { return true; }
   std::string name() const override {
     const Workgroup& wg = options_.workgroup;
     return fmt::format("gpu: {} ({}, Vulkan {}){}", ctx_->info.name, ctx_->info.driverName.empty() ? ctx_->info.type : ctx_->info.driverName,

@@ -329,6 +329,23 @@ TEST_F(Cli, ScoreRefusesMalformedTelemetryWithStatusTwo) {
   // --html is not written when the input is bad.
   EXPECT_EQ(radiance("score --telemetry " + path("word.csv") + " --size 854x480 --html " + path("r.html")).status, 2);
   EXPECT_FALSE(fs::exists(path("r.html")));
+  // An empty --html is a file name that cannot be written, not "no report".
+  expectRefused(radiance("score --telemetry " + path("ok.csv") + " --size 854x480 --html ''"), 2, "output file name is empty");
+  expectRefused(radiance("score --telemetry " + path("ok.csv") + " --size 854x480 --html /proc/r.html"), 2,
+                "/proc/r.html: cannot write there");
+}
+
+// A folder that an earlier render used keeps its frames (nothing is deleted), and the command says they are not this one's.
+TEST_F(Cli, RenderNamesOlderFramesInItsOutputFolder) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  const std::string common = " --trace " + trace + " --size 8x8 --no-exr --backend cpu -o " + path("r");
+  ASSERT_EQ(radiance("render --frames 10:30:10" + common).status, 0);
+  EXPECT_EQ(radiance("render --frames 10:30:10" + common).err.find("earlier render"), std::string::npos)
+      << "the same frames again are this render's";
+  const Outcome r = radiance("render --frames 20" + common);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("holds 2 frame files from an earlier render"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(path("r/frame_000010.png")));
 }
 
 TEST_F(Cli, BenchRefusesBadSettingsBeforeRendering) {

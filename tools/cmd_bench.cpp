@@ -152,7 +152,7 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
   }
   row(r.scored.overall, "overall");
   // The CPU reference's times are wall-clock ms of its passes, not GPU time.
-  const char* clock = r.environment.backend.rfind("cpu", 0) == 0 ? "CPU" : "GPU";
+  const char* clock = r.environment.gpuClock ? "GPU" : "CPU";
   fmt::print("{} ms per frame: p50 {:.2f}, p95 {:.2f}, p99 {:.2f}\n", clock, r.scored.overall.gpuMsP50,
              r.scored.overall.gpuMsP95, r.scored.overall.gpuMsP99);
   if (!r.rescored) {
@@ -247,7 +247,8 @@ Exit runBench(const BenchArgs& a) {
 // ---- score -------------------------------------------------------------------------------------------------------
 
 struct ScoreArgs {
-  std::string telemetry, size, html;
+  std::string telemetry, size;
+  std::optional<std::string> html;  // given, even as "", means: write one there
   bool json = false;
 };
 
@@ -266,6 +267,9 @@ Result<std::string> readText(const std::string& path) {
 Exit runScore(const ScoreArgs& a) {
   auto size = frame::parseSize(a.size);
   if (!size) return report(size.error());
+  if (a.html) {
+    if (auto s = checkOutputFile(*a.html); !s) return report(s.error());
+  }
   auto text = readText(a.telemetry);
   if (!text) return report(text.error());
   auto samples = bench::parseTelemetryCsv(*text);
@@ -279,8 +283,8 @@ Exit runScore(const ScoreArgs& a) {
   r.scored = bench::scoreSamples(r.samples, size->width, size->height);
   r.settings.runs = static_cast<std::uint32_t>(r.scored.runs.size());
   r.environment.backend = "(from the telemetry file)";
-  if (!a.html.empty()) {
-    if (auto s = writeTextFile(a.html, bench::reportHtml(r)); !s) return report(s.error());
+  if (a.html) {
+    if (auto s = writeTextFile(*a.html, bench::reportHtml(r)); !s) return report(s.error());
   }
   if (a.json) {
     fmt::print("{}", bench::resultJson(r));
@@ -289,7 +293,7 @@ Exit runScore(const ScoreArgs& a) {
     fmt::print("{}: {} samples in {} run{}, {} outliers; cleaned average {:.3f} FPS; stability {:.3f}\nscore {:.3f}\n",
                a.telemetry, o.samples, r.scored.runs.size(), r.scored.runs.size() == 1 ? "" : "s", o.outliers,
                o.cleanedAvgFps, r.scored.stability, o.score);
-    if (!a.html.empty()) fmt::print("Report: {}\n", a.html);
+    if (a.html) fmt::print("Report: {}\n", *a.html);
   }
   return Exit::Ok;
 }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include "cli.h"
 #include "images.h"
@@ -59,6 +60,22 @@ std::vector<std::uint8_t> stepsImage(const frame::Frame& f) {
     for (int c = 0; c < 3; ++c) rgb[3 * i + c] = static_cast<std::uint8_t>(kRamp[k][c] + (kRamp[k + 1][c] - kRamp[k][c]) * w + 0.5f);
   }
   return rgb;
+}
+
+// Frame files in dir (frame_NNNNNN*) that this render did not write: an earlier render's, kept (nothing a user put
+// there is deleted), but named so that nobody takes them for this one's.
+std::size_t countOlderFrameFiles(const std::string& dir, const json& frames) {
+  std::set<std::string> written;
+  for (const json& f : frames) {
+    for (const json& name : f["files"]) written.insert(name.get<std::string>());
+  }
+  std::size_t older = 0;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("frame_", 0) == 0 && !written.count(name)) ++older;
+  }
+  return older;
 }
 
 Status writeFrameFiles(const std::string& dir, const frame::Frame& f, const RenderCommandArgs& a, json& files) {
@@ -204,6 +221,10 @@ Exit runRender(const RenderCommandArgs& a) {
   fmt::print("rendered {} frame{} of {} at {}x{} on {} in {:.1f} s ({:.0f} ms/frame); wrote {}/render.json\n", total,
              total == 1 ? "" : "s", job->trace.meta.name, o.width, o.height, (*renderer)->name(), totalMs / 1000.0,
              total ? totalMs / static_cast<double>(total) : 0.0, a.output);
+  if (const std::size_t older = countOlderFrameFiles(a.output, frames)) {
+    fmt::print(stderr, "note: {} holds {} frame file{} from an earlier render, kept; render.json lists this render's\n",
+               a.output, older, older == 1 ? "" : "s");
+  }
   return Exit::Ok;
 }
 

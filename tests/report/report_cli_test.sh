@@ -2,7 +2,8 @@
 # tests/report/report_cli_test.sh RADIANCE OUT TRACES — `radiance report` end to end on the default Vulkan device
 # (lavapipe in CI), at 64x36 over three frames of test_short:
 #   1. create -> check reproduces exactly (exit 0) in strict mode and in fast mode; info and info --json
-#   2. the fast report checked in strict mode: exit 1, every frame named "reporter differs from the reference"
+#   2. the fast report checked in strict mode: exit 1, every frame named "reporter differs from the reference"; the
+#      strict report checked in fast mode: refused (exit 2), nothing to compare
 #   3. bad input: truncated, foreign (a trace, text), newer version, flipped byte, missing file -> exit 2 with one line;
 #      create into a missing folder -> exit 2 and nothing written; no Vulkan driver -> exit 3; Ctrl-C (SIGINT) during
 #      create -> exit 1, nothing written (not even a temporary file)
@@ -52,6 +53,12 @@ for t in 10 30 50; do
 done
 grep -q 'DIFFERS (3 of 3 frames)' "$out/last.out" || fail "the summary does not count three frames"
 echo "fast report checked strict: exit 1, ticks 10, 30, 50 named"
+
+# The other way round compares nothing: fast frames never equal strict ones bit for bit.
+s=$(status "$radiance" report check "$out/strict.rreport" --mode fast)
+[ "$s" = 2 ] || { cat "$out/last.out" "$out/last.err"; fail "a strict report checked fast exits $s, expected 2"; }
+grep -q "frames are strict: a fast local render cannot be compared" "$out/last.err" || fail "strict report checked fast: no reason given"
+echo "strict report checked fast: refused (exit 2)"
 
 # ---- 3. bad input -------------------------------------------------------------------------------------------------
 refused() {  # file, expected text

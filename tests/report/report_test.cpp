@@ -35,6 +35,7 @@ class SkewedRenderer final : public frame::Renderer {
  public:
   explicit SkewedRenderer(frame::Renderer& inner, std::uint32_t steps) : inner_(inner), steps_(steps) {}
   std::string name() const override { return "skewed cpu"; }
+  bool timesOnGpu() const override { return false; }
   Status renderFrames(frame::FrameSource& frames, const frame::RenderOptions& options, const frame::FrameSink& sink) override {
     frame::RenderOptions o = options;
     o.steps = steps_;
@@ -271,9 +272,19 @@ TEST(Report, ClassifiesEveryFrameAndNamesTheOnesThatDiffer) {
   report::Report flipped = good;
   flipped.frames[2].displayHash ^= 1;
   EXPECT_EQ(verdicts(flipped, *cpu), (std::vector{V::AllAgree, V::AllAgree, V::ReporterDiffers}));
-  // Fast mode compares the GPUs alone (the strict reference is not expected to match).
-  EXPECT_EQ(verdicts(good, *cpu, frame::Accuracy::Fast), (std::vector{V::AllAgree, V::AllAgree, V::AllAgree}));
-  EXPECT_EQ(verdicts(altered, *cpu, frame::Accuracy::Fast), (std::vector{V::AllAgree, V::GpusDiffer, V::AllAgree}));
+  // A fast report is checked by comparing the GPUs alone (the strict reference is not expected to match); here the
+  // "reporter's" fast frames are the CPU's, which a fast render on the CPU repeats.
+  report::Report fastGood = good, fastAltered = altered;
+  fastGood.options.accuracy = fastAltered.options.accuracy = frame::Accuracy::Fast;
+  EXPECT_EQ(verdicts(fastGood, *cpu), (std::vector{V::AllAgree, V::AllAgree, V::AllAgree}));
+  EXPECT_EQ(verdicts(fastAltered, *cpu), (std::vector{V::AllAgree, V::GpusDiffer, V::AllAgree}));
+  // A strict report's frames compared with fast ones would all differ: refused.
+  report::CheckOptions fast;
+  fast.mode = frame::Accuracy::Fast;
+  auto refused = report::checkReport(good, *cpu, std::nullopt, *cpu, fast);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().exit, Exit::BadInput);
+  EXPECT_NE(refused.error().message.find("frames are strict"), std::string::npos) << refused.error().message;
 }
 
 TEST(Report, ADesyncInTheEmbeddedTraceStopsTheCheckAtItsTick) {

@@ -318,6 +318,7 @@ Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const repl
   w.report.config = config;
   w.report.traceName = trace.meta.name;
   w.report.backend = renderer.name();
+  w.report.gpuClock = renderer.timesOnGpu();
   w.report.reference = reference.name();
   w.report.started = localTime("%Y-%m-%d %H:%M:%S");
 

@@ -330,8 +330,8 @@ json knobsJson(const AccuracyReport& r, const AccuracySummary& s) {
 
 // What the back end's frame times are (frame::Frame::milliseconds).
 std::string timeSource(const AccuracyReport& r) {
-  return r.backend.rfind("cpu", 0) == 0 ? "the CPU back end's render time (steady clock)"
-                                        : "GPU timestamps (Vulkan timestamp queries around each submission)";
+  return r.gpuClock ? "GPU timestamps (Vulkan timestamp queries around each submission)"
+                    : "the CPU back end's render time (steady clock)";
 }
 
 json reportObject(const AccuracyReport& r) {

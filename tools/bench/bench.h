@@ -126,6 +126,7 @@ struct Progress {
 
 struct Environment {
   std::string backend, device, driver, vulkanVersion;
+  bool gpuClock = true;  // the frame times are GPU timestamps (frame::Renderer::timesOnGpu), else the CPU's clock
   std::string build, machine;
 };
 
@@ -258,6 +259,7 @@ struct Picture {
 struct AccuracyReport {
   AccuracyConfig config;
   std::string traceName, backend, reference, started;
+  bool gpuClock = true;  // frame::Renderer::timesOnGpu of the back end measured
   std::vector<AccuracyPoint> points;
   std::vector<KnobTiming> timings;
   std::vector<Picture> pictures;     // the reference; the frontier's knee and its difference (x8); the next cheaper

@@ -278,6 +278,7 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
   BenchResult result;
   result.settings = settings;
   result.environment.backend = renderer.name();
+  result.environment.gpuClock = renderer.timesOnGpu();
   result.started = localTime("%Y-%m-%d %H:%M:%S");
   const Clock::time_point began = Clock::now();
 

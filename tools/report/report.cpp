@@ -202,6 +202,11 @@ Result<CheckResult> checkReport(const Report& report, frame::Renderer& gpu, std:
                                 frame::Renderer& cpu, const CheckOptions& o) {
   CheckResult result;
   result.mode = o.mode.value_or(report.options.accuracy);
+  if (result.mode == frame::Accuracy::Fast && report.options.accuracy == frame::Accuracy::Strict) {
+    // Fast frames equal only fast frames of the same device: every one would "differ" from the reporter's strict ones.
+    return badInput("this report's frames are strict: a fast local render cannot be compared with them bit for bit "
+                    "(check it in strict mode, the default)");
+  }
   result.localRenderer = gpu.name();
   result.referenceRenderer = cpu.name();
   result.localDevice = std::move(gpuDevice);
