@@ -67,6 +67,24 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFl
 
 }  // namespace
 
+Result<bool> enableValidation(std::vector<const char*>& layers, std::vector<const char*>& extensions) {
+  if (!validationRequested()) return false;
+  std::uint32_t n = 0;
+  vkEnumerateInstanceLayerProperties(&n, nullptr);
+  std::vector<VkLayerProperties> available(n);
+  vkEnumerateInstanceLayerProperties(&n, available.data());
+  const bool present = std::any_of(available.begin(), available.end(), [](const VkLayerProperties& l) {
+    return std::strcmp(l.layerName, "VK_LAYER_KHRONOS_validation") == 0;
+  });
+  if (!present) {
+    return environmentError("RADIANCE_VK_VALIDATION is set but VK_LAYER_KHRONOS_validation is not installed "
+                            "(Debian: vulkan-validationlayers)");
+  }
+  layers.push_back("VK_LAYER_KHRONOS_validation");
+  extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  return true;
+}
+
 Status createValidationMessenger(VkInstance instance, ValidationSink& sink, VkDebugUtilsMessengerEXT& messenger) {
   VkDebugUtilsMessengerCreateInfoEXT m{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
   m.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
@@ -100,22 +118,9 @@ Result<InstanceSetup> createInstance() {
   app.apiVersion = kInstanceApiVersion;
   std::vector<const char*> layers, extensions;
   InstanceSetup setup;
-  if (validationRequested()) {
-    std::uint32_t n = 0;
-    vkEnumerateInstanceLayerProperties(&n, nullptr);
-    std::vector<VkLayerProperties> available(n);
-    vkEnumerateInstanceLayerProperties(&n, available.data());
-    const bool present = std::any_of(available.begin(), available.end(), [](const VkLayerProperties& l) {
-      return std::strcmp(l.layerName, "VK_LAYER_KHRONOS_validation") == 0;
-    });
-    if (!present) {
-      return environmentError("RADIANCE_VK_VALIDATION is set but VK_LAYER_KHRONOS_validation is not installed "
-                              "(Debian: vulkan-validationlayers)");
-    }
-    layers.push_back("VK_LAYER_KHRONOS_validation");
-    extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-    setup.validation = true;
-  }
+  auto validation = enableValidation(layers, extensions);
+  if (!validation) return validation.error();
+  setup.validation = *validation;
   VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   info.pApplicationInfo = &app;
   info.enabledLayerCount = static_cast<std::uint32_t>(layers.size());

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "base/result.h"
 
@@ -23,6 +24,10 @@ Error vkError(VkResult r, const char* call);
 
 // RADIANCE_VK_VALIDATION set to anything but "" or "0" asks for the Khronos validation layer.
 bool validationRequested();
+
+// For an instance about to be created: when validation is requested, adds the Khronos layer and VK_EXT_debug_utils to
+// the lists and returns true; an error (exit 3) when it is requested but the layer is not installed; false otherwise.
+Result<bool> enableValidation(std::vector<const char*>& layers, std::vector<const char*>& extensions);
 
 // Where one instance's validation warnings and errors go: counted (tests assert none) and printed to stderr,
 // prefixed "radiance: Vulkan validation (<source>): ".

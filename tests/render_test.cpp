@@ -518,7 +518,10 @@ TEST(ShadowBounds, TheFloorAloneIsTheArenaWhereverItIsUsed) {
         check(w * 3.0f, -14.5f + v, -3.0f + u);  // the back panel's foot
       }
     }
-    check(0.013f, 0.75f + (u - 1.75f) * 0.01f, 0.3f);  // halfway between floor and ceiling (the walls are nearer there)
+    // In front of the arena's middle (z 16.5 to 18), where the side walls and the back panel are farther than the
+    // floor: from y 3.6 up the ceiling's box is nearer than the floor (at y 4, z 17: 18.4 against 18.5).
+    check(0.013f, 2.0f + u, 16.5f + 0.43f * u);
+    check(0.41f, 5.4f - u, 17.0f);
   }
   EXPECT_GT(floorAlone, 1000);
   EXPECT_GT(whole, 1000);

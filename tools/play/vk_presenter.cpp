@@ -87,11 +87,9 @@ Status VulkanPresenter::createInstance(std::vector<const char*> extensions) {
   app.pEngineName = "radiance";
   app.apiVersion = VK_API_VERSION_1_1;
   std::vector<const char*> layers;
-  const bool validation = render_gpu::validationRequested();
-  if (validation) {
-    layers.push_back("VK_LAYER_KHRONOS_validation");
-    extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-  }
+  auto enabled = render_gpu::enableValidation(layers, extensions);
+  if (!enabled) return enabled.error();
+  const bool validation = *enabled;
   VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   info.pApplicationInfo = &app;
   info.enabledLayerCount = static_cast<std::uint32_t>(layers.size());
@@ -99,10 +97,6 @@ Status VulkanPresenter::createInstance(std::vector<const char*> extensions) {
   info.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
   info.ppEnabledExtensionNames = extensions.data();
   const VkResult r = vkCreateInstance(&info, nullptr, &instance_);
-  if (r == VK_ERROR_LAYER_NOT_PRESENT) {
-    return environmentError("RADIANCE_VK_VALIDATION is set but VK_LAYER_KHRONOS_validation is not installed "
-                            "(Debian: vulkan-validationlayers)");
-  }
   if (r == VK_ERROR_EXTENSION_NOT_PRESENT) {
     return environmentError("play: the Vulkan loader lacks the surface extensions this presenter needs");
   }
