@@ -45,17 +45,22 @@ SHADE_FN BoxParts debrisParts(DebrisShape s, vec3 p) {
 SHADE_CONST float CULL_MARGIN = 0.015625f;  // see "Exact culling" below
 SHADE_CONST float NO_CAP = 3.0e38f;  // mapOpaque's cap for callers that need the exact distance; "no bound" elsewhere
 
+// The smallest gap from p to the inner faces of the ceiling, the side walls and the back panel: a lower bound of their
+// distances wherever it is positive (each lies beyond its face's plane), in front of the arena (z > 3) too.
+SHADE_FN float innerFacesGap(vec3 p) {
+  PRECISE float ceilingGap = ARENA_CEILING_Y - p.y;
+  PRECISE float wallGap = ARENA_HALF_WIDTH - abs(p.x);
+  PRECISE float backGap = p.z + ARENA_HALF_DEPTH;
+  return min(ceilingGap, min(wallGap, backGap));
+}
+
 // Whether the floor is the arena's nearest part at p, whose floor distance is floorGap (savings only). Each other part
 // lies beyond its inner face's plane (the ceiling above y = ARENA_CEILING_Y, a side wall beyond |x| = ARENA_HALF_WIDTH,
 // the back panel behind z = -ARENA_HALF_DEPTH), so its distance is at least the gap to that plane, wherever the gap is
 // positive. When every gap exceeds the floor's by CULL_MARGIN, none can be nearer or tied: the arena's hit is the
 // floor's, bit for bit, without the four boxes. The common case along the floor's wide open middle.
 SHADE_FN bool floorIsNearest(vec3 p, float floorGap) {
-  PRECISE float ceilingGap = ARENA_CEILING_Y - p.y;
-  PRECISE float wallGap = ARENA_HALF_WIDTH - abs(p.x);
-  PRECISE float backGap = p.z + ARENA_HALF_DEPTH;
-  PRECISE float others = min(ceilingGap, min(wallGap, backGap));
-  return floorGap >= 0.0f && others > floorGap + CULL_MARGIN;
+  return floorGap >= 0.0f && innerFacesGap(p) > floorGap + CULL_MARGIN;
 }
 
 // The fixed arena (world.h): floor plane, side walls, ceiling and the dark back panel behind the bricks.
@@ -97,10 +102,7 @@ SHADE_FN SceneHit mapArena(vec3 p) {
 // (z > 3) too; where it is negative it bounds nothing a caller can use.
 SHADE_FN float cavityBound(vec3 p) {
   PRECISE float floorGap = p.y - ARENA_FLOOR_Y;
-  PRECISE float ceilingGap = ARENA_CEILING_Y - p.y;
-  PRECISE float wallGap = ARENA_HALF_WIDTH - abs(p.x);
-  PRECISE float backGap = p.z + ARENA_HALF_DEPTH;
-  return min(min(floorGap, ceilingGap), min(wallGap, backGap));
+  return min(floorGap, innerFacesGap(p));  // a minimum is exact: the order of the four makes no difference
 }
 
 // A box's distance is at least its largest per-axis gap (half extents b, centred at the origin); a rounded box lies
