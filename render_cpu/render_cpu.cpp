@@ -248,7 +248,7 @@ BoundsProbe probeBounds(const frame::PackedScene& scene, const float point[3], f
   const shade::FrameParams& f = scene.data.frame;
   BoundsProbe b;
   b.savedArena = shade::mapArena(p).d;
-  b.floorNearest = shade::sceneCulling() && shade::floorIsNearest(p, p.y - shade::ARENA_FLOOR_Y);
+  b.floorNearest = shade::arenaIsTheFloorAlone(p);
   {
     shade::SceneData everything = scene.data;  // the same scene with no savings: every part of the arena
     everything.frame.savings = 0u;

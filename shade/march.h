@@ -124,11 +124,13 @@ SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, u
     // a warp (or a lavapipe SIMD group) then evaluate together, the costly part, instead of each evaluating on an
     // iteration of its own while the others wait. Every lane runs the same steps in the same order as one flat loop
     // would, so the bits are the same.
-    PRECISE float cap = shadowCap(res, t);
-    PRECISE vec3 p = ro + rd * t;
+    PRECISE float cap = 0.0f;
+    PRECISE vec3 p = ro;
     bool objectsClear = false;
     bool ended = false;
     while (true) {
+      cap = shadowCap(res, t);
+      p = ro + rd * t;
       PRECISE float need = cap + CULL_MARGIN;
       if (skips && shadowSettled(p, rd, need, res)) {
         ended = true;
@@ -145,8 +147,6 @@ SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, u
         ended = true;
         break;
       }
-      cap = shadowCap(res, t);
-      p = ro + rd * t;
     }
     if (ended) {
       break;

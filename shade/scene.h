@@ -63,10 +63,15 @@ SHADE_FN bool floorIsNearest(vec3 p, float floorGap) {
   return floorGap >= 0.0f && innerFacesGap(p) > floorGap + CULL_MARGIN;
 }
 
+// Whether mapArena evaluates the floor alone at p: the savings are on and the floor is the nearest part.
+SHADE_FN bool arenaIsTheFloorAlone(vec3 p) {
+  return sceneCulling() && floorIsNearest(p, p.y - ARENA_FLOOR_Y);
+}
+
 // The fixed arena (world.h): floor plane, side walls, ceiling and the dark back panel behind the bricks.
 SHADE_FN SceneHit mapArena(vec3 p) {
   SceneHit h = makeHit(p.y - ARENA_FLOOR_Y, MAT_FLOOR, 0u);
-  if (sceneCulling() && floorIsNearest(p, h.d)) {
+  if (arenaIsTheFloorAlone(p)) {
     return h;
   }
   PRECISE float wallX = ARENA_HALF_WIDTH + WALL_HALF_THICKNESS;

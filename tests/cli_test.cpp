@@ -342,6 +342,7 @@ TEST_F(Cli, RenderNamesOlderFramesInItsOutputFolder) {
   ASSERT_EQ(radiance("render --frames 10:30:10" + common).status, 0);
   EXPECT_EQ(radiance("render --frames 10:30:10" + common).err.find("earlier render"), std::string::npos)
       << "the same frames again are this render's";
+  fs::create_directories(path("r/frame_folder"));  // a folder is no frame file
   const Outcome r = radiance("render --frames 20" + common);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("holds 2 frame files from an earlier render"), std::string::npos) << r.err;

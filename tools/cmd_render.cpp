@@ -73,7 +73,7 @@ std::size_t countOlderFrameFiles(const std::string& dir, const json& frames) {
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind("frame_", 0) == 0 && !written.count(name)) ++older;
+    if (entry.is_regular_file(ec) && name.rfind("frame_", 0) == 0 && !written.count(name)) ++older;
   }
   return older;
 }
