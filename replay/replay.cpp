@@ -102,24 +102,29 @@ RenderSettings renderSettingsAt(const Trace& t, std::uint32_t tick) {
 
 // ---- Files -------------------------------------------------------------------------------------------------------
 
-Result<Trace> readTraceFile(const std::string& path) {
+Result<std::vector<std::uint8_t>> readFileBytes(const std::string& path, std::string_view what, std::uintmax_t maxBytes) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) return badInput(fmt::format("{}: no such file", path));
-  if (std::filesystem::is_directory(status)) return badInput(fmt::format("{}: is a directory, not a trace", path));
+  if (std::filesystem::is_directory(status)) return badInput(fmt::format("{}: is a directory, not {}", path, what));
   if (!std::filesystem::is_regular_file(status)) return badInput(fmt::format("{}: not a regular file", path));
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) return badInput(fmt::format("{}: cannot read size: {}", path, ec.message()));
-  if (size > kMaxTraceFileBytes) {
-    return badInput(fmt::format("{}: {} bytes is far larger than any trace (limit {} MiB)", path, size,
-                                kMaxTraceFileBytes >> 20u));
+  if (size > maxBytes) {
+    return badInput(fmt::format("{}: {} bytes is far larger than {} (limit {} MiB)", path, size, what, maxBytes >> 20u));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) return badInput(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (in.gcount() != static_cast<std::streamsize>(bytes.size())) return badInput(fmt::format("{}: read failed", path));
-  return decodeTrace(bytes, path);
+  return bytes;
+}
+
+Result<Trace> readTraceFile(const std::string& path) {
+  auto bytes = readFileBytes(path, "a trace", kMaxTraceFileBytes);
+  if (!bytes) return bytes.error();
+  return decodeTrace(*bytes, path);
 }
 
 namespace {

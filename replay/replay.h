@@ -100,6 +100,9 @@ Result<Trace> decodeTrace(std::span<const std::uint8_t> bytes, std::string_view 
 Result<sim::State> decodeKeyframe(const Keyframe& keyframe, std::string_view name);
 Keyframe encodeKeyframe(const sim::State& state);
 
+// A whole regular file (refusing a directory, a device or anything over maxBytes); `what` names the expected
+// content in messages ("a trace").
+Result<std::vector<std::uint8_t>> readFileBytes(const std::string& path, std::string_view what, std::uintmax_t maxBytes);
 Result<Trace> readTraceFile(const std::string& path);
 // Writes through a temporary file and a rename, so a failed write never leaves a half-written trace behind.
 Status writeFileAtomically(const std::string& path, std::span<const std::uint8_t> bytes);

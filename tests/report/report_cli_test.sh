@@ -4,7 +4,7 @@
 #   1. create -> check reproduces exactly (exit 0) in strict mode and in fast mode; info and info --json
 #   2. the fast report checked in strict mode: exit 1, every frame named "reporter differs from the reference"; the
 #      strict report checked in fast mode: refused (exit 2), nothing to compare
-#   3. bad input: truncated, foreign (a trace, text), newer version, flipped byte, missing file -> exit 2 with one line;
+#   3. bad input: truncated, foreign (a trace, text), newer version, flipped byte, missing file, a folder -> exit 2 with one line;
 #      create into a missing folder -> exit 2 and nothing written; no Vulkan driver -> exit 3; Ctrl-C (SIGINT) during
 #      create -> exit 1, nothing written (not even a temporary file)
 #   4. the check's page in headless Chromium: no script error, every frame and image present; screenshot in OUT
@@ -88,13 +88,15 @@ refused "$out/newer.rreport" "newer than this build reads"
 cp "$out/strict.rreport" "$out/flipped.rreport"
 printf '\x5a' | dd of="$out/flipped.rreport" bs=1 seek=$((size / 2)) conv=notrunc status=none
 refused "$out/flipped.rreport" "checksum mismatch"
-refused "$out/missing.rreport" "cannot open"
+refused "$out/missing.rreport" "no such file"
+mkdir -p "$out/folder.rreport"
+refused "$out/folder.rreport" "is a directory, not a bug report"
 s=$(status "$radiance" report create "${common[@]}" -o "$out/no/such/dir/x.rreport")
 [ "$s" = 2 ] || fail "create into a missing folder exits $s"
 [ ! -e "$out/no" ] || fail "create left something behind"
 s=$(status "$radiance" report create "${common[@]}" --frames 400 -o "$out/past.rreport")
 [ "$s" = 2 ] && [ ! -e "$out/past.rreport" ] || fail "a frame past the trace's end: exit $s"
-echo "bad input: 7 truncations, a trace, text, a newer version, a flipped byte, a missing file: exit 2, one line each"
+echo "bad input: 7 truncations, a trace, text, a newer version, a flipped byte, a missing file, a folder: exit 2, one line each"
 s=$(status env VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json "$radiance" report check "$out/strict.rreport" -o "$out/nodev")
 [ "$s" = 3 ] || { cat "$out/last.err"; fail "check without a Vulkan driver exits $s, expected 3"; }
 [ "$(wc -l <"$out/last.err")" = 1 ] || fail "no device: not one line"

@@ -37,6 +37,7 @@ constexpr std::uint32_t kByteOrderMark = 0x0A0B0C0Du;
 constexpr std::size_t kHeaderSize = 40;
 constexpr std::size_t kMaxManifestBytes = 1024 * 1024;
 constexpr std::size_t kMaxFrames = 4096;
+constexpr std::uintmax_t kMaxReportFileBytes = std::uintmax_t{1} << 31;  // 2 GiB: far beyond 4096 frames of 4K PNGs in practice
 
 constexpr std::uint32_t kManifest = fourcc("RMAN");
 constexpr std::uint32_t kTraceChunk = fourcc("TRCE");
@@ -390,11 +391,9 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
 }
 
 Result<Report> readReportFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return badInput(fmt::format("{}: cannot open", path));
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return badInput(fmt::format("{}: read error", path));
-  return decodeReport(bytes, path);
+  auto bytes = replay::readFileBytes(path, "a bug report", kMaxReportFileBytes);
+  if (!bytes) return bytes.error();
+  return decodeReport(*bytes, path);
 }
 
 Status writeReportFile(const std::string& path, const Report& report) {
