@@ -266,6 +266,25 @@ Result<sim::State> stateAt(const Trace& t, std::uint32_t tick) {
   return state;
 }
 
+namespace {
+std::string describeEvent(const RenderEvent* e) {
+  return e ? fmt::format("{} {}", renderSettingName(e->setting), e->value) : std::string("no change");
+}
+}  // namespace
+
+std::optional<std::string> firstEventDifference(const std::vector<RenderEvent>& a, const std::vector<RenderEvent>& b) {
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+    const RenderEvent* x = i < a.size() ? &a[i] : nullptr;
+    const RenderEvent* y = i < b.size() ? &b[i] : nullptr;
+    if (x && y && *x == *y) continue;
+    // Events are in tick order: the earlier of the two is where the frames start to differ.
+    if (x && y && x->tick != y->tick) (x->tick < y->tick ? y : x) = nullptr;
+    const std::uint32_t tick = x ? x->tick : y->tick;
+    return fmt::format("tick {}: {} vs {}", tick, describeEvent(x), describeEvent(y));
+  }
+  return std::nullopt;
+}
+
 DiffReport diff(const Trace& a, const Trace& b) {
   DiffReport r;
   auto note = [&](const char* field, const auto& x, const auto& y) {
@@ -276,6 +295,10 @@ DiffReport diff(const Trace& a, const Trace& b) {
   note("debris_cap", a.meta.debrisCap, b.meta.debrisCap);
   note("autoplay", a.meta.autoplay, b.meta.autoplay);
   note("ticks", a.meta.ticks, b.meta.ticks);
+  note("render.brightness", a.meta.render.brightness, b.meta.render.brightness);
+  note("render.glow", a.meta.render.glow, b.meta.render.glow);
+  note("render.steps", a.meta.render.steps, b.meta.render.steps);
+  r.firstEventDifference = firstEventDifference(a.events, b.events);
   r.commonTicks = std::min(a.meta.ticks, b.meta.ticks);
   r.lengthsDiffer = a.meta.ticks != b.meta.ticks;
   for (std::uint32_t i = 0; i < r.commonTicks; ++i) {

@@ -158,10 +158,16 @@ struct DiffReport {
   std::vector<std::string> metadataDifferences;
   std::optional<std::uint32_t> firstInputDifference;  // first tick whose inputs differ
   std::optional<Divergence> divergence;  // first tick whose recorded hashes differ
+  // The first timed render-setting change that differs ("tick 900: brightness 2 vs no change"): the states stay
+  // the same, the frames do not.
+  std::optional<std::string> firstEventDifference;
   std::uint32_t commonTicks = 0;
   bool lengthsDiffer = false;
-  bool identical() const { return metadataDifferences.empty() && !firstInputDifference && !divergence && !lengthsDiffer; }
+  bool identical() const {
+    return metadataDifferences.empty() && !firstInputDifference && !divergence && !firstEventDifference && !lengthsDiffer;
+  }
 };
 DiffReport diff(const Trace& a, const Trace& b);
+std::optional<std::string> firstEventDifference(const std::vector<RenderEvent>& a, const std::vector<RenderEvent>& b);
 
 }  // namespace rad::replay

@@ -199,6 +199,23 @@ TEST(Diff, FindsFirstDivergentTickAndPart) {
   EXPECT_TRUE(diff(a, a).identical());
 }
 
+TEST(Diff, NamesTheFirstRenderSettingChangeThatDiffers) {
+  const Trace a = test::loadTrace("bench_3.rtrace");
+  Script script{a.inputs, a.events};
+  script.events.push_back({900, RenderSetting::Brightness, 2.0f});
+  std::sort(script.events.begin(), script.events.end(), [](const RenderEvent& x, const RenderEvent& y) { return x.tick < y.tick; });
+  const Trace b = record(a.meta, script);
+  const DiffReport d = diff(a, b);
+  EXPECT_FALSE(d.divergence.has_value()) << "a render setting changes no state";
+  EXPECT_FALSE(d.identical());
+  EXPECT_EQ(d.firstEventDifference.value_or(""), "tick 900: no change vs brightness 2");
+  EXPECT_EQ(diff(b, a).firstEventDifference.value_or(""), "tick 900: brightness 2 vs no change");
+  Trace brighter = a;
+  brighter.meta.render.brightness = 1.5f;
+  ASSERT_EQ(diff(a, brighter).metadataDifferences.size(), 1u);
+  EXPECT_NE(diff(a, brighter).metadataDifferences[0].find("render.brightness"), std::string::npos);
+}
+
 // ---- Scripts -----------------------------------------------------------------------------------------------------
 
 TEST(Script, ParsesActionsDurationsAndSettings) {
