@@ -1,7 +1,9 @@
 // base/text.h — the one HTML escaping every page uses (the benchmark report, the accuracy page, the bug report's
-// check page): text from traces, notes and device names goes into those pages, so none of it may open a tag.
+// check page): text from traces, notes and device names goes into those pages, so none of it may open a tag. And
+// counted nouns ("1 frame", "2 frames") for the messages.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -20,6 +22,14 @@ inline std::string escapeHtml(std::string_view s) {
       default: out += c;
     }
   }
+  return out;
+}
+
+// "1 frame", "3 frames": n and the noun, with an s unless n is 1.
+inline std::string counted(std::size_t n, std::string_view noun) {
+  std::string out = std::to_string(n) + " ";
+  out += noun;
+  if (n != 1) out += "s";
   return out;
 }
 

@@ -366,7 +366,32 @@ TEST_F(Cli, BenchRefusesBadSettingsBeforeRendering) {
   fs::copy_file(test::tracePath("bench_2.rtrace"), dir_ / "swapped" / "bench_1.rtrace");
   expectRefused(radiance("bench --preset quick --size 8x8 --backend cpu --traces " + path("swapped") + " -o " + path("b")),
                 2, "is not the canonical bench_1");
-  EXPECT_TRUE(!fs::exists(path("b")) || fs::is_empty(path("b")));
+  EXPECT_FALSE(fs::exists(path("b"))) << "a refused run leaves no output folder";
+}
+
+TEST_F(Cli, AFailedRunRemovesOnlyTheEmptyFoldersItMade) {
+  // bench makes its output folder before it reads the traces: a missing trace folder fails after that.
+  const std::string missing = " --backend cpu --traces " + path("none");
+  expectRefused(radiance("bench" + missing + " -o " + path("new/deeper/b")), 2, "cannot open canonical trace");
+  EXPECT_FALSE(fs::exists(path("new"))) << "every folder the run made is gone";
+  fs::create_directories(path("kept"));
+  expectRefused(radiance("bench" + missing + " -o " + path("kept/b")), 2, "cannot open canonical trace");
+  EXPECT_TRUE(fs::exists(path("kept"))) << "a folder that was there stays";
+  EXPECT_FALSE(fs::exists(path("kept/b")));
+  fs::create_directories(path("used"));
+  std::FILE* f = std::fopen(path("used/mine.txt").c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  expectRefused(radiance("bench" + missing + " -o " + path("used")), 2, "cannot open canonical trace");
+  EXPECT_TRUE(fs::exists(path("used/mine.txt")));
+}
+
+TEST_F(Cli, ValidateChecksItsJsonPathBeforeRendering) {
+  const Outcome r = radiance("validate --trace " + test::tracePath("test_short.rtrace") + " --frames 100 --size 8x8 --json " +
+                             path("no/such/v.json"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("PASS"), std::string::npos) << "refused before any frame was rendered";
 }
 
 }  // namespace

@@ -51,11 +51,30 @@ Status takesFiles(const std::filesystem::path& dir, const std::string& shown) {
 
 }  // namespace
 
-Status makeOutputDirectory(const std::string& dir) {
+Result<OutputDirectory> makeOutputDirectory(const std::string& dir) {
   std::error_code ec;
+  // The outermost folder of the path that does not exist yet: what creating it makes, and all that is removed again.
+  std::filesystem::path firstMissing;
+  for (std::filesystem::path p = std::filesystem::absolute(dir, ec).lexically_normal(); !p.empty() && !std::filesystem::exists(p, ec);
+       p = p.parent_path()) {
+    firstMissing = p;
+    if (p == p.root_path()) break;
+  }
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) return badInput(fmt::format("{}: cannot create output directory", dir));
-  return takesFiles(dir, dir);
+  OutputDirectory out(dir, firstMissing.string());
+  if (auto s = takesFiles(dir, dir); !s) return s.error();
+  return out;
+}
+
+OutputDirectory::~OutputDirectory() {
+  if (firstCreated_.empty()) return;
+  std::error_code ec;
+  // Only empty folders go, from the output folder up to the outermost one made: remove() refuses any other.
+  const std::filesystem::path top(firstCreated_);
+  for (std::filesystem::path p = std::filesystem::absolute(dir_, ec).lexically_normal(); !p.empty(); p = p.parent_path()) {
+    if (!std::filesystem::remove(p, ec) || p == top || p == p.root_path()) break;
+  }
 }
 
 Status checkOutputFile(const std::string& path) {

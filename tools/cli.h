@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "replay/replay.h"
 #include "base/result.h"
@@ -33,9 +34,24 @@ Exit report(const Error& error);
 // Where bench, render, accuracy and validate --heatmaps write when not given -o: a folder in the current directory.
 inline constexpr const char* kDefaultOutputRoot = "radiance-results";
 
+// A command's output folder. The folders it had to create are removed again when it goes out of scope with nothing
+// written into them: a command that fails before its first file (no device, a bad trace) leaves nothing behind.
+class OutputDirectory {
+ public:
+  OutputDirectory(std::string dir, std::string firstCreated) : dir_(std::move(dir)), firstCreated_(std::move(firstCreated)) {}
+  OutputDirectory(OutputDirectory&& o) noexcept : dir_(std::move(o.dir_)), firstCreated_(std::exchange(o.firstCreated_, {})) {}
+  OutputDirectory& operator=(OutputDirectory&&) = delete;
+  ~OutputDirectory();
+
+ private:
+  std::string dir_;
+  std::string firstCreated_;  // the outermost folder this made ("" when the folder existed)
+};
+
 // Creates `dir` (and its parents) for a command's output and proves that it takes a file (one made and removed), so
 // that a read-only or foreign folder is refused before the work rather than after it; exit status 2 when it cannot.
-Status makeOutputDirectory(const std::string& dir);
+// Hold the result while the command works (see OutputDirectory).
+Result<OutputDirectory> makeOutputDirectory(const std::string& dir);
 // The same proof for one output file named by an option (--write-reference, --record, record -o, report create -o):
 // its folder exists and takes a file, and the path is no folder. Exit status 2 otherwise.
 Status checkOutputFile(const std::string& path);

@@ -109,7 +109,8 @@ Exit runAccuracy(const AccuracyArgs& a) {
   if (!renderer) return report(renderer.error());
   auto reference = makeRenderer("cpu", "");
   if (!reference) return report(reference.error());
-  if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
+  auto outputDir = makeOutputDirectory(a.output);
+  if (!outputDir) return report(outputDir.error());
 
   bench::AccuracyConfig config;
   config.width = size->width;

@@ -15,6 +15,7 @@
 #include <iterator>
 #include <optional>
 
+#include "base/text.h"
 #include "tools/bench/bench.h"
 #include "tools/play/play.h"
 #include "cli.h"
@@ -170,7 +171,7 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
   if (r.verifications.empty()) {
     fmt::print("Verification: none ran\n");
   } else if (r.verified()) {
-    fmt::print("Verification: verified ({} strict frames bit-identical to the CPU reference)\n", identical);
+    fmt::print("Verification: verified ({} bit-identical to the CPU reference)\n", counted(identical, "strict frame"));
   } else {
     for (const bench::Verification& v : r.verifications) {
       if (!v.identical()) fmt::print("Verification: run {} tick {} DIFFERS from the CPU reference\n", v.run, v.tick);
@@ -202,7 +203,8 @@ Exit runBench(const BenchArgs& a) {
   if (!a.writeReference.empty()) {
     if (auto s = checkOutputFile(a.writeReference); !s) return report(s.error());
   }
-  if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
+  auto outputDir = makeOutputDirectory(a.output);
+  if (!outputDir) return report(outputDir.error());
   bench::Environment env;
   std::unique_ptr<frame::Renderer> renderer;
   if (a.backend == "gpu") {

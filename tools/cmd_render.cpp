@@ -157,7 +157,8 @@ Exit runRender(const RenderCommandArgs& a) {
   job->options.profileRepeats = a.profileRepeats;
   auto renderer = makeRenderer(a.render.backend, a.render.device, a.render.workgroup);
   if (!renderer) return report(renderer.error());
-  if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
+  auto outputDir = makeOutputDirectory(a.output);
+  if (!outputDir) return report(outputDir.error());
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t total = job->frames.ticks.size();

@@ -5,6 +5,7 @@
 // that differs); 2 a damaged, foreign or newer file, or bad usage; 3 no Vulkan device.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "cli.h"
 #include "render_args.h"
@@ -83,8 +84,11 @@ Exit runCheck(const CheckArgs& a) {
   if (!gpu) return report(gpu.error());
   auto cpu = makeRenderer("cpu", "");
   if (!cpu) return report(cpu.error());
+  std::optional<OutputDirectory> outputDir;
   if (!a.output.empty()) {  // before rendering, so that an unwritable folder is known at once
-    if (auto s = makeOutputDirectory(a.output); !s) return report(s.error());
+    auto made = makeOutputDirectory(a.output);
+    if (!made) return report(made.error());
+    outputDir.emplace(std::move(*made));
   }
   InterruptWatch watch;
   report::CheckOptions o;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "base/text.h"
 #include "cli.h"
 
 namespace rad::cli {
@@ -48,8 +49,8 @@ Exit runInfo(const std::string& path, bool asJson) {
   fmt::print("  start           level {}, debris cap {}, autoplay {}\n", m.level, m.debrisCap, m.autoplay ? "on" : "off");
   fmt::print("  ticks           {} ({:.2f} s at {} ticks/s)\n", m.ticks, m.ticks / double(m.tickRate), m.tickRate);
   fmt::print("  keyframes       {} (every {} ticks)\n", t->keyframes.size(), m.keyframeInterval);
-  fmt::print("  render          brightness {}, glow {}, steps {}; {} timed changes\n", m.render.brightness, m.render.glow,
-             m.render.steps, t->events.size());
+  fmt::print("  render          brightness {}, glow {}, steps {}; {}\n", m.render.brightness, m.render.glow,
+             m.render.steps, counted(t->events.size(), "timed change"));
   fmt::print("  final hash      {}\n", t->hashes.empty() ? std::string("(none)") : hex(t->hashes.back().whole));
   fmt::print("  recorded by     radiance {} ({}, {}), {}\n", m.recordedBy.version, m.recordedBy.compiler,
              m.recordedBy.buildType, m.recordedBy.machine);

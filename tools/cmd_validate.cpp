@@ -8,7 +8,9 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 
+#include "base/text.h"
 #include "cli.h"
 #include "images.h"
 #include "render_args.h"
@@ -37,13 +39,19 @@ Exit runValidate(const ValidateArgs& a) {
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
   job->options.diagnostics = true;  // depth, material and steps tell a march divergence from a shading one
-  if (!a.heatmaps.empty()) {
-    if (auto s = makeOutputDirectory(a.heatmaps); !s) return report(s.error());
+  if (!a.jsonPath.empty()) {  // before rendering, so that an unwritable path is known at once
+    if (auto s = checkOutputFile(a.jsonPath); !s) return report(s.error());
   }
   auto cpu = makeRenderer("cpu", "");
   if (!cpu) return report(cpu.error());
   auto gpu = makeRenderer("gpu", a.render.device);
   if (!gpu) return report(gpu.error());
+  std::optional<OutputDirectory> heatmapsDir;
+  if (!a.heatmaps.empty()) {
+    auto made = makeOutputDirectory(a.heatmaps);
+    if (!made) return report(made.error());
+    heatmapsDir.emplace(std::move(*made));
+  }
 
   std::map<std::uint32_t, frame::Frame> reference;
   frame::RenderOptions cpuOptions = job->options;
@@ -101,8 +109,8 @@ Exit runValidate(const ValidateArgs& a) {
       return report(s.error());
     }
   }
-  fmt::print("{}: {} frames, {} mode on {}: {}\n", a.render.trace, frames.size(), frame::accuracyName(mode),
-             (*gpu)->name(), failures == 0 ? "PASS" : fmt::format("FAIL ({} frames out of tolerance)", failures));
+  fmt::print("{}: {}, {} mode on {}: {}\n", a.render.trace, counted(frames.size(), "frame"), frame::accuracyName(mode),
+             (*gpu)->name(), failures == 0 ? "PASS" : fmt::format("FAIL ({} out of tolerance)", counted(static_cast<std::size_t>(failures), "frame")));
   if (!a.heatmaps.empty()) fmt::print("heat maps in {}/\n", a.heatmaps);
   if (!a.jsonPath.empty()) fmt::print("wrote {}\n", a.jsonPath);
   return failures == 0 ? Exit::Ok : Exit::CheckFailed;

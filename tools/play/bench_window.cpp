@@ -31,8 +31,9 @@ BenchOutcome runWindowBenchmark(Presenter& presenter, frame::Renderer& renderer,
     out.error = settings.error().message;
     return out;
   }
-  if (auto s = cli::makeOutputDirectory(outputDir); !s) {
-    out.error = s.error().message;
+  auto output = cli::makeOutputDirectory(outputDir);
+  if (!output) {
+    out.error = output.error().message;
     return out;
   }
   std::fprintf(stderr, "radiance: play: benchmark from the window (the same as `%s`)\n", out.command.c_str());

@@ -9,6 +9,7 @@
 // progress view after every frame keeps the window as responsive as the game itself was, and nothing else competes
 // for lavapipe's CPU threads meanwhile. The game clock drops the time the save took (kMaxCatchUpTicks), as for any
 // stall: the game does not jump ahead.
+#include "base/text.h"
 #include "report_window.h"
 
 #include <GLFW/glfw3.h>
@@ -79,7 +80,7 @@ std::string tickRange(const frame::FrameSet& frames) {
   return fmt::format("ticks {}..{}", frames.ticks.front(), frames.ticks.back());
 }
 
-std::string framesText(std::size_t n) { return fmt::format("{} frame{}", n, n == 1 ? "" : "s"); }
+std::string framesText(std::size_t n) { return counted(n, "frame"); }
 
 // The last game frame with the report's view over it (nothing to draw on without the HUD). ImGui keeps a new
 // auto-sized window hidden for its first frame and sizes it from the frame before, so a view whose lines change width
@@ -139,7 +140,8 @@ namespace {
 ReportNotice makeReport(Presenter& presenter, render_gpu::GpuRenderer& renderer, const WindowReportJob& job) {
   const std::uint32_t tick = job.trace->meta.ticks;
   if (tick == 0) return reportNotSaved("no tick played yet");
-  if (auto s = cli::makeOutputDirectory(job.dir); !s) return reportNotSaved(s.error().message);
+  auto output = cli::makeOutputDirectory(job.dir);
+  if (!output) return reportNotSaved(output.error().message);
   const frame::FrameSet frames = windowReportTicks(tick);
   const std::size_t total = frames.ticks.size();
   std::fprintf(stderr, "radiance: play: saving a bug report: %s, %s at %ux%u\n", tickRange(frames).c_str(),
