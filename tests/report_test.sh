@@ -5,7 +5,8 @@
 #      re-scores its CSV to exactly the same numbers; Ctrl-C (SIGINT) mid-run still writes all three, incomplete
 #   2. a hand-made telemetry file with five known outliers (a high spike, a high burst of three, a low spike) is
 #      re-scored and reported; the outliers are the expected rows
-#   3. both reports load in Chromium without a script error, draw four charts with a size, and mark as many outliers
+#   3. both reports load in Chromium without a script error, draw four charts with a size whose x axes span every
+#      sample (a run's scene complexities are not in order), and mark as many outliers
 #      as the JSON names; screenshots are saved in OUT
 # (The accuracy sweep and its page: tests/accuracy_page_test.sh.)
 set -euo pipefail
@@ -94,6 +95,7 @@ check_report() {
   for chart in fps-chart bricks-chart debris-chart scatter-chart; do
     tag=$(grep -o "<canvas id=\"$chart\"[^>]*>" "$out/$name.dom") || fail "$name: no canvas $chart"
     echo "$tag" | grep -q 'data-rendered="yes"' || fail "$name: $chart has no size"
+    echo "$tag" | grep -q 'data-covers="yes"' || fail "$name: $chart's x axis leaves samples out"
     echo "$tag" | grep -Eq 'width="[1-9][0-9]*" height="[1-9][0-9]*"' || fail "$name: $chart canvas has no size"
   done
   for chart in fps-chart scatter-chart; do

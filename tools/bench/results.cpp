@@ -179,17 +179,24 @@ constexpr const char* kScript = R"(
             s.flag ? 'OUTLIER (' + s.reason + '): excluded from the score' : 'kept in the score'];
   }
   const tooltip = { callbacks: { label: ctx => describe(ctx.raw.s) } };
+  // parsing: false means Chart.js takes the data as sorted by x (it reads a dataset's range from its ends): sort it.
+  const byX = points => points.sort((a, b) => a.x - b.x);
+  // Whether the x axis spans every point (the page's self-check; the tests read it).
+  function coversData(chart) {
+    const xs = chart.data.datasets.flatMap(d => d.data.map(p => p.x));
+    return xs.length === 0 || (chart.scales.x.min <= Math.min(...xs) && chart.scales.x.max >= Math.max(...xs));
+  }
   const zoom = { zoom: { wheel: { enabled: true }, pinch: { enabled: true }, drag: { enabled: true, modifierKey: 'shift' }, mode: 'x' },
                  pan: { enabled: true, mode: 'x' }, limits: { x: { min: 'original', max: 'original' } } };
   const charts = [];
   function timeline(id, key, label, withOutliers) {
     const sets = runs.map((r, i) => ({
-      label: 'run ' + r, data: samples.filter(s => s.run === r).map(s => ({ x: s.t, y: s[key], s: s })),
+      label: 'run ' + r, data: byX(samples.filter(s => s.run === r).map(s => ({ x: s.t, y: s[key], s: s }))),
       showLine: true, borderColor: colours[i % 4], backgroundColor: colours[i % 4], borderWidth: 1.5, pointRadius: 0,
       pointHitRadius: 6 }));
     let marked = 0;
     if (withOutliers) {
-      const flagged = samples.filter(s => s.flag).map(s => ({ x: s.t, y: s[key], s: s }));
+      const flagged = byX(samples.filter(s => s.flag).map(s => ({ x: s.t, y: s[key], s: s })));
       marked = flagged.length;
       sets.push({ label: 'outliers (' + marked + ')', data: flagged, showLine: false, pointStyle: 'rect', pointRadius: 7,
                   pointHoverRadius: 9, backgroundColor: 'rgba(40,110,255,0.9)', borderColor: '#9cc0ff', borderWidth: 1 });
@@ -208,9 +215,9 @@ constexpr const char* kScript = R"(
   // Scene complexity: the score's own load factors.
   const complexity = s => (1 + s.debris / 320) * (1 + (s.balls - 1) / 4) * (1 + s.bricks / 80);
   const point = s => ({ x: complexity(s), y: s.fps, s: s });
-  const scatterSets = runs.map((r, i) => ({ label: 'run ' + r, data: samples.filter(s => s.run === r && !s.flag).map(point),
+  const scatterSets = runs.map((r, i) => ({ label: 'run ' + r, data: byX(samples.filter(s => s.run === r && !s.flag).map(point)),
     backgroundColor: colours[i % 4] + 'aa', borderColor: colours[i % 4], pointRadius: 2.5 }));
-  const crossed = samples.filter(s => s.flag).map(point);
+  const crossed = byX(samples.filter(s => s.flag).map(point));
   scatterSets.push({ label: 'outliers (' + crossed.length + ')', data: crossed, pointStyle: 'crossRot', pointRadius: 8,
     borderColor: '#ff2bd6', backgroundColor: '#ff2bd6', borderWidth: 3 });
   const scatterCanvas = document.getElementById('scatter-chart');
@@ -222,7 +229,10 @@ constexpr const char* kScript = R"(
                  legend: { labels: { usePointStyle: true } } } } }));
   scatterCanvas.dataset.outliers = String(crossed.length);
   document.querySelectorAll('button[data-reset]').forEach((b, i) => b.addEventListener('click', () => charts[i].resetZoom()));
-  charts.forEach(c => { c.canvas.dataset.rendered = c.width > 0 && c.height > 0 ? 'yes' : 'no'; });
+  charts.forEach(c => {
+    c.canvas.dataset.rendered = c.width > 0 && c.height > 0 ? 'yes' : 'no';
+    c.canvas.dataset.covers = coversData(c) ? 'yes' : 'no';
+  });
   document.body.dataset.charts = String(charts.length);
 })();
 )";
