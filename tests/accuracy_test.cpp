@@ -126,7 +126,18 @@ TEST(AccuracySummary, TimesWithinTheSpreadAreNotRanked) {
   }
   EXPECT_EQ(knob(summarizeAccuracy(r), "debris").verdict,
             "debris: a frame costs 100 ms with debris 0 and 100 ms with debris 640 (each cap is another scene: cost only); "
-            "no cap costs measurably more than the next smaller one");
+            "no cap costs measurably more than the next smaller one (within the spread)");
+}
+
+TEST(AccuracySummary, OneRoundTellsNothingApartAndSaysSo) {
+  AccuracyReport r = test::syntheticSweep();
+  for (AccuracyPoint& p : r.points) p.ms = spreadOf({p.ms.median});  // --repeats 1: one timed round, no spread
+  const AccuracySummary s = summarizeAccuracy(r);
+  EXPECT_EQ(knob(s, "effects").verdict,
+            "effects: the savings save nothing measurable here (160 ms against 400 ms, with too few rounds to tell "
+            "apart); every image identical to effects all");
+  EXPECT_NE(knob(s, "debris").verdict.find("(with too few rounds to tell apart)"), std::string::npos) << knob(s, "debris").verdict;
+  EXPECT_EQ(knob(s, "steps").verdict.find("within the spread"), std::string::npos) << knob(s, "steps").verdict;
 }
 
 TEST(AccuracySummary, InvisibleSettingsAsFastAsTheChosenOneAreNamed) {

@@ -63,7 +63,7 @@ void printSavings(const std::vector<bench::AccuracyPoint>& points) {
   for (const bench::AccuracyPoint& p : points) {
     if (p.knob != "effects" || &p == &*full || p.ms.median <= 0.0) continue;
     const double saved = full->ms.median - p.ms.median;
-    const char* noise = bench::indistinguishable(p.ms, full->ms) ? " (within the spread)" : "";
+    const std::string noise = bench::indistinguishable(p.ms, full->ms) ? fmt::format(" ({})", bench::sameTimeWords(p.ms, full->ms)) : "";
     fmt::print("{:<28} {} {:>9.2f} ms/frame of {:.2f}: {:.2f}x the speed{}\n", p.label, saved >= 0.0 ? "saves" : "costs",
                std::abs(saved), full->ms.median, full->ms.median / p.ms.median, noise);
   }

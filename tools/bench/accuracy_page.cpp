@@ -129,7 +129,7 @@ std::string percentText(double share) { return fmt::format("{:.2g} %", 100.0 * s
 // "at 71 % of the default's time (141 against 198 ms)", or that the two cannot be told apart.
 std::string timeAgainst(const AccuracyPoint& p, const AccuracyPoint& base, const std::string& whose) {
   const std::string both = fmt::format("{} against {}", msText(p.ms.median), msText(base.ms.median));
-  if (indistinguishable(p.ms, base.ms)) return fmt::format("at {} time within the spread ({})", whose, both);
+  if (indistinguishable(p.ms, base.ms)) return fmt::format("at {} time {} ({})", whose, sameTimeWords(p.ms, base.ms), both);
   return fmt::format("at {:.0f} % of {} time ({})", 100.0 * p.ms.median / base.ms.median, whose, both);
 }
 
@@ -159,8 +159,8 @@ std::string cheaperNote(const AccuracyReport& r, const KnobSummary& k, const Acc
   const AccuracyPoint* cheaper = nextCheaper(r, k, chosen);
   if (!cheaper) return "; nothing measured is cheaper";
   if (indistinguishable(cheaper->ms, chosen.ms)) {
-    return fmt::format("; cheaper settings are not measurably faster ({} takes {}, within the spread)",
-                       settingWords(*cheaper), msText(cheaper->ms.median));
+    return fmt::format("; cheaper settings are not measurably faster ({} takes {}, {})", settingWords(*cheaper),
+                       msText(cheaper->ms.median), sameTimeWords(cheaper->ms, chosen.ms));
   }
   return fmt::format("; {} would save {:.0f} % but its error shows ({} of pixels off by more than one level)",
                      settingWords(*cheaper), 100.0 * (1.0 - cheaper->ms.median / chosen.ms.median),
@@ -188,9 +188,10 @@ std::vector<std::string> asFastAndInvisible(const AccuracyReport& r, const std::
   return out;
 }
 
-std::string asFastNote(const std::vector<std::string>& others) {
+std::string asFastNote(const std::vector<std::string>& others, const AccuracyPoint& chosen) {
   if (others.empty()) return "";
-  return fmt::format("; {} {} as fast within the spread", inWords(others), others.size() == 1 ? "is" : "are");
+  return fmt::format("; {} {} as fast {}", inWords(others), others.size() == 1 ? "is" : "are",
+                     sameTimeWords(chosen.ms, chosen.ms));  // one sweep times every setting in the same rounds
 }
 
 // Steps, shadow steps, epsilon: the cheapest setting whose error cannot be seen, against the most accurate and the
@@ -213,7 +214,7 @@ std::string errorKnobVerdict(const AccuracyReport& r, const KnobSummary& k) {
                                        settingWords(*best));
   std::vector<std::size_t> others;  // the default's time is compared on its own
   std::copy_if(k.order.begin(), k.order.end(), std::back_inserter(others), [&](std::size_t i) { return i != k.defaultPoint; });
-  const std::string asFast = asFastNote(asFastAndInvisible(r, others, chosen));
+  const std::string asFast = asFastNote(asFastAndInvisible(r, others, chosen), chosen);
   if (!k.defaultPoint) return line + asFast;
   const AccuracyPoint& def = r.points[*k.defaultPoint];
   if (&def == &chosen) return line + ", and it is the default" + cheaperNote(r, k, chosen) + asFast;
@@ -251,8 +252,11 @@ std::string debrisVerdict(const AccuracyReport& r, const KnobSummary& k) {
     const AccuracyPoint& b = r.points[k.order[n]];
     if (indistinguishable(a.ms, b.ms)) ties.push_back(fmt::format("{} and {}", a.label, b.label));
   }
-  if (!ties.empty() && ties.size() + 1 == k.order.size()) return line + "; no cap costs measurably more than the next smaller one";
-  if (!ties.empty()) line += fmt::format("; {} cost the same within the spread", fmt::join(ties, ", "));
+  const std::string_view why = sameTimeWords(first.ms, last.ms);
+  if (!ties.empty() && ties.size() + 1 == k.order.size()) {
+    return line + fmt::format("; no cap costs measurably more than the next smaller one ({})", why);
+  }
+  if (!ties.empty()) line += fmt::format("; {} cost the same {}", fmt::join(ties, ", "), why);
   return line;
 }
 
@@ -271,8 +275,8 @@ std::string effectsVerdict(const AccuracyReport& r, const KnobSummary& k) {
                                  : fmt::format("IMAGES DIFFER from effects all: {}", fmt::join(differing, ", "));
   if (!full || !all || full == all) return "effects: " + images;
   if (indistinguishable(all->ms, full->ms)) {
-    return fmt::format("effects: the savings save nothing measurable here ({} against {}, within the spread); {}",
-                       msText(all->ms.median), msText(full->ms.median), images);
+    return fmt::format("effects: the savings save nothing measurable here ({} against {}, {}); {}",
+                       msText(all->ms.median), msText(full->ms.median), sameTimeWords(all->ms, full->ms), images);
   }
   return fmt::format("effects: with every saving a frame takes {:.0f} % of the full workload's time ({} against {}, "
                      "{:.1f}x the speed); {}",
@@ -669,7 +673,7 @@ std::string answer(const AccuracyReport& r, const AccuracySummary& s) {
                        escapeHtml(k.label), msText(k.ms.median), levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
                        s.nextCheaper ? fmt::format("; the next cheaper on the frontier, {}, shows", escapeHtml(r.points[*s.nextCheaper].label))
                                      : std::string(),
-                       escapeHtml(asFastNote(asFastAndInvisible(r, every, k))));
+                       escapeHtml(asFastNote(asFastAndInvisible(r, every, k), k)));
   } else if (!s.frontier.empty()) {
     out += "<li><b>No setting measured keeps 99 % of pixels within one level of the reference.</b></li>\n";
   }

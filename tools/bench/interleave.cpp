@@ -41,9 +41,19 @@ TimeSpread spreadOf(std::vector<double> ms) {
 
 // Fewer rounds than the spread is judged from cannot tell two times apart either: one round each has min == max, and
 // would rank settings by a single draw of the noise.
+namespace {
+bool spreadsMeasured(const TimeSpread& a, const TimeSpread& b) {
+  return a.ms.size() >= limits::kAccuracySpreadRounds && b.ms.size() >= limits::kAccuracySpreadRounds;
+}
+}  // namespace
+
 bool indistinguishable(const TimeSpread& a, const TimeSpread& b) {
-  if (a.ms.size() < limits::kAccuracySpreadRounds || b.ms.size() < limits::kAccuracySpreadRounds) return true;
+  if (!spreadsMeasured(a, b)) return true;
   return a.min <= b.max && b.min <= a.max;
+}
+
+std::string_view sameTimeWords(const TimeSpread& a, const TimeSpread& b) {
+  return spreadsMeasured(a, b) ? "within the spread" : "with too few rounds to tell apart";
 }
 
 namespace {
