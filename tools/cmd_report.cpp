@@ -111,7 +111,7 @@ Exit runCheck(const CheckArgs& a) {
   fmt::print("  reporter:  {}\n  local GPU: {}\n  reference: {}\n", rep->renderer, c.localRenderer, c.referenceRenderer);
   std::size_t differing = 0;
   for (const report::FrameCheck& f : c.frames) {
-    const bool ok = f.verdict == report::Verdict::AllAgree;
+    const bool ok = report::reproduces(f.verdict);
     differing += ok ? 0 : 1;
     std::string detail;
     if (!ok) {

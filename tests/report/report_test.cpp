@@ -276,8 +276,8 @@ TEST(Report, ClassifiesEveryFrameAndNamesTheOnesThatDiffer) {
   // "reporter's" fast frames are the CPU's, which a fast render on the CPU repeats.
   report::Report fastGood = good, fastAltered = altered;
   fastGood.options.accuracy = fastAltered.options.accuracy = frame::Accuracy::Fast;
-  EXPECT_EQ(verdicts(fastGood, *cpu), (std::vector{V::AllAgree, V::AllAgree, V::AllAgree}));
-  EXPECT_EQ(verdicts(fastAltered, *cpu), (std::vector{V::AllAgree, V::GpusDiffer, V::AllAgree}));
+  EXPECT_EQ(verdicts(fastGood, *cpu), (std::vector{V::GpusAgree, V::GpusAgree, V::GpusAgree}));
+  EXPECT_EQ(verdicts(fastAltered, *cpu), (std::vector{V::GpusAgree, V::GpusDiffer, V::GpusAgree}));
   // A strict report's frames compared with fast ones would all differ: refused.
   report::CheckOptions fast;
   fast.mode = frame::Accuracy::Fast;

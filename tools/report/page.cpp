@@ -94,7 +94,7 @@ Result<std::string> checkPage(const Report& r, const CheckResult& c, std::string
   };
   std::string rows;
   for (const FrameCheck& f : c.frames) {
-    const bool ok = f.verdict == Verdict::AllAgree;
+    const bool ok = reproduces(f.verdict);
     rows += fmt::format("<section class=\"frame {}\" data-tick=\"{}\" data-verdict=\"{}\"><h2>tick {} · {}</h2>\n",
                         ok ? "ok" : "bad", f.tick, escapeHtml(verdictText(f.verdict)), f.tick, escapeHtml(verdictText(f.verdict)));
     rows += fmt::format("<p class=\"meta\">reporter = local GPU: {} · reporter = reference: {} · local GPU = reference: "
@@ -128,7 +128,7 @@ Result<std::string> checkPage(const Report& r, const CheckResult& c, std::string
                        escapeHtml(d->uuid), escapeHtml(floatControls(*d)));
   };
   std::size_t agree = 0;
-  for (const FrameCheck& f : c.frames) agree += f.verdict == Verdict::AllAgree ? 1 : 0;
+  for (const FrameCheck& f : c.frames) agree += reproduces(f.verdict) ? 1 : 0;
   const std::string summary =
       c.reproduced() ? fmt::format("Reproduced exactly: {} of {} frames agree.", agree, c.frames.size())
                      : fmt::format("Not reproduced: {} of {} frames differ.", c.frames.size() - agree, c.frames.size());

@@ -109,6 +109,7 @@ std::vector<std::uint32_t> hdrTileHashes(const frame::Frame& f) {
 std::string_view verdictText(Verdict v) {
   switch (v) {
     case Verdict::AllAgree: return "all agree";
+    case Verdict::GpusAgree: return "reporter and local GPU agree (fast mode: the strict reference is not expected to)";
     case Verdict::ReporterDiffers: return "reporter differs from the reference";
     case Verdict::LocalDiffers: return "local GPU differs from the reference";
     case Verdict::AllDiffer: return "all differ";
@@ -120,7 +121,7 @@ std::string_view verdictText(Verdict v) {
 
 bool CheckResult::reproduced() const {
   return !desync && !frames.empty() &&
-         std::all_of(frames.begin(), frames.end(), [](const FrameCheck& f) { return f.verdict == Verdict::AllAgree; });
+         std::all_of(frames.begin(), frames.end(), [](const FrameCheck& f) { return reproduces(f.verdict); });
 }
 
 // ---- Create ------------------------------------------------------------------------------------------------------
@@ -293,7 +294,7 @@ Result<CheckResult> checkReport(const Report& report, frame::Renderer& gpu, std:
         c.local.ulpMap.shrink_to_fit();
         if (result.mode == frame::Accuracy::Fast) {
           // Fast mode is native arithmetic: the strict reference never matches; the reporter's own device does.
-          c.verdict = c.reporterEqualsLocal ? Verdict::AllAgree : Verdict::GpusDiffer;
+          c.verdict = c.reporterEqualsLocal ? Verdict::GpusAgree : Verdict::GpusDiffer;
         } else if (c.reporterEqualsReference && c.localEqualsReference) {
           c.verdict = Verdict::AllAgree;
         } else if (c.localEqualsReference) {

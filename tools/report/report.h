@@ -118,7 +118,8 @@ Result<Report> createReport(const CreateOptions& options, const replay::Trace& t
 // ---- Check -------------------------------------------------------------------------------------------------------
 
 enum class Verdict {
-  AllAgree,           // reporter = local GPU = reference (strict), or reporter = local GPU (fast)
+  AllAgree,           // strict: reporter = local GPU = reference
+  GpusAgree,          // fast mode: reporter = local GPU (the strict reference never matches native arithmetic)
   ReporterDiffers,    // local GPU = reference, the reporter differs: the reporter's driver or device
   LocalDiffers,       // reporter = reference, the local GPU differs: this machine's driver or device
   AllDiffer,          // no two agree
@@ -126,6 +127,8 @@ enum class Verdict {
   BothGpusDiffer,     // strict: reporter = local GPU, but both differ from the reference
 };
 std::string_view verdictText(Verdict v);
+// Whether the frame reproduced: all agree (strict) or the two GPUs agree (fast).
+inline bool reproduces(Verdict v) { return v == Verdict::AllAgree || v == Verdict::GpusAgree; }
 
 struct FrameCheck {
   std::uint32_t tick = 0;
@@ -159,7 +162,7 @@ struct CheckResult {
   std::optional<Device> localDevice;
   replay::BuildInfo localBuild;
   std::vector<FrameCheck> frames;
-  bool reproduced() const;  // no desync and every frame AllAgree
+  bool reproduced() const;  // no desync and every frame reproduces (AllAgree, or GpusAgree in fast mode)
 };
 // Verifies the trace, then renders every frame on `gpu` (the report's settings, `mode` if given) and on `cpu`
 // (strict), and classifies each frame. A desync stops before rendering.
