@@ -33,6 +33,11 @@ set_tests_properties(gpu.Suite PROPERTIES TIMEOUT 1200)
 add_test(NAME bench.QuickRunAndReportInBrowser
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/bench_report)
 set_tests_properties(bench.QuickRunAndReportInBrowser PROPERTIES TIMEOUT 900)
+# Ctrl-C during a render: the frames written so far, listed in render.json as incomplete, exit 1.
+add_test(NAME render.InterruptKeepsTheFramesWritten
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupt_test.sh $<TARGET_FILE:radiance> ${PROJECT_SOURCE_DIR}/traces
+          ${CMAKE_CURRENT_BINARY_DIR}/render_interrupt)
+set_tests_properties(render.InterruptKeepsTheFramesWritten PROPERTIES TIMEOUT 300)
 # The accuracy sweep end to end on the default device (bad timing options, a small sweep), its page and the made-up
 # sweep's page (tests/accuracy_fixture.h: known frontier and order, 854x480 pictures) in headless Chromium.
 add_executable(accuracy_page_fixture accuracy_page_fixture.cpp)

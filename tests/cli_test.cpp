@@ -153,7 +153,9 @@ TEST_F(Cli, DumpPrintsFloatsThatReadBackBitExact) {
   const float px = static_cast<float>(j["paddle"]["pos"][0].template get<double>());
   EXPECT_EQ(std::bit_cast<std::uint32_t>(px), std::bit_cast<std::uint32_t>(s.paddle.x));
   for (const char* key : {"hash", "paddle", "balls", "bricks", "debris", "rng"}) EXPECT_TRUE(j.contains(key)) << key;
-  expectRefused(radiance("trace dump " + test::tracePath("bench_2.rtrace") + " --tick 99999"), 2, "past the end");
+  for (const char* tick : {"99999", "99999999999", "-1"}) {
+    expectRefused(radiance("trace dump " + test::tracePath("bench_2.rtrace") + " --tick " + tick), 2, "is outside the trace: 0");
+  }
 }
 
 // A write that fails half way (the file-size limit cuts the temporary file short: the write reports EFBIG) must leave

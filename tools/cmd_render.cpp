@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <set>
 
+#include "base/text.h"
 #include "cli.h"
 #include "images.h"
 #include "render_args.h"
@@ -166,6 +167,9 @@ Exit runRender(const RenderCommandArgs& a) {
   double totalMs = 0.0;
   const auto start = std::chrono::steady_clock::now();
   if (a.profile) fmt::print("{}\n", kStageTimesNote);
+  // Ctrl-C: the frame in hand is written, then the render stops and render.json lists what was written.
+  InterruptWatch interrupt;
+  bool stoppedByUser = false;
   const Status rendered = (*renderer)->render(job->trace, job->frames, job->options, [&](const frame::Frame& f) -> Status {
     json files = json::array();
     if (auto s = writeFrameFiles(a.output, f, a, files); !s) return s;
@@ -192,10 +196,14 @@ Exit runRender(const RenderCommandArgs& a) {
                    f.milliseconds, perFrame * static_cast<double>(total - frames.size()));
       std::fflush(stderr);
     }
+    if (interrupt.stop()->load()) {
+      stoppedByUser = true;
+      return checkFailed("stopped (Ctrl-C)");
+    }
     return success();
   });
   if (tty) std::fprintf(stderr, "\n");
-  if (!rendered) return report(rendered.error());
+  if (!rendered && !stoppedByUser) return report(rendered.error());
 
   const auto& o = job->options;
   const json summary = {
@@ -212,6 +220,7 @@ Exit runRender(const RenderCommandArgs& a) {
       {"effects", frame::effectsName(o.savings)},
       {"profile", a.profile ? json(kStageTimesNote) : json(nullptr)},
       {"frames", frames},
+      {"complete", !stoppedByUser},
       {"total_ms", totalMs},
       {"build", {{"version", RADIANCE_VERSION}, {"type", RADIANCE_BUILD_TYPE}}},
   };
@@ -219,12 +228,17 @@ Exit runRender(const RenderCommandArgs& a) {
   if (auto s = writeTextFile(a.output + "/render.json", text); !s) {
     return report(s.error());
   }
-  fmt::print("rendered {} frame{} of {} at {}x{} on {} in {:.1f} s ({:.0f} ms/frame); wrote {}/render.json\n", total,
-             total == 1 ? "" : "s", job->trace.meta.name, o.width, o.height, (*renderer)->name(), totalMs / 1000.0,
+  if (stoppedByUser) {
+    fmt::print(stderr, "radiance: stopped (Ctrl-C) after {} of {}; {}/render.json lists them\n",
+               counted(frames.size(), "frame"), total, a.output);
+    return Exit::CheckFailed;
+  }
+  fmt::print("rendered {} of {} at {}x{} on {} in {:.1f} s ({:.0f} ms/frame); wrote {}/render.json\n",
+             counted(total, "frame"), job->trace.meta.name, o.width, o.height, (*renderer)->name(), totalMs / 1000.0,
              total ? totalMs / static_cast<double>(total) : 0.0, a.output);
   if (const std::size_t older = countOlderFrameFiles(a.output, frames)) {
-    fmt::print(stderr, "note: {} holds {} frame file{} from an earlier render, kept; render.json lists this render's\n",
-               a.output, older, older == 1 ? "" : "s");
+    fmt::print(stderr, "note: {} holds {} from an earlier render, kept; render.json lists this render's\n", a.output,
+               counted(older, "frame file"));
   }
   return Exit::Ok;
 }

@@ -118,10 +118,13 @@ json stateJson(const sim::State& s) {
   };
 }
 
-Exit runDump(const std::string& path, std::uint32_t tick) {
+Exit runDump(const std::string& path, std::int64_t tick) {
   auto t = replay::readTraceFile(path);
   if (!t) return report(t.error());
-  auto state = replay::stateAt(*t, tick);
+  if (tick < 0 || tick > std::int64_t{t->meta.ticks}) {
+    return report(badInput(fmt::format("--tick {} is outside the trace: 0 (the initial state) to {}", tick, t->meta.ticks)));
+  }
+  auto state = replay::stateAt(*t, static_cast<std::uint32_t>(tick));
   if (!state) return report(state.error());
   fmt::print("{}\n", stateJson(*state).dump(1));
   return Exit::Ok;
@@ -170,7 +173,7 @@ void addTraceCommands(CLI::App& app, Runner& run) {
   }
   {
     auto path = std::make_shared<std::string>();
-    auto tick = std::make_shared<std::uint32_t>(0);
+    auto tick = std::make_shared<std::int64_t>(0);  // wide, so that any number gets the range message
     CLI::App* cmd = trace->add_subcommand("dump", "Print the whole state after a given tick (seeks via keyframes)");
     cmd->add_option("file", *path, "Trace file")->required();
     cmd->add_option("--tick", *tick, "Tick (0 = the initial state)")->required();

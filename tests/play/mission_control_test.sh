@@ -150,6 +150,13 @@ grep -q "ignoring the damaged Mission Control config" damaged.log || fail "no wa
 python3 -c 'import json,sys; json.load(open(sys.argv[1]))' $config || fail "the config was not rewritten"
 echo "  damaged config: warned, ignored, rewritten"
 
+# --no-hud hides the panel for its own run only: the saved choice (shown) survives it.
+python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["panel"] is True' $config || fail "the panel was not saved as shown"
+"$radiance" play --size 32x18 --seed 1 --quit-after-ticks 6 --no-hud >nohud.log 2>&1 || fail "--no-hud run: $(cat nohud.log)"
+python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["panel"] is True' $config ||
+  fail "--no-hud saved the panel as hidden: $(cat $config)"
+echo "  --no-hud: the saved panel choice kept"
+
 # ---- 3. the benchmark from the window ---------------------------------------------------------------------------------
 rm -f layout.json
 env PATH=/nonexistent "$radiance" play --size 64x36 --window 1280x720 --seed 3 --ui-layout layout.json \

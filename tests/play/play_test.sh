@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tests/play/play_test.sh RADIANCE OUT TRACE_INPUTS — `radiance play` end to end on the default Vulkan device
 # (lavapipe in CI) under Xvfb, with the validation layers on (RADIANCE_VK_VALIDATION=1):
-#   1. bad input: an unknown --vsync, a damaged --trace, no display without --headless: exit 2/3, nothing written
+#   1. bad input: an unknown --vsync, a damaged --trace, no display without --headless, a --screenshot tick past the
+#      watched trace: exit 2/3, nothing written; watching a trace headless ends with the trace
 #   2. the window, keys injected with xdotool (Space, D held ~1 s, 3, V, ], B, F2 twice, a resize), quit with Q: the
 #      trace verifies, its inputs hold the presses in order, the RGB split gives 3+ balls, the steps event is there,
 #      the validation layers stayed silent; then watched (`--trace`) to its end, in sync. F12 before Q writes a bug
@@ -53,9 +54,16 @@ env -u DISPLAY -u WAYLAND_DISPLAY "$radiance" play --size 32x18 >log 2>&1; rc=$?
 set -e
 [ $rc -eq 3 ] || fail "no display: exit $rc, wanted 3"
 grep -q -- "--headless" log || fail "no display: the message does not say --headless: $(cat log)"
+set +e
+"$radiance" play --trace ok.rtrace --headless --screenshot 121:late.png >log 2>&1; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "tick 121 is after the end of ok.rtrace (120 ticks)" log || fail "screenshot past the trace: exit $rc ($(cat log))"
 [ "$(ls | sort | tr '\n' ' ')" = "damaged.rtrace log ok.rtrace " ] || fail "bad input wrote files: $(ls)"
+# Watching headless, nobody can press Q: it ends with the trace (120 ticks, 2 s of game time).
+timeout 60 "$radiance" play --trace ok.rtrace --headless --size 16x8 >log 2>&1 || fail "headless watch did not end by itself: $(tail -2 log)"
+grep -q "ticks 0..120 of 120; in sync" log || fail "headless watch: $(tail -2 log)"
 cd ..
-echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), nothing written"
+echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace), nothing written; a headless watch ends with its trace"
 
 # ---- Xvfb ----------------------------------------------------------------------------------------------------------
 display=""

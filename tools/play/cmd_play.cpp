@@ -122,6 +122,13 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
     if (!a.script.empty()) return badInput("--trace (watch a trace) and --script exclude each other");
     auto t = replay::readTraceFile(a.trace);
     if (!t) return t.error();
+    for (const auto& [tick, file] : o.screenshots) {
+      if (tick > t->meta.ticks) {
+        return badInput(fmt::format("--screenshot: tick {} is after the end of {} ({} ticks)", tick, a.trace, t->meta.ticks));
+      }
+    }
+    // Without a window nobody can press Q: watching headless ends with the trace.
+    if (o.presenter != play::PresenterKind::Window && !o.quitAfterTicks) o.quitAfterTicks = t->meta.ticks;
     o.watch = std::move(*t);
     o.watchPath = a.trace;
     return o;
@@ -173,7 +180,7 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--record", a->record, "Where the session's trace goes (default: radiance_<date>_<time>.rtrace here)");
   cmd->add_option("--trace", a->trace, "Watch this trace instead of playing (pause, step, seek, speed)");
   cmd->add_flag("--headless", a->headless, "No display: a VK_EXT_headless_surface swapchain where offered, else an "
-                                           "offscreen ring of images");
+                                           "offscreen ring of images; watching a trace so ends with the trace");
   cmd->add_option("--presenter", a->presenter, "auto (default), window, headless-surface or ring");
   cmd->add_flag("--no-hud", a->noHud, "No HUD: the window shows the rendered frame only");
   cmd->add_option("--script", a->script, "Input script applied on top of the keyboard ('TICK ACTION [ARG]' lines, as "

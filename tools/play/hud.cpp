@@ -56,10 +56,15 @@ double Hud::fps() const {
   return static_cast<double>(n - 1) / span;
 }
 
-void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys) const {
+void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys, bool status) const {
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
+  if (status) drawStatus(in, flags);
+  if (showKeys) drawKeys(in, keys, flags);
+}
+
+void Hud::drawStatus(const HudInfo& in, int flags) const {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.6f);
   if (ImGui::Begin("Radiance", nullptr, flags)) {
@@ -106,7 +111,9 @@ void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys) 
     ImGui::TextDisabled(in.watching ? "F1: keys" : "F1: keys   Tab: Mission Control   F12: bug report");
   }
   ImGui::End();
-  if (!showKeys) return;
+}
+
+void Hud::drawKeys(const HudInfo& in, std::span<const Binding> keys, int flags) const {
   const ImVec2 size = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(size.x - 8, 8), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
   ImGui::SetNextWindowBgAlpha(0.75f);

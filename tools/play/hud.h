@@ -48,7 +48,9 @@ class Hud {
   std::vector<float> fpsGraph() const;
   std::vector<float> gpuGraph() const;
   // Between ImGui::NewFrame and ImGui::Render.
-  void draw(const HudInfo& info, std::span<const Binding> keys, bool showKeys) const;
+  // The status window (top left) unless `status` is false (Mission Control shows the same then), and the keys
+  // window (top right) when showKeys.
+  void draw(const HudInfo& info, std::span<const Binding> keys, bool showKeys, bool status = true) const;
 
  private:
   struct Sample {
@@ -56,6 +58,8 @@ class Hud {
     double gpuMs;
   };
   std::deque<Sample> samples_;  // the last few seconds
+  void drawStatus(const HudInfo& info, int flags) const;
+  void drawKeys(const HudInfo& info, std::span<const Binding> keys, int flags) const;
 };
 
 }  // namespace rad::play

@@ -251,7 +251,7 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
     button("Triple buffer", post, asked == Vsync::Triple);
     sameLine();
     button("cycle VSync", post);
-    ImGui::Text("  in use: %s%s%s", std::string(vsyncName(h.present.actual)).c_str(), h.present.note.empty() ? "" : " — ",
+    ImGui::Text("  in use: %s%s%s", std::string(vsyncName(h.present.actual)).c_str(), h.present.note.empty() ? "" : " - ",
                 h.present.note.c_str());
     {
       bool autoplay = h.autoplay;
@@ -322,6 +322,12 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
     button("quit", post);
     ImGui::Separator();
     ImGui::Text("%.1f FPS   GPU %.2f ms   bricks %u  balls %u  debris %u", in.fps, in.gpuMs, h.bricks, h.balls, h.debris);
+    // What the HUD's status window says and the panel does not elsewhere (the panel hides that window).
+    ImGui::Text("tick %u (%.1f s)   level %u%s", h.tick, h.tick / 60.0, h.level + 1, h.paused ? "   PAUSED" : "");
+    sameLine();
+    // The trace's file name only: a long path would widen the panel (the HUD, with the panel hidden, shows it whole).
+    const std::string traceName = std::filesystem::path(h.traceFile).filename().string();
+    ImGui::TextDisabled("  %s%s%s", h.device.c_str(), traceName.empty() ? "" : "   trace ", traceName.c_str());
     const auto graph = [](const char* id, const std::vector<float>& v, const char* what) {
       float top = 1.0f;
       for (float x : v) top = std::max(top, x * 1.2f);

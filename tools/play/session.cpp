@@ -309,7 +309,8 @@ Exit runSession(SessionOptions& o) {
       panel.native = source->nativeResolution();
     }
     auto drawHud = [&] {
-      hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys);
+      // With the panel shown the status window would lie under it in a small window; the panel carries its lines.
+      hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys, !(drawPanel && mc.panelShown()));
       if (drawPanel) mc.drawLive(panel, [&](const Command& c) { source->post(c); });
     };
     std::vector<std::uint8_t> shot;
@@ -399,7 +400,8 @@ Exit runSession(SessionOptions& o) {
              frames ? recordMs / static_cast<double>(frames) : 0.0, frames ? waitMs / static_cast<double>(frames) : 0.0, p.validationMessages() + (*renderer)->validationMessages());
   if (!o.configPath.empty() && live != nullptr) {
     McConfig cfg;
-    cfg.panel = mc.panelShown();
+    // --no-hud hides the panel for this run only (scripted screenshots): the saved choice stays the user's.
+    cfg.panel = o.hud ? mc.panelShown() : o.panel;
     cfg.vsync = p.state().requested;
     std::uint32_t ww = 0, wh = 0;
     p.nativeSize(ww, wh);
