@@ -247,15 +247,7 @@ BoundsProbe probeBounds(const frame::PackedScene& scene, const float point[3], f
   const vec3 p(point[0], point[1], point[2]);
   const shade::FrameParams& f = scene.data.frame;
   BoundsProbe b;
-  b.savedArena = shade::mapArena(p).d;
-  b.floorNearest = shade::arenaIsTheFloorAlone(p);
-  {
-    shade::SceneData everything = scene.data;  // the same scene with no savings: every part of the arena
-    everything.frame.savings = 0u;
-    shade::tlBinding.scene = &everything;
-    b.arena = shade::mapArena(p).d;
-    shade::tlBinding.scene = &scene.data;
-  }
+  b.arena = shade::mapArena(p).d;
   const shade::OpaqueProbe o = shade::probeOpaque(p, cap);
   b.probeArena = o.arena;
   b.probeObjects = o.clearance;

@@ -47,9 +47,7 @@ PixelProbe probeRay(const frame::PackedScene& scene, const float origin[3], cons
 // The lower bounds the soft shadows prove steps with (shade/march.h), at a point, beside the distances they bound: for
 // tests of those proofs. The scene's own savings bits decide whether probeOpaque culls and bounds at all.
 struct BoundsProbe {
-  float arena = 0.0f;          // the arena's distance, every part evaluated (mapArena without the savings)
-  float savedArena = 0.0f;     // mapArena with the scene's own savings (the floor alone where it is nearest)
-  bool floorNearest = false;   // floorIsNearest held: the savings evaluated the floor alone
+  float arena = 0.0f;          // the arena's distance (mapArena)
   float objects = 0.0f;        // the nearest paddle, live brick or debris cube, every one evaluated
   float probeArena = 0.0f;     // probeOpaque's arena bound
   float probeObjects = 0.0f;   // probeOpaque's clearance (every object but the arena)

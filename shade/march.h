@@ -118,55 +118,34 @@ SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, u
   PRECISE float clearUntil = 0.0f;  // t_i + c_i
   bool skips = sceneCulling();
   r.evals = 0u;
-  uint i = 0u;
-  while (i < maxSteps) {
-    // The steps proven clear, in a loop of their own: a lane leaves it at the step it must evaluate, and the lanes of
-    // a warp (or a lavapipe SIMD group) then evaluate together, the costly part, instead of each evaluating on an
-    // iteration of its own while the others wait. Every lane runs the same steps in the same order as one flat loop
-    // would, so the bits are the same.
-    PRECISE float cap = 0.0f;
-    PRECISE vec3 p = ro;
-    bool objectsClear = false;
-    bool ended = false;
-    while (true) {
-      cap = shadowCap(res, t);
-      p = ro + rd * t;
-      PRECISE float need = cap + CULL_MARGIN;
-      if (skips && shadowSettled(p, rd, need, res)) {
-        ended = true;
-        break;
-      }
-      PRECISE float reach = t + need;
-      objectsClear = skips && reach <= clearUntil;
-      if (!(objectsClear && (reach <= arenaUntil || need <= cavityBound(p)))) {
-        break;
-      }
-      t = t + SHADOW_MAX_STEP;  // what the step's evaluation would have done; res stays (and stays >= 0.001)
-      i = i + 1u;
-      if (t > maxDist || i >= maxSteps) {
-        ended = true;
-        break;
-      }
-    }
-    if (ended) {
+  for (uint i = 0u; i < maxSteps; i++) {
+    PRECISE float cap = shadowCap(res, t);
+    PRECISE float need = cap + CULL_MARGIN;
+    PRECISE vec3 p = ro + rd * t;
+    if (skips && shadowSettled(p, rd, need, res)) {
       break;
     }
-    r.evals = r.evals + 1u;
-    float h;
-    if (objectsClear) {  // only the arena can come within the cap, so its distance is what the step would get
-      h = mapArena(p).d;
-      arenaUntil = t + h;
+    PRECISE float reach = t + need;
+    bool objectsClear = skips && reach <= clearUntil;
+    if (objectsClear && (reach <= arenaUntil || need <= cavityBound(p))) {
+      t = t + SHADOW_MAX_STEP;
     } else {
-      OpaqueProbe o = probeOpaque(p, cap);
-      h = o.hit.d;
-      arenaUntil = t + o.arena;
-      clearUntil = t + o.clearance;
+      r.evals = r.evals + 1u;
+      float h;
+      if (objectsClear) {  // only the arena can come within the cap, so its distance is what the step would get
+        h = mapArena(p).d;
+        arenaUntil = t + h;
+      } else {
+        OpaqueProbe o = probeOpaque(p, cap);
+        h = o.hit.d;
+        arenaUntil = t + o.arena;
+        clearUntil = t + o.clearance;
+      }
+      if (quotientMayLower(SHADOW_K * h, t, res)) {
+        res = min(res, sdiv(SHADOW_K * h, t));
+      }
+      t = t + min(max(h, SHADOW_MIN_STEP), SHADOW_MAX_STEP);
     }
-    if (quotientMayLower(SHADOW_K * h, t, res)) {
-      res = min(res, sdiv(SHADOW_K * h, t));
-    }
-    t = t + min(max(h, SHADOW_MIN_STEP), SHADOW_MAX_STEP);
-    i = i + 1u;
     if (res < 0.001f || t > maxDist) {
       break;
     }

@@ -42,38 +42,9 @@ SHADE_FN BoxParts debrisParts(DebrisShape s, vec3 p) {
 
 // ---- Scene -------------------------------------------------------------------------------------------------------
 
-SHADE_CONST float CULL_MARGIN = 0.015625f;  // see "Exact culling" below
-SHADE_CONST float NO_CAP = 3.0e38f;  // mapOpaque's cap for callers that need the exact distance; "no bound" elsewhere
-
-// The smallest gap from p to the inner faces of the ceiling, the side walls and the back panel: a lower bound of their
-// distances wherever it is positive (each lies beyond its face's plane), in front of the arena (z > 3) too.
-SHADE_FN float innerFacesGap(vec3 p) {
-  PRECISE float ceilingGap = ARENA_CEILING_Y - p.y;
-  PRECISE float wallGap = ARENA_HALF_WIDTH - abs(p.x);
-  PRECISE float backGap = p.z + ARENA_HALF_DEPTH;
-  return min(ceilingGap, min(wallGap, backGap));
-}
-
-// Whether the floor is the arena's nearest part at p, whose floor distance is floorGap (savings only). Each other part
-// lies beyond its inner face's plane (the ceiling above y = ARENA_CEILING_Y, a side wall beyond |x| = ARENA_HALF_WIDTH,
-// the back panel behind z = -ARENA_HALF_DEPTH), so its distance is at least the gap to that plane, wherever the gap is
-// positive. When every gap exceeds the floor's by CULL_MARGIN, none can be nearer or tied: the arena's hit is the
-// floor's, bit for bit, without the four boxes. The common case along the floor's wide open middle.
-SHADE_FN bool floorIsNearest(vec3 p, float floorGap) {
-  return floorGap >= 0.0f && innerFacesGap(p) > floorGap + CULL_MARGIN;
-}
-
-// Whether mapArena evaluates the floor alone at p: the savings are on and the floor is the nearest part.
-SHADE_FN bool arenaIsTheFloorAlone(vec3 p) {
-  return sceneCulling() && floorIsNearest(p, p.y - ARENA_FLOOR_Y);
-}
-
 // The fixed arena (world.h): floor plane, side walls, ceiling and the dark back panel behind the bricks.
 SHADE_FN SceneHit mapArena(vec3 p) {
   SceneHit h = makeHit(p.y - ARENA_FLOOR_Y, MAT_FLOOR, 0u);
-  if (arenaIsTheFloorAlone(p)) {
-    return h;
-  }
   PRECISE float wallX = ARENA_HALF_WIDTH + WALL_HALF_THICKNESS;
   PRECISE float wallY = WALL_CENTRE_Y;
   PRECISE float ceilingY = ARENA_CEILING_Y + WALL_HALF_THICKNESS;
@@ -107,7 +78,10 @@ SHADE_FN SceneHit mapArena(vec3 p) {
 // (z > 3) too; where it is negative it bounds nothing a caller can use.
 SHADE_FN float cavityBound(vec3 p) {
   PRECISE float floorGap = p.y - ARENA_FLOOR_Y;
-  return min(floorGap, innerFacesGap(p));  // a minimum is exact: the order of the four makes no difference
+  PRECISE float ceilingGap = ARENA_CEILING_Y - p.y;
+  PRECISE float wallGap = ARENA_HALF_WIDTH - abs(p.x);
+  PRECISE float backGap = p.z + ARENA_HALF_DEPTH;
+  return min(min(floorGap, ceilingGap), min(wallGap, backGap));
 }
 
 // A box's distance is at least its largest per-axis gap (half extents b, centred at the origin); a rounded box lies
@@ -123,8 +97,9 @@ SHADE_FN float boxGap(vec3 p, vec3 b) {
 // bound is farther than the nearest object so far, the object can be neither nearer nor tied, so skipping it leaves
 // the minimum, the material and the index exactly as the full evaluation has them, bit for bit. The bounds need no
 // square root (the full distances each take one, which strict mode computes in integer arithmetic). CULL_MARGIN
-// (defined with the arena, its first user) covers the bounds' own rounding (a few ULPs at these magnitudes) many
-// times over.
+// covers the bounds' own rounding (a few ULPs at these magnitudes) many times over.
+SHADE_CONST float CULL_MARGIN = 0.015625f;
+SHADE_CONST float NO_CAP = 3.0e38f;  // mapOpaque's cap for callers that need the exact distance; "no bound" elsewhere
 
 // Whether this frame culls is sceneCulling(), which each side defines: the CPU from the frame (cullingAllowed), the
 // GPU as a specialization constant, so that the full-workload variant compiles without any culling code.

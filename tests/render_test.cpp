@@ -1,7 +1,6 @@
 // tests/render_test.cpp — the CPU reference under stress: shipped traces and purpose-built hard cases must give finite
 // HDR pixels, no floating-point exceptions at all (so no NaN, infinity or subnormal ever arises), the same bits for
 // 1, 2 and 8 threads and with every saving off, unit normals at every hit and marches that stay inside their budget.
-#include <bit>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -467,7 +466,7 @@ std::vector<PackedScene> boundScenes() {
 TEST(ShadowBounds, EveryBoundIsBelowTheDistanceItBounds) {
   // A lattice over the arena and beyond it, offset so that points fall on no symmetry plane.
   constexpr float kTolerance = 1e-4f;  // rounding; the loop's margin is 1/64
-  int checked = 0, farFromEverything = 0, floorAlone = 0;
+  int checked = 0, farFromEverything = 0;
   for (const PackedScene& scene : boundScenes()) {
     for (float x = -27.3f; x <= 27.0f; x += 1.37f) {
       for (float y = -16.1f; y <= 22.0f; y += 1.29f) {
@@ -476,9 +475,6 @@ TEST(ShadowBounds, EveryBoundIsBelowTheDistanceItBounds) {
           for (float cap : {0.5f, 2.0f, 40.0f}) {
             const render_cpu::BoundsProbe b = render_cpu::probeBounds(scene, p, cap);
             ASSERT_EQ(b.probeArena, b.arena) << x << "," << y << "," << z;
-            ASSERT_EQ(std::bit_cast<std::uint32_t>(b.savedArena), std::bit_cast<std::uint32_t>(b.arena))
-                << "the floor alone is not the arena at " << x << "," << y << "," << z;
-            floorAlone += b.floorNearest ? 1 : 0;
             ASSERT_LE(b.cavity, b.arena + kTolerance) << x << "," << y << "," << z;
             ASSERT_LE(b.probeObjects, b.objects + kTolerance) << x << "," << y << "," << z << " cap " << cap;
             // The capped distance is min(distance, cap) in the sense the loop needs: exact below the cap.
@@ -496,35 +492,6 @@ TEST(ShadowBounds, EveryBoundIsBelowTheDistanceItBounds) {
     }
   }
   EXPECT_GT(farFromEverything, checked / 10) << "the bounds should be useful, not only safe";
-  EXPECT_GT(floorAlone, checked / 20) << "the floor alone should answer for the arena often";
-}
-
-// Where the floor's gap meets a wall's, the back panel's or the ceiling's, the savings switch between the floor alone
-// and the whole arena: densely sampled there, the two never differ by a bit.
-TEST(ShadowBounds, TheFloorAloneIsTheArenaWhereverItIsUsed) {
-  const PackedScene scene = boundScenes().front();
-  int floorAlone = 0, whole = 0;
-  auto check = [&](float x, float y, float z) {
-    const float p[3] = {x, y, z};
-    const render_cpu::BoundsProbe b = render_cpu::probeBounds(scene, p, 0.5f);
-    ASSERT_EQ(std::bit_cast<std::uint32_t>(b.savedArena), std::bit_cast<std::uint32_t>(b.arena)) << x << "," << y << "," << z;
-    (b.floorNearest ? floorAlone : whole) += 1;
-  };
-  for (float u = 0.0f; u <= 3.5f; u += 0.0173f) {
-    for (float v = 0.0f; v <= 3.5f; v += 0.0191f) {
-      for (float w : {-2.2f, 0.0f, 2.9f, 6.0f}) {
-        check(20.0f - u, -14.5f + v, w);    // the right wall's foot
-        check(-20.0f + u, -14.5f + v, w);   // the left wall's foot
-        check(w * 3.0f, -14.5f + v, -3.0f + u);  // the back panel's foot
-      }
-    }
-    // In front of the arena's middle (z 16.5 to 18), where the side walls and the back panel are farther than the
-    // floor: from y 3.6 up the ceiling's box is nearer than the floor (at y 4, z 17: 18.4 against 18.5).
-    check(0.013f, 2.0f + u, 16.5f + 0.43f * u);
-    check(0.41f, 5.4f - u, 17.0f);
-  }
-  EXPECT_GT(floorAlone, 1000);
-  EXPECT_GT(whole, 1000);
 }
 
 TEST(ShadowBounds, ASettledRayNeverComesWithinItsCapAgain) {

@@ -27,27 +27,20 @@ layout(constant_id = 1) const bool CULL_OBJECTS = true;
 layout(constant_id = 2) const uint STOP_AFTER_STAGE = STAGE_HALOS;
 layout(constant_id = 3) const bool COUNT_WORK = false;
 
-// The scene's buffers are read-only and alias nothing (`restrict`): the compiler may keep their values and use the
-// read-only data path. The debris shapes are written by the shapes kernel and only read by the render kernel.
-#if defined(KERNEL_RENDER)
-#define SHAPES_ACCESS readonly restrict
-#else
-#define SHAPES_ACCESS
-#endif
-layout(std430, binding = BINDING_SCENE) readonly restrict buffer SceneBuffer {
+layout(std430, binding = BINDING_SCENE) readonly buffer SceneBuffer {
   FrameParams frame;
   SceneBall balls[MAX_BALLS];
   Brick bricks[BRICK_SLOTS];
 } scene;
-layout(std430, binding = BINDING_SHAPES) SHAPES_ACCESS buffer ShapesBuffer { DebrisShape shapes[]; };
+layout(std430, binding = BINDING_SHAPES) buffer ShapesBuffer { DebrisShape shapes[]; };
 layout(std430, binding = BINDING_PARTICLES) buffer ParticleBuffer { Particle particles[]; };
 layout(std430, binding = BINDING_HDR) buffer HdrBuffer { vec4 hdr[]; };
 layout(std430, binding = BINDING_DIAG) buffer DiagBuffer { uvec4 diag[]; };
 layout(std430, binding = BINDING_BLOOM_A) buffer BloomABuffer { vec4 bloomA[]; };
 layout(std430, binding = BINDING_BLOOM_B) buffer BloomBBuffer { vec4 bloomB[]; };
 layout(std430, binding = BINDING_DISPLAY) buffer DisplayBuffer { uint display[]; };
-layout(std430, binding = BINDING_CULL) readonly restrict buffer CullBuffer { CullBounds cullBounds[]; };
-layout(std430, binding = BINDING_GRID) readonly restrict buffer GridBuffer { uint grid[]; };
+layout(std430, binding = BINDING_CULL) readonly buffer CullBuffer { CullBounds cullBounds[]; };
+layout(std430, binding = BINDING_GRID) readonly buffer GridBuffer { uint grid[]; };
 layout(std430, binding = BINDING_PROFILE) buffer ProfileBuffer { uint profileWords[]; };
 
 layout(push_constant) uniform PushBlock { KernelPush pc; };
