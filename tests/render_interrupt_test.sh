@@ -10,7 +10,7 @@ rm -rf "$out"
 mkdir -p "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$radiance" render --backend cpu --trace "$traces/bench_1.rtrace" --frames 0:2400:20 --size 96x54 --no-exr \
+"$radiance" render --backend cpu --trace "$traces/bench_1.rtrace" --frames 0:2400:10 --size 96x54 --no-exr \
   -o "$out/r" >"$out/r.out" 2>"$out/r.err" &
 pid=$!
 for _ in $(seq 600); do [ -n "$(ls "$out/r" 2>/dev/null | grep '^frame_.*\.png$')" ] && break; sleep 0.1; done
@@ -18,7 +18,7 @@ kill -INT "$pid"
 s=0
 wait "$pid" || s=$?
 [ "$s" = 1 ] || { cat "$out/r.err"; fail "render interrupted by SIGINT exits $s, expected 1"; }
-grep -q 'stopped (Ctrl-C) after [0-9]* frames* of 121; .*render.json lists them' "$out/r.err" ||
+grep -q 'stopped (Ctrl-C) after [0-9]* frames* of 241; .*render.json lists them' "$out/r.err" ||
   { cat "$out/r.err"; fail "no 'stopped' message"; }
 python3 - "$out/r" <<'PY' || fail "render.json does not match the frames written"
 import json, os, sys
@@ -27,6 +27,6 @@ j = json.load(open(os.path.join(d, "render.json")))
 assert j["complete"] is False, j["complete"]
 listed = sorted(f for fr in j["frames"] for f in fr["files"])
 written = sorted(f for f in os.listdir(d) if f.startswith("frame_"))
-assert listed == written and 0 < len(j["frames"]) < 121, (listed, written)
+assert listed == written and 0 < len(j["frames"]) < 241, (listed, written)
 PY
-echo "Ctrl-C during render: exit 1, $(grep -o '[0-9]* frames* of 121' "$out/r.err") written and listed, marked incomplete"
+echo "Ctrl-C during render: exit 1, $(grep -o '[0-9]* frames* of 241' "$out/r.err") written and listed, marked incomplete"

@@ -203,7 +203,7 @@ TEST(Diff, NamesTheFirstRenderSettingChangeThatDiffers) {
   const Trace a = test::loadTrace("bench_3.rtrace");
   Script script{a.inputs, a.events};
   script.events.push_back({900, RenderSetting::Brightness, 2.0f});
-  std::sort(script.events.begin(), script.events.end(), [](const RenderEvent& x, const RenderEvent& y) { return x.tick < y.tick; });
+  std::stable_sort(script.events.begin(), script.events.end(), [](const RenderEvent& x, const RenderEvent& y) { return x.tick < y.tick; });
   const Trace b = record(a.meta, script);
   const DiffReport d = diff(a, b);
   EXPECT_FALSE(d.divergence.has_value()) << "a render setting changes no state";

@@ -39,6 +39,14 @@ Exit report(const Error& error) {
 
 namespace {
 
+// The folder's absolute, normalised path without a trailing separator ("out/b/" and "out/b" are one folder).
+std::filesystem::path folderPath(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(dir, ec).lexically_normal();
+  if (!p.has_filename() && p != p.root_path()) p = p.parent_path();
+  return p;
+}
+
 // Whether a file can be made in `dir`: the only test that sees read-only mounts, permissions and quotas alike.
 Status takesFiles(const std::filesystem::path& dir, const std::string& shown) {
   const std::filesystem::path probe = dir / fmt::format(".radiance-probe-{}", ::getpid());
@@ -55,8 +63,7 @@ Result<OutputDirectory> makeOutputDirectory(const std::string& dir) {
   std::error_code ec;
   // The outermost folder of the path that does not exist yet: what creating it makes, and all that is removed again.
   std::filesystem::path firstMissing;
-  for (std::filesystem::path p = std::filesystem::absolute(dir, ec).lexically_normal(); !p.empty() && !std::filesystem::exists(p, ec);
-       p = p.parent_path()) {
+  for (std::filesystem::path p = folderPath(dir); !p.empty() && !std::filesystem::exists(p, ec); p = p.parent_path()) {
     firstMissing = p;
     if (p == p.root_path()) break;
   }
@@ -72,7 +79,7 @@ OutputDirectory::~OutputDirectory() {
   std::error_code ec;
   // Only empty folders go, from the output folder up to the outermost one made: remove() refuses any other.
   const std::filesystem::path top(firstCreated_);
-  for (std::filesystem::path p = std::filesystem::absolute(dir_, ec).lexically_normal(); !p.empty(); p = p.parent_path()) {
+  for (std::filesystem::path p = folderPath(dir_); !p.empty(); p = p.parent_path()) {
     if (!std::filesystem::remove(p, ec) || p == top || p == p.root_path()) break;
   }
 }

@@ -196,7 +196,7 @@ Exit runRender(const RenderCommandArgs& a) {
                    f.milliseconds, perFrame * static_cast<double>(total - frames.size()));
       std::fflush(stderr);
     }
-    if (interrupt.stop()->load()) {
+    if (interrupt.stop()->load() && frames.size() < total) {
       stoppedByUser = true;
       return checkFailed("stopped (Ctrl-C)");
     }

@@ -141,7 +141,10 @@ Exit runDiff(const std::string& pathA, const std::string& pathB) {
   for (const std::string& m : d.metadataDifferences) fmt::print("metadata differs: {}\n", m);
   if (d.firstInputDifference) fmt::print("inputs first differ at tick {}\n", *d.firstInputDifference);
   if (d.divergence) fmt::print("state: {}\n", replay::describe(*d.divergence));
-  if (d.firstEventDifference) fmt::print("render settings first differ at {} (the states agree; the frames do not)\n", *d.firstEventDifference);
+  if (d.firstEventDifference) {
+    fmt::print("render settings first differ at {}{}\n", *d.firstEventDifference,
+               d.divergence ? "" : " (the states agree; the frames do not)");
+  }
   if (d.lengthsDiffer) fmt::print("lengths differ: {} vs {} ticks (compared the first {})\n", a->meta.ticks, b->meta.ticks, d.commonTicks);
   if (d.identical()) {
     fmt::print("identical: {} ticks, same inputs, render settings and state every tick\n", d.commonTicks);

@@ -39,19 +39,19 @@ Exit runValidate(const ValidateArgs& a) {
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
   job->options.diagnostics = true;  // depth, material and steps tell a march divergence from a shading one
-  if (!a.jsonPath.empty()) {  // before rendering, so that an unwritable path is known at once
+  std::optional<OutputDirectory> heatmapsDir;  // removed again if the run fails before writing into it
+  if (!a.heatmaps.empty()) {
+    auto made = makeOutputDirectory(a.heatmaps);
+    if (!made) return report(made.error());
+    heatmapsDir.emplace(std::move(*made));
+  }
+  if (!a.jsonPath.empty()) {  // before rendering (and after the heat maps' folder, which it may lie in)
     if (auto s = checkOutputFile(a.jsonPath); !s) return report(s.error());
   }
   auto cpu = makeRenderer("cpu", "");
   if (!cpu) return report(cpu.error());
   auto gpu = makeRenderer("gpu", a.render.device);
   if (!gpu) return report(gpu.error());
-  std::optional<OutputDirectory> heatmapsDir;
-  if (!a.heatmaps.empty()) {
-    auto made = makeOutputDirectory(a.heatmaps);
-    if (!made) return report(made.error());
-    heatmapsDir.emplace(std::move(*made));
-  }
 
   std::map<std::uint32_t, frame::Frame> reference;
   frame::RenderOptions cpuOptions = job->options;

@@ -176,22 +176,33 @@ std::string inWords(const std::vector<std::string>& items) {
 
 // The other settings among `candidates` whose error cannot be seen either and whose times cannot be told from
 // `chosen`'s: which of them is "the cheapest" is then the noise's choice, and the verdict says so.
-std::vector<std::string> asFastAndInvisible(const AccuracyReport& r, const std::vector<std::size_t>& candidates,
-                                            const AccuracyPoint& chosen) {
-  std::vector<std::string> out;
+std::vector<const AccuracyPoint*> asFastAndInvisible(const AccuracyReport& r, const std::vector<std::size_t>& candidates,
+                                                     const AccuracyPoint& chosen) {
+  std::vector<const AccuracyPoint*> out;
   for (std::size_t i : candidates) {
     const AccuracyPoint& p = r.points[i];
-    if (&p != &chosen && againstReference(p) && invisible(p.error) && indistinguishable(p.ms, chosen.ms)) {
-      out.push_back(settingWords(p));
-    }
+    if (&p != &chosen && againstReference(p) && invisible(p.error) && indistinguishable(p.ms, chosen.ms)) out.push_back(&p);
   }
   return out;
 }
 
-std::string asFastNote(const std::vector<std::string>& others, const AccuracyPoint& chosen) {
+// Why a set of ties cannot be told apart: "within the spread" only if every tie had its spread measured.
+std::string_view tieWords(const std::vector<std::pair<const TimeSpread*, const TimeSpread*>>& ties) {
+  for (const auto& [a, b] : ties) {
+    if (sameTimeWords(*a, *b) != "within the spread") return sameTimeWords(*a, *b);
+  }
+  return "within the spread";
+}
+
+std::string asFastNote(const std::vector<const AccuracyPoint*>& others, const AccuracyPoint& chosen) {
   if (others.empty()) return "";
-  return fmt::format("; {} {} as fast {}", inWords(others), others.size() == 1 ? "is" : "are",
-                     sameTimeWords(chosen.ms, chosen.ms));  // one sweep times every setting in the same rounds
+  std::vector<std::string> names;
+  std::vector<std::pair<const TimeSpread*, const TimeSpread*>> ties;
+  for (const AccuracyPoint* p : others) {
+    names.push_back(settingWords(*p));
+    ties.emplace_back(&p->ms, &chosen.ms);
+  }
+  return fmt::format("; {} {} as fast {}", inWords(names), names.size() == 1 ? "is" : "are", tieWords(ties));
 }
 
 // Steps, shadow steps, epsilon: the cheapest setting whose error cannot be seen, against the most accurate and the
@@ -247,12 +258,16 @@ std::string debrisVerdict(const AccuracyReport& r, const KnobSummary& k) {
   std::string line = fmt::format("debris: a frame costs {} with {} and {} with {} (each cap is another scene: cost only)",
                                  msText(first.ms.median), first.label, msText(last.ms.median), last.label);
   std::vector<std::string> ties;
+  std::vector<std::pair<const TimeSpread*, const TimeSpread*>> tied;
   for (std::size_t n = 1; n < k.order.size(); ++n) {
     const AccuracyPoint& a = r.points[k.order[n - 1]];
     const AccuracyPoint& b = r.points[k.order[n]];
-    if (indistinguishable(a.ms, b.ms)) ties.push_back(fmt::format("{} and {}", a.label, b.label));
+    if (indistinguishable(a.ms, b.ms)) {
+      ties.push_back(fmt::format("{} and {}", a.label, b.label));
+      tied.emplace_back(&a.ms, &b.ms);
+    }
   }
-  const std::string_view why = sameTimeWords(first.ms, last.ms);
+  const std::string_view why = tieWords(tied);
   if (!ties.empty() && ties.size() + 1 == k.order.size()) {
     return line + fmt::format("; no cap costs measurably more than the next smaller one ({})", why);
   }

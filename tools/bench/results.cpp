@@ -184,7 +184,8 @@ constexpr const char* kScript = R"(
   // Whether the x axis spans every point (the page's self-check; the tests read it).
   function coversData(chart) {
     const xs = chart.data.datasets.flatMap(d => d.data.map(p => p.x));
-    return xs.length === 0 || (chart.scales.x.min <= Math.min(...xs) && chart.scales.x.max >= Math.max(...xs));
+    const lo = xs.reduce((a, b) => Math.min(a, b), Infinity), hi = xs.reduce((a, b) => Math.max(a, b), -Infinity);
+    return xs.length === 0 || (chart.scales.x.min <= lo && chart.scales.x.max >= hi);
   }
   const zoom = { zoom: { wheel: { enabled: true }, pinch: { enabled: true }, drag: { enabled: true, modifierKey: 'shift' }, mode: 'x' },
                  pan: { enabled: true, mode: 'x' }, limits: { x: { min: 'original', max: 'original' } } };
