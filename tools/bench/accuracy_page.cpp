@@ -189,9 +189,9 @@ std::vector<const AccuracyPoint*> asFastAndInvisible(const AccuracyReport& r, co
 // Why a set of ties cannot be told apart: "within the spread" only if every tie had its spread measured.
 std::string_view tieWords(const std::vector<std::pair<const TimeSpread*, const TimeSpread*>>& ties) {
   for (const auto& [a, b] : ties) {
-    if (sameTimeWords(*a, *b) != "within the spread") return sameTimeWords(*a, *b);
+    if (!spreadsMeasured(*a, *b)) return sameTimeWords(*a, *b);
   }
-  return "within the spread";
+  return ties.empty() ? "within the spread" : sameTimeWords(*ties.front().first, *ties.front().second);
 }
 
 std::string asFastNote(const std::vector<const AccuracyPoint*>& others, const AccuracyPoint& chosen) {

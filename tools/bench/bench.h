@@ -207,6 +207,8 @@ TimeSpread spreadOf(std::vector<double> ms);
 // round than the other in every round, so neither may be called the faster. (The IQR decides how long to time; with
 // three rounds on a busy machine it is too narrow to rank by.)
 bool indistinguishable(const TimeSpread& a, const TimeSpread& b);
+// Whether both have the rounds a spread is judged from (limits::kAccuracySpreadRounds).
+bool spreadsMeasured(const TimeSpread& a, const TimeSpread& b);
 // Why two indistinguishable times are: "within the spread", or "with too few rounds to tell apart" (fewer than
 // limits::kAccuracySpreadRounds timed rounds, so no spread was measured).
 std::string_view sameTimeWords(const TimeSpread& a, const TimeSpread& b);

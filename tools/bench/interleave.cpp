@@ -41,11 +41,9 @@ TimeSpread spreadOf(std::vector<double> ms) {
 
 // Fewer rounds than the spread is judged from cannot tell two times apart either: one round each has min == max, and
 // would rank settings by a single draw of the noise.
-namespace {
 bool spreadsMeasured(const TimeSpread& a, const TimeSpread& b) {
   return a.ms.size() >= limits::kAccuracySpreadRounds && b.ms.size() >= limits::kAccuracySpreadRounds;
 }
-}  // namespace
 
 bool indistinguishable(const TimeSpread& a, const TimeSpread& b) {
   if (!spreadsMeasured(a, b)) return true;
