@@ -310,7 +310,7 @@ Exit runSession(SessionOptions& o) {
     }
     auto drawHud = [&] {
       // With the panel shown the status window would lie under it in a small window; the panel carries its lines.
-      hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys, !(drawPanel && mc.panelShown()));
+      hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys, !panelShown);
       if (drawPanel) mc.drawLive(panel, [&](const Command& c) { source->post(c); });
     };
     std::vector<std::uint8_t> shot;
