@@ -107,7 +107,9 @@ first() { awk -v b="$1" '$2 == b { print $1; exit }' inputs.txt; }
 launch=$(first launch); right=$(first right); rgb=$(first rgb); debris=$(first debris); autoplay=$(first autoplay)
 rights=$(grep -c ' right$' inputs.txt || true)
 for v in launch right rgb debris autoplay; do [ -n "${!v}" ] || { cat inputs.txt; fail "no '$v' input recorded"; }; done
-[ "$launch" -lt "$right" ] && [ "$right" -lt "$rgb" ] && [ "$rgb" -lt "$debris" ] && [ "$debris" -le "$autoplay" ] ||
+# Non-decreasing, not strictly increasing: on a loaded machine one frame can take longer than the gap between two
+# keys, and both then land on that frame's first tick (the counts below still tell the keys apart).
+[ "$launch" -le "$right" ] && [ "$right" -le "$rgb" ] && [ "$rgb" -le "$debris" ] && [ "$debris" -le "$autoplay" ] ||
   { cat inputs.txt; fail "inputs out of order: launch $launch, right $right, rgb $rgb, debris $debris, autoplay $autoplay"; }
 [ "$rights" -ge 2 ] || fail "D held ~1 s gave $rights tick(s) of 'right'"
 for v in launch rgb debris autoplay; do
