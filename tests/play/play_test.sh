@@ -83,7 +83,11 @@ export DISPLAY=$display
 game=$!
 wid=$(timeout 60 xdotool search --sync --name '^Radiance$' | head -1) || fail "no window appeared"
 xdotool windowfocus --sync "$wid" 2>/dev/null || true
-sleep 4  # the first frame (lavapipe compiles the kernels)
+# Keys go only to a window that shows frames: one sent before the first frame (lavapipe's first use can take
+# seconds, more under ASan) waits in the queue with the next, and both would land on tick 0.
+for _ in $(seq 1200); do grep -q "^radiance: play: first frame shown after " keys.log && break; sleep 0.1; done
+grep -q "^radiance: play: first frame shown after " keys.log || { cat keys.log; fail "no first frame within 120 s"; }
+sleep 0.5
 key() { xdotool key --clearmodifiers "$@"; sleep 0.6; }
 key space
 xdotool keydown d; sleep 1.2; xdotool keyup d; sleep 0.4
@@ -107,9 +111,7 @@ first() { awk -v b="$1" '$2 == b { print $1; exit }' inputs.txt; }
 launch=$(first launch); right=$(first right); rgb=$(first rgb); debris=$(first debris); autoplay=$(first autoplay)
 rights=$(grep -c ' right$' inputs.txt || true)
 for v in launch right rgb debris autoplay; do [ -n "${!v}" ] || { cat inputs.txt; fail "no '$v' input recorded"; }; done
-# Non-decreasing, not strictly increasing: on a loaded machine one frame can take longer than the gap between two
-# keys, and both then land on that frame's first tick (the counts below still tell the keys apart).
-[ "$launch" -le "$right" ] && [ "$right" -le "$rgb" ] && [ "$rgb" -le "$debris" ] && [ "$debris" -le "$autoplay" ] ||
+[ "$launch" -lt "$right" ] && [ "$right" -lt "$rgb" ] && [ "$rgb" -lt "$debris" ] && [ "$debris" -lt "$autoplay" ] ||
   { cat inputs.txt; fail "inputs out of order: launch $launch, right $right, rgb $rgb, debris $debris, autoplay $autoplay"; }
 [ "$rights" -ge 2 ] || fail "D held ~1 s gave $rights tick(s) of 'right'"
 for v in launch rgb debris autoplay; do

@@ -242,6 +242,7 @@ Exit runSession(SessionOptions& o) {
   std::uint64_t frames = 0;
   double uploadMs = 0.0, recordMs = 0.0, waitMs = 0.0;
   std::chrono::steady_clock::time_point firstFrame{}, lastFrame{};
+  const auto start = std::chrono::steady_clock::now();
   const std::string device = (*renderer)->device().name;
 
   struct Recorder final : frame::FrameSource {
@@ -331,7 +332,13 @@ Exit runSession(SessionOptions& o) {
       shotsLeft.erase(wanted);
     }
     const auto now = std::chrono::steady_clock::now();
-    if (frames == 0) firstFrame = now;
+    if (frames == 0) {
+      // Said once: the first frame can take seconds (a driver's first use of a kernel), and scripts that drive
+      // the window (the play test) wait for this line before they send keys.
+      firstFrame = now;
+      std::fprintf(stderr, "radiance: play: first frame shown after %.1f s\n",
+                   std::chrono::duration<double>(now - start).count());
+    }
     lastFrame = now;
     ++frames;
     const PresentTimes t = p.lastTimes();
@@ -341,7 +348,6 @@ Exit runSession(SessionOptions& o) {
     return success();
   };
 
-  const auto start = std::chrono::steady_clock::now();
   Status rendered = success();
   for (;;) {
     rendered = (*renderer)->renderFrames(recorder, options, sink);
