@@ -31,6 +31,14 @@ same_pixels() {
   ae=$(compare -metric AE "$1" "$2" null: 2>&1) || true
   [ "$ae" = "0" ] || fail "$1 and $2 differ in $ae pixels"
 }
+# Keys go only to a window that shows frames: one sent before the first frame (lavapipe's first use can take
+# seconds, more under ASan) waits in the queue with the next, and both would land on the same tick. play says when
+# its first frame is shown.
+first_frame() {
+  for _ in $(seq 1200); do grep -q "^radiance: play: first frame shown after " "$1" && break; sleep 0.1; done
+  grep -q "^radiance: play: first frame shown after " "$1" || { cat "$1"; fail "no first frame within 120 s ($1)"; }
+  sleep 0.5
+}
 silent_layers() {
   ! grep -q "Vulkan validation" "$1" || { grep "Vulkan validation" "$1" | head -5; fail "$1: validation messages"; }
   grep -q "validation messages: 0" "$1" || fail "$1: no 'validation messages: 0' summary"
@@ -83,11 +91,7 @@ export DISPLAY=$display
 game=$!
 wid=$(timeout 60 xdotool search --sync --name '^Radiance$' | head -1) || fail "no window appeared"
 xdotool windowfocus --sync "$wid" 2>/dev/null || true
-# Keys go only to a window that shows frames: one sent before the first frame (lavapipe's first use can take
-# seconds, more under ASan) waits in the queue with the next, and both would land on tick 0.
-for _ in $(seq 1200); do grep -q "^radiance: play: first frame shown after " keys.log && break; sleep 0.1; done
-grep -q "^radiance: play: first frame shown after " keys.log || { cat keys.log; fail "no first frame within 120 s"; }
-sleep 0.5
+first_frame keys.log
 key() { xdotool key --clearmodifiers "$@"; sleep 0.6; }
 key space
 xdotool keydown d; sleep 1.2; xdotool keyup d; sleep 0.4
@@ -169,7 +173,7 @@ ticks=$(grep -o '"ticks": [0-9]*' info.json | grep -o '[0-9]*$')
 "$radiance" play --trace keys.rtrace --quit-after-ticks "$ticks" --no-hud >watch.log 2>&1 &
 watcher=$!
 wid=$(timeout 60 xdotool search --sync --name 'watching' | head -1) || fail "no watch window"
-sleep 3
+first_frame watch.log
 xdotool windowfocus --sync "$wid" 2>/dev/null || true
 xdotool key --clearmodifiers End
 timeout 120 tail --pid=$watcher -f /dev/null || { kill $watcher; fail "watching did not end"; }
