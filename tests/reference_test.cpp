@@ -1,10 +1,13 @@
 // tests/reference_test.cpp — the deterministic benchmark's reference lists (tools/bench/reference.h): the text format
-// round-trips and refuses damage, the shipped quick list parses and names its settings, and a list applies only to
-// the settings and trace files it was made for; a changed hash is reported with its run and tick.
+// round-trips and refuses damage, the shipped quick list parses and names its settings, the lists made on a GPU cover
+// every run of their presets, and a list applies only to the settings and trace files it was made for; a changed hash
+// is reported with its run and tick.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <iterator>
+
+#include <fmt/format.h>
 
 #include "test_paths.h"
 #include "tools/bench/bench.h"
@@ -135,6 +138,54 @@ TEST(ReferenceCheck, ShippedListsParseAndCoverBench1) {
     ASSERT_EQ(l->traces.size(), 1u);
     EXPECT_EQ(l->traces[0].name, "bench_1");
     EXPECT_EQ(l->frames.size(), 400u);  // every 6th tick of 2400
+  }
+}
+
+// The lists made on a GPU (Default, RTX 5090, Extreme; all four runs) are too costly to remake in the tests, so
+// their shape is checked instead: each names its preset's settings, covers every run's grid of ticks once and in
+// order, and all of them name the same four trace files as one another, bench_1's being the file the quick list
+// (which the strict bench test ties to the real traces) was made from. A trace changed without its lists remade,
+// or a truncated or hand-edited list, fails here.
+ReferenceList shippedList(const Settings& s) {
+  std::ifstream in(referencePath(test::tracesDir(), s), std::ios::binary);
+  EXPECT_TRUE(in) << referencePath(test::tracesDir(), s);
+  auto l = parseReferenceList(std::string{std::istreambuf_iterator<char>(in), {}});
+  EXPECT_TRUE(l.ok()) << referencePath(test::tracesDir(), s) << ": " << (l.ok() ? "" : l.error().message);
+  return l.ok() ? *l : ReferenceList{};
+}
+
+TEST(ReferenceCheck, GpuMadeListsCoverEveryRunOfTheirPresets) {
+  const ReferenceList quick = shippedList(*presetSettings("quick"));
+  ASSERT_EQ(quick.traces.size(), 1u);
+  for (const char* preset : {"default", "rtx5090", "extreme"}) {
+    SCOPED_TRACE(preset);
+    const Settings s = *presetSettings(preset);
+    const ReferenceList l = shippedList(s);
+    EXPECT_EQ(l.width, s.width);
+    EXPECT_EQ(l.height, s.height);
+    EXPECT_EQ(l.debris, s.debris);
+    EXPECT_EQ(l.steps, s.steps);
+    EXPECT_EQ(l.shadowSteps, limits::kMaxShadowSteps);
+    EXPECT_EQ(l.frameStep, s.frameStep);
+    ASSERT_EQ(l.traces.size(), 4u);
+    for (std::uint32_t run = 1; run <= 4; ++run) {
+      EXPECT_EQ(l.traces[run - 1].run, run);
+      EXPECT_EQ(l.traces[run - 1].name, fmt::format("bench_{}", run));
+    }
+    EXPECT_EQ(l.traces[0].fileHash, quick.traces[0].fileHash) << "bench_1 is not the file the quick list was made from";
+    const ReferenceList first = shippedList(*presetSettings("default"));
+    for (std::size_t i = 0; i < l.traces.size() && i < first.traces.size(); ++i) {
+      EXPECT_EQ(l.traces[i].fileHash, first.traces[i].fileHash) << l.traces[i].name;
+    }
+    // Every (run, tick) of the grid, in order: run 1..4, ticks frameStep, 2 frameStep, ... 2400.
+    const std::uint32_t perRun = 2400 / s.frameStep;
+    ASSERT_EQ(l.frames.size(), 4u * perRun);
+    for (std::size_t i = 0; i < l.frames.size(); ++i) {
+      const std::uint32_t run = static_cast<std::uint32_t>(i / perRun) + 1;
+      const std::uint32_t tick = static_cast<std::uint32_t>(i % perRun + 1) * s.frameStep;
+      ASSERT_EQ(l.frames[i].run, run) << "frame line " << i;
+      ASSERT_EQ(l.frames[i].tick, tick) << "frame line " << i;
+    }
   }
 }
 
