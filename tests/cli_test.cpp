@@ -368,6 +368,16 @@ TEST_F(Cli, BenchRefusesBadSettingsBeforeRendering) {
   fs::copy_file(test::tracePath("bench_2.rtrace"), dir_ / "swapped" / "bench_1.rtrace");
   expectRefused(radiance("bench --preset quick --size 8x8 --backend cpu --traces " + path("swapped") + " -o " + path("b")),
                 2, "is not the canonical bench_1");
+  // A damaged reference list for a strict run's settings is refused before the run, not reported after it.
+  fs::create_directories(dir_ / "damaged" / "reference");
+  for (const char* name : {"bench_warmup.rtrace", "bench_1.rtrace"}) {
+    fs::copy_file(test::tracePath(name), dir_ / "damaged" / name);
+  }
+  const std::string list = slurp(fs::path(test::tracesDir()) / "reference" / "strict_24x14_debris80_steps72.hashes");
+  write("damaged/reference/strict_24x14_debris80_steps72.hashes", list.substr(0, list.size() / 2));
+  expectRefused(radiance("bench --preset quick --size 24x14 --mode strict --backend cpu --traces " + path("damaged") +
+                         " -o " + path("b")),
+                2, "is damaged");
   EXPECT_FALSE(fs::exists(path("b"))) << "a refused run leaves no output folder";
 }
 

@@ -203,6 +203,10 @@ Exit runBench(const BenchArgs& a) {
   if (!a.writeReference.empty()) {
     if (auto s = checkOutputFile(a.writeReference); !s) return report(s.error());
   }
+  const std::string traces = benchTracesDir(a.traces);
+  if (a.writeReference.empty()) {  // a generator replaces the list, so a damaged one does not stop it
+    if (auto s = bench::checkReferenceReadable(*settings, traces); !s) return report(s.error());
+  }
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
   bench::Environment env;
@@ -225,7 +229,6 @@ Exit runBench(const BenchArgs& a) {
   ProgressLine progress;
   auto interrupt = std::make_unique<InterruptWatch>();
   bench::RunHooks hooks{[&](const bench::Progress& p) { progress(p); }, interrupt->stop()};
-  const std::string traces = benchTracesDir(a.traces);
   auto result = bench::runBenchmark(*settings, traces, *renderer, *reference, hooks);
   interrupt.reset();
   progress.finish();

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -226,24 +227,42 @@ ReferenceCheck compareWithReference(const BenchResult& r, const ReferenceList& l
   return c;
 }
 
+namespace {
+
+// The list at `path`: nullopt when there is none, else what parsing it gave.
+std::optional<Result<ReferenceList>> readReferenceList(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  return parseReferenceList(std::string{std::istreambuf_iterator<char>(in), {}});
+}
+
+}  // namespace
+
+Status checkReferenceReadable(const Settings& s, const std::string& tracesDir) {
+  if (!hashesFrames(s)) return success();
+  const std::string path = referencePath(tracesDir, s);
+  auto list = readReferenceList(path);
+  if (!list || list->ok()) return success();
+  return badInput(fmt::format("the reference list {} is damaged ({}); restore it from the repository or remove it",
+                              path, list->error().message));
+}
+
 ReferenceCheck checkReference(const BenchResult& r, const std::string& tracesDir) {
   ReferenceCheck c;
   if (!hashesFrames(r.settings)) return c;
   c.path = referencePath(tracesDir, r.settings);
-  std::ifstream in(c.path, std::ios::binary);
-  if (!in) {
+  auto list = readReferenceList(c.path);
+  if (!list) {
     c.state = ReferenceCheck::State::NoList;
     c.reason = fmt::format("{}: not shipped", c.path);
     return c;
   }
-  const std::string text{std::istreambuf_iterator<char>(in), {}};
-  auto list = parseReferenceList(text);
-  if (!list) {
+  if (!*list) {
     c.state = ReferenceCheck::State::Damaged;
-    c.reason = fmt::format("{}: {}", c.path, list.error().message);
+    c.reason = fmt::format("{}: {}", c.path, list->error().message);
     return c;
   }
-  return compareWithReference(r, *list, c.path);
+  return compareWithReference(r, **list, c.path);
 }
 
 std::vector<std::string> referenceSummary(const BenchResult& r) {

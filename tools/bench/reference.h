@@ -95,6 +95,9 @@ struct ReferenceCheck {
 
 // The check of the result's frame hashes against `list` (found at `path`).
 ReferenceCheck compareWithReference(const BenchResult& r, const ReferenceList& list, const std::string& path);
+// Before a strict run: a list at the settings' path that does not parse is bad input (exit 2), found before anything
+// is measured rather than after the whole run. A missing list is fine (the run then says so).
+Status checkReferenceReadable(const Settings& s, const std::string& tracesDir);
 // Looks for the list of the result's settings under `tracesDir` and compares (NotStrict in fast mode).
 ReferenceCheck checkReference(const BenchResult& r, const std::string& tracesDir);
 
