@@ -114,9 +114,19 @@ TEST(AccuracySummary, TimesWithinTheSpreadAreNotRanked) {
   for (AccuracyPoint& p : r.points) {
     if (p.label == "steps 48") p.ms = spreadOf({160, 180, 240});  // IQR 170..210 overlaps the default's 197..199
   }
+  // 48 steps is invisible too but its time cannot be told from the default's: the verdict keeps the default (a
+  // draw of the noise must not move users off it) and names 48 as just as fast.
   EXPECT_EQ(knob(summarizeAccuracy(r), "steps").verdict,
-            "ray steps: 48 steps is within 0.5 levels of 1024 steps and invisible (99 % of pixels within one level), at "
-            "the default's time within the spread (180 ms against 198 ms)");
+            "ray steps: 72 steps is within 0.08 levels of 1024 steps and invisible (99 % of pixels within one level), and "
+            "it is the default; cheaper settings are not measurably faster (48 steps takes 180 ms, within the spread); "
+            "48 steps is as fast within the spread");
+  // Nor to a dearer setting: 1024 steps a hair faster than the default on a median, inside its spread.
+  for (AccuracyPoint& p : r.points) {
+    if (p.label == "steps 48") p.error.displayP99Levels = 5;  // out of the running: its error shows
+    if (p.label == "steps 1024") p.ms = spreadOf({190, 197, 205});
+  }
+  EXPECT_EQ(knob(summarizeAccuracy(r), "steps").verdict.rfind("ray steps: 72 steps is within", 0), 0u)
+      << knob(summarizeAccuracy(r), "steps").verdict;
   for (AccuracyPoint& p : r.points) {
     if (p.knob == "effects") p.ms = spreadOf({150, 160, 400});
   }
@@ -133,9 +143,11 @@ TEST(AccuracySummary, OneRoundTellsNothingApartAndSaysSo) {
   AccuracyReport r = test::syntheticSweep();
   for (AccuracyPoint& p : r.points) p.ms = spreadOf({p.ms.median});  // --repeats 1: one timed round, no spread
   const AccuracySummary s = summarizeAccuracy(r);
+  // One round gives a ratio but no spread: the verdict states the ratio and that it is not a measurement, never
+  // that the savings save nothing.
   EXPECT_EQ(knob(s, "effects").verdict,
-            "effects: the savings save nothing measurable here (160 ms against 400 ms, with too few rounds to tell "
-            "apart); every image identical to effects all");
+            "effects: with every saving a frame took 160 ms against the full workload's 400 ms (2.5x the speed), from "
+            "too few rounds to call it measured; every image identical to effects all");
   EXPECT_NE(knob(s, "debris").verdict.find("(with too few rounds to tell apart)"), std::string::npos) << knob(s, "debris").verdict;
   EXPECT_EQ(knob(s, "steps").verdict.find("within the spread"), std::string::npos) << knob(s, "steps").verdict;
 }

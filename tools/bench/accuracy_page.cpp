@@ -62,12 +62,16 @@ std::vector<std::size_t> knobOrder(const std::vector<AccuracyPoint>& points, con
   return out;
 }
 
+// The fastest setting whose error cannot be seen; but the default where it is invisible too and its time cannot be
+// told from that one's: a verdict must not send users from the default to another setting on a draw of the noise.
 std::optional<std::size_t> cheapestInvisible(const std::vector<AccuracyPoint>& points, const std::vector<std::size_t>& order) {
-  std::optional<std::size_t> best;
+  std::optional<std::size_t> best, byDefault;
   for (std::size_t i : order) {
     if (points[i].costOnly || !invisible(points[i].error)) continue;
     if (!best || points[i].ms.median < points[*best].ms.median) best = i;
+    if (points[i].isDefault && !byDefault) byDefault = i;
   }
+  if (best && byDefault && indistinguishable(points[*byDefault].ms, points[*best].ms)) return byDefault;
   return best;
 }
 
@@ -289,9 +293,14 @@ std::string effectsVerdict(const AccuracyReport& r, const KnobSummary& k) {
                                  ? "every image identical to effects all"
                                  : fmt::format("IMAGES DIFFER from effects all: {}", fmt::join(differing, ", "));
   if (!full || !all || full == all) return "effects: " + images;
+  if (!spreadsMeasured(all->ms, full->ms)) {  // a ratio from a single draw is no verdict, however large
+    return fmt::format("effects: with every saving a frame took {} against the full workload's {} ({:.1f}x the "
+                       "speed), from too few rounds to call it measured; {}",
+                       msText(all->ms.median), msText(full->ms.median), full->ms.median / all->ms.median, images);
+  }
   if (indistinguishable(all->ms, full->ms)) {
-    return fmt::format("effects: the savings save nothing measurable here ({} against {}, {}); {}",
-                       msText(all->ms.median), msText(full->ms.median), sameTimeWords(all->ms, full->ms), images);
+    return fmt::format("effects: the savings save nothing measurable here ({} against {}, within the spread); {}",
+                       msText(all->ms.median), msText(full->ms.median), images);
   }
   return fmt::format("effects: with every saving a frame takes {:.0f} % of the full workload's time ({} against {}, "
                      "{:.1f}x the speed); {}",
