@@ -39,6 +39,10 @@ inline constexpr std::uint32_t kDefaultHeight = 480;
 inline constexpr std::uint32_t kMaxWidth = 3840;     // 4K
 inline constexpr std::uint32_t kMaxHeight = 2160;
 
+// ---- The CPU reference's threads (`--threads`; 0: every core) ----------------------------------------------------
+// Beyond the largest machines' core counts more threads only oversubscribe: a bigger number is a typo.
+inline constexpr std::uint32_t kMaxCpuThreads = 1024;
+
 // ---- Debris ------------------------------------------------------------------------------------------------------
 inline constexpr std::uint32_t kDefaultDebrisCap = 80;
 inline constexpr std::uint32_t kMinDebrisCap = 8;

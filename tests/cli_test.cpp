@@ -73,6 +73,10 @@ TEST_F(Cli, BadUsageIsStatusTwo) {
   EXPECT_EQ(radiance("record --seed 1 --ticks 10 --level 6 -o x.rtrace").status, 2);
   EXPECT_EQ(radiance("record --seed 1 --ticks 10 --debris-cap 9000 -o x.rtrace").status, 2);
   EXPECT_EQ(radiance("trace").status, 2);
+  // The parser's own errors are one line in the house style, a repeated option named as such.
+  expectRefused(radiance("render --trace x.rtrace --threads 100000"), 2, "radiance: --threads: Value 100000 not in range 0 to 1024");
+  expectRefused(radiance("bench --preset quick --preset default"), 2, "radiance: --preset: given more than once");
+  expectRefused(radiance("render --trace x.rtrace --no-such-option"), 2, "radiance: The following argument was not expected");
 }
 
 TEST_F(Cli, UnreadableFilesAreStatusTwoWithAMessage) {

@@ -1,6 +1,7 @@
 // tools/main.cpp — `radiance <command> [options]`. Exit status: 0 ok, 1 check failed, 2 bad usage or input,
 // 3 environment (docs/RULES.md, "Exit statuses").
 #include <cstdio>
+#include <string>
 
 #include "cli.h"
 #include "tools/play/play.h"
@@ -14,6 +15,14 @@ int main(int argc, char** argv) {
                "radiance"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", std::string("radiance ") + RADIANCE_VERSION);
+  // Parse errors read like every other error: one line, "radiance: ...", with where to look.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    std::string message = e.what();
+    if (const auto at = message.find(": At Most 1 required but received"); at != std::string::npos) {
+      message = message.substr(0, at) + ": given more than once";
+    }
+    return "radiance: " + message + " (--help lists the options)\n";
+  });
   cli::Runner run;
   cli::addRecordCommand(app, run);
   cli::addTraceCommands(app, run);

@@ -24,7 +24,9 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic; the CPU reference always renders strict)")
       ->check(CLI::IsMember({"strict", "fast"}))
       ->capture_default_str();
-  cmd->add_option("--threads", a.threads, "CPU threads (0: every core)")->capture_default_str();
+  cmd->add_option("--threads", a.threads, fmt::format("CPU threads, 0..{} (0: every core)", limits::kMaxCpuThreads))
+      ->check(CLI::Range(0u, limits::kMaxCpuThreads))
+      ->capture_default_str();
   cmd->add_option("--effects", a.effects, "needed (skip work that cannot change a bit of the frame) or all (disables "
                                          "every saving: the full reference workload); the images are identical")
       ->check(CLI::IsMember({"needed", "all"}))
