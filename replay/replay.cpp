@@ -290,6 +290,7 @@ DiffReport diff(const Trace& a, const Trace& b) {
   auto note = [&](const char* field, const auto& x, const auto& y) {
     if (x != y) r.metadataDifferences.push_back(fmt::format("{}: {} vs {}", field, x, y));
   };
+  if (a.meta.name != b.meta.name) r.namesDiffer = fmt::format("\"{}\" vs \"{}\"", a.meta.name, b.meta.name);
   note("seed", a.meta.seed, b.meta.seed);
   note("level", a.meta.level, b.meta.level);
   note("debris_cap", a.meta.debrisCap, b.meta.debrisCap);

@@ -156,6 +156,9 @@ sim::State stateFromStart(const Trace& trace, std::uint32_t tick);
 
 struct DiffReport {
   std::vector<std::string> metadataDifferences;
+  // The name: a label, reported but not a difference (a re-recording of the same game under another name is the same
+  // game).
+  std::optional<std::string> namesDiffer;
   std::optional<std::uint32_t> firstInputDifference;  // first tick whose inputs differ
   std::optional<Divergence> divergence;  // first tick whose recorded hashes differ
   // The first timed render-setting change that differs ("tick 900: brightness 2 vs no change"): the states stay

@@ -133,6 +133,13 @@ TEST_F(Cli, DiffExitStatusAndReport) {
   write("nudge.script", "300 left 5\n301 split\n");
   ASSERT_EQ(radiance("record --seed 5 --ticks 600 --autoplay --script " + path("nudge.script") + " -o " + path("b.rtrace")).status, 0);
   EXPECT_EQ(radiance("trace diff " + path("a.rtrace") + " " + path("same.rtrace")).status, 0);
+  // Another name is the same game under another label: said, and still identical.
+  ASSERT_EQ(radiance("record --seed 5 --ticks 600 --autoplay --name other -o " + path("renamed.rtrace")).status, 0);
+  const Outcome renamed = radiance("trace diff " + path("a.rtrace") + " " + path("renamed.rtrace"));
+  EXPECT_EQ(renamed.status, 0) << renamed.out;
+  EXPECT_NE(renamed.out.find("names differ: "), std::string::npos) << renamed.out;
+  EXPECT_NE(renamed.out.find("\"other\""), std::string::npos) << renamed.out;
+  EXPECT_NE(renamed.out.find("identical: 600 ticks"), std::string::npos) << renamed.out;
   const Outcome d = radiance("trace diff " + path("a.rtrace") + " " + path("b.rtrace"));
   EXPECT_EQ(d.status, 1);
   EXPECT_NE(d.out.find("inputs first differ at tick 300"), std::string::npos) << d.out;

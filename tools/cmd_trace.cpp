@@ -138,6 +138,7 @@ Exit runDiff(const std::string& pathA, const std::string& pathB) {
   auto b = replay::readTraceFile(pathB);
   if (!b) return report(b.error());
   const replay::DiffReport d = replay::diff(*a, *b);
+  if (d.namesDiffer) fmt::print("names differ: {} (a label: not compared)\n", *d.namesDiffer);
   for (const std::string& m : d.metadataDifferences) fmt::print("metadata differs: {}\n", m);
   if (d.firstInputDifference) fmt::print("inputs first differ at tick {}\n", *d.firstInputDifference);
   if (d.divergence) fmt::print("state: {}\n", replay::describe(*d.divergence));
