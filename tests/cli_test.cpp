@@ -327,6 +327,12 @@ TEST_F(Cli, ScorePrintsTheSpecJson) {
   EXPECT_EQ(j.at("samples").get<int>(), 5);
   EXPECT_EQ(j.at("cleaned_avg_fps").get<double>(), 10.0);
   EXPECT_EQ(j.at("outliers"), nlohmann::json::array({2}));
+  // No gpu_ms column: no GPU times, so null rather than a measured-looking 0.
+  EXPECT_TRUE(j.at("overall").at("gpu_ms_p50").is_null()) << j.at("overall");
+  write("g.csv", "time_s,fps,gpu_ms,bricks,debris,balls\n0.1,10,12.5,0,0,1\n0.2,10,12.5,0,0,1\n");
+  const Outcome g = radiance("score --telemetry " + path("g.csv") + " --size 64x64 --json");
+  ASSERT_EQ(g.status, 0) << g.err;
+  EXPECT_EQ(nlohmann::json::parse(g.out).at("overall").at("gpu_ms_p50").get<double>(), 12.5);
 }
 
 TEST_F(Cli, ScoreRefusesMalformedTelemetryWithStatusTwo) {

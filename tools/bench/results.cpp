@@ -33,6 +33,10 @@ json statsJson(const Stats& s, bool passes) {
             {"cleaned_max_fps", s.cleanedMaxFps}, {"low_1pct_fps", s.low1Fps}, {"low_0_1pct_fps", s.low01Fps},
             {"gpu_ms_p50", s.gpuMsP50}, {"gpu_ms_p95", s.gpuMsP95}, {"gpu_ms_p99", s.gpuMsP99}};
   if (passes) j["pass_ms_p50"] = frame::byPassName(s.passMsP50);
+  // A frame never takes 0 ms: all zero means the samples carried no times (a telemetry CSV without gpu_ms).
+  if (s.gpuMsP99 <= 0.0) {
+    for (const char* key : {"gpu_ms_p50", "gpu_ms_p95", "gpu_ms_p99"}) j[key] = nullptr;
+  }
   return j;
 }
 
