@@ -310,7 +310,7 @@ void addBenchCommands(CLI::App& app, Runner& run) {
   CLI::App* cmd = app.add_subcommand(
       "bench", "The benchmark: warm-up, 1 or 4 measured runs of the canonical traces, score, JSON + CSV + HTML report");
   cmd->add_option("--preset", args->preset, "default (480p, 80 debris), rtx5090 (720p), extreme (1080p, 640 debris, "
-                                            "every 6th tick) or quick (96x54, about two minutes on lavapipe)")
+                                            "every 6th tick) or quick (96x54, about three minutes on lavapipe with 2 cores)")
       ->capture_default_str();
   cmd->add_option("--size", args->size, "Override the preset's size: WxH or 480p, 720p, 1080p, 2.5k, 4k");
   cmd->add_option("--debris", args->debris, fmt::format("Override the debris cap: 0 or {}..{}", limits::kMinDebrisCap,
@@ -332,7 +332,9 @@ void addBenchCommands(CLI::App& app, Runner& run) {
                                               "engine skips work that cannot change a bit; the result says which)")
       ->check(CLI::IsMember({"all", "needed"}))
       ->capture_default_str();
-  cmd->add_option("--traces", args->traces, "Directory holding bench_warmup.rtrace and bench_1..4.rtrace")->capture_default_str();
+  cmd->add_option("--traces", args->traces, "Directory holding bench_warmup.rtrace, bench_1..4.rtrace and reference/ "
+                                           "(default: ./traces, else the source tree's traces/)")
+      ->capture_default_str();
   cmd->add_option("--write-reference", args->writeReference,
                   "Strict mode: write every frame's hashes as a reference list to FILE (the GPU's cross-checked on "
                   "the CPU reference, one frame in 50); ships as traces/reference/strict_<W>x<H>_debris<D>_steps<S>.hashes");
