@@ -76,6 +76,7 @@ TEST_F(Cli, BadUsageIsStatusTwo) {
   // The parser's own errors are one line in the house style, a repeated option named as such.
   expectRefused(radiance("render --trace x.rtrace --threads 100000"), 2, "radiance: --threads: Value 100000 not in range 0 to 1024");
   expectRefused(radiance("bench --preset quick --preset default"), 2, "radiance: --preset: given more than once");
+  expectRefused(radiance("render --trace x.rtrace --profile-repeats 3"), 2, "radiance: --profile-repeats requires --profile");
   expectRefused(radiance("render --trace x.rtrace --no-such-option"), 2, "radiance: The following argument was not expected");
 }
 
