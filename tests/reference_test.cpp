@@ -121,31 +121,7 @@ TEST(ReferenceCheck, FastModeHashesNothingAndLooksForNoList) {
   EXPECT_TRUE(referenceSummary(r).empty());
 }
 
-TEST(ReferenceCheck, ShippedListsParseAndCoverBench1) {
-  for (const char* size : {"96x54", "24x14"}) {  // the quick preset, and its size in the tests
-    Settings s = *presetSettings("quick");
-    const frame::Size wh = *frame::parseSize(size);
-    s.width = wh.width;
-    s.height = wh.height;
-    std::ifstream in(referencePath(test::tracesDir(), s), std::ios::binary);
-    ASSERT_TRUE(in) << referencePath(test::tracesDir(), s);
-    auto l = parseReferenceList(std::string{std::istreambuf_iterator<char>(in), {}});
-    ASSERT_TRUE(l.ok()) << l.error().message;
-    EXPECT_EQ(l->width, wh.width);
-    EXPECT_EQ(l->height, wh.height);
-    EXPECT_EQ(l->debris, 80u);
-    EXPECT_EQ(l->steps, 72u);
-    ASSERT_EQ(l->traces.size(), 1u);
-    EXPECT_EQ(l->traces[0].name, "bench_1");
-    EXPECT_EQ(l->frames.size(), 400u);  // every 6th tick of 2400
-  }
-}
-
-// The lists made on a GPU (Default, RTX 5090, Extreme; all four runs) are too costly to remake in the tests, so
-// their shape is checked instead: each names its preset's settings, covers every run's grid of ticks once and in
-// order, and all of them name the same four trace files as one another, bench_1's being the file the quick list
-// (which the strict bench test ties to the real traces) was made from. A trace changed without its lists remade,
-// or a truncated or hand-edited list, fails here.
+// The shipped list for `s`'s settings (an empty one, the test failed, when it is missing or does not parse).
 ReferenceList shippedList(const Settings& s) {
   std::ifstream in(referencePath(test::tracesDir(), s), std::ios::binary);
   EXPECT_TRUE(in) << referencePath(test::tracesDir(), s);
@@ -154,9 +130,33 @@ ReferenceList shippedList(const Settings& s) {
   return l.ok() ? *l : ReferenceList{};
 }
 
+TEST(ReferenceCheck, ShippedListsParseAndCoverBench1) {
+  for (const char* size : {"96x54", "24x14"}) {  // the quick preset, and its size in the tests
+    Settings s = *presetSettings("quick");
+    const frame::Size wh = *frame::parseSize(size);
+    s.width = wh.width;
+    s.height = wh.height;
+    const ReferenceList l = shippedList(s);
+    ASSERT_FALSE(::testing::Test::HasFailure()) << "the list is missing or does not parse";
+    EXPECT_EQ(l.width, wh.width);
+    EXPECT_EQ(l.height, wh.height);
+    EXPECT_EQ(l.debris, 80u);
+    EXPECT_EQ(l.steps, 72u);
+    ASSERT_EQ(l.traces.size(), 1u);
+    EXPECT_EQ(l.traces[0].name, "bench_1");
+    EXPECT_EQ(l.frames.size(), 400u);  // every 6th tick of 2400
+  }
+}
+
+// The lists made on a GPU (Default, RTX 5090, Extreme; all four runs) are too costly to remake in the tests, so
+// their shape is checked instead: each names its preset's settings, covers every run's grid of ticks once and in
+// order, and all of them name the same four trace files as one another, bench_1's being the file the quick list
+// (which the strict bench test ties to the real traces) was made from. A trace changed without its lists remade,
+// or a truncated or hand-edited list, fails here.
 TEST(ReferenceCheck, GpuMadeListsCoverEveryRunOfTheirPresets) {
   const ReferenceList quick = shippedList(*presetSettings("quick"));
   ASSERT_EQ(quick.traces.size(), 1u);
+  const ReferenceList first = shippedList(*presetSettings("default"));  // the others must name its four files
   for (const char* preset : {"default", "rtx5090", "extreme"}) {
     SCOPED_TRACE(preset);
     const Settings s = *presetSettings(preset);
@@ -173,7 +173,6 @@ TEST(ReferenceCheck, GpuMadeListsCoverEveryRunOfTheirPresets) {
       EXPECT_EQ(l.traces[run - 1].name, fmt::format("bench_{}", run));
     }
     EXPECT_EQ(l.traces[0].fileHash, quick.traces[0].fileHash) << "bench_1 is not the file the quick list was made from";
-    const ReferenceList first = shippedList(*presetSettings("default"));
     for (std::size_t i = 0; i < l.traces.size() && i < first.traces.size(); ++i) {
       EXPECT_EQ(l.traces[i].fileHash, first.traces[i].fileHash) << l.traces[i].name;
     }

@@ -255,8 +255,9 @@ void addRenderCommand(CLI::App& app, Runner& run) {
   addBackendOptions(cmd, args->render);
   cmd->add_flag("--diagnostics", args->diagnostics, "Also write depth, material and march-step heat-map images");
   cmd->add_flag("--no-exr", args->noExr, "Skip the OpenEXR files (PNG and JSON only)");
-  CLI::Option* profile = cmd->add_flag("--profile", args->profile, "Time every pass and every stage of the render kernel, count each stage's "
-                "work; print a table per frame and add it to render.json (see docs/PERFORMANCE.md)");
+  CLI::Option* profile = cmd->add_flag("--profile", args->profile,
+                                       "Time every pass and every stage of the render kernel, count each stage's "
+                                       "work; print a table per frame and add it to render.json (see docs/PERFORMANCE.md)");
   cmd->add_option("--profile-repeats", args->profileRepeats, "With --profile: renders per truncated kernel (the fastest counts)")
       ->check(CLI::Range(1u, limits::kMaxProfileRepeats))
       ->needs(profile)  // alone it would change nothing, silently

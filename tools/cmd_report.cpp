@@ -185,9 +185,7 @@ void addReportCommand(CLI::App& app, Runner& run) {
     cmd->add_option("--device", a->device, "GPU device: index, name or UUID (see `radiance devices`)");
     cmd->add_option("--mode", a->mode, "Render the local GPU in this mode instead of the report's (strict or fast)")
         ->check(CLI::IsMember({"strict", "fast"}));
-    cmd->add_option("--threads", a->threads,
-                    fmt::format("CPU reference threads, 0..{} (0: every core)", limits::kMaxCpuThreads))
-        ->check(CLI::Range(0u, limits::kMaxCpuThreads));
+    addThreadsOption(cmd, a->threads, "CPU reference threads");
     cmd->add_option("-o,--output", a->output, "Write check.html (one offline page) into this directory");
     cmd->callback([&run, a] { run = [a] { return runCheck(*a); }; });
   }

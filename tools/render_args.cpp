@@ -24,9 +24,7 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic; the CPU reference always renders strict)")
       ->check(CLI::IsMember({"strict", "fast"}))
       ->capture_default_str();
-  cmd->add_option("--threads", a.threads, fmt::format("CPU threads, 0..{} (0: every core)", limits::kMaxCpuThreads))
-      ->check(CLI::Range(0u, limits::kMaxCpuThreads))
-      ->capture_default_str();
+  addThreadsOption(cmd, a.threads, "CPU threads");
   cmd->add_option("--effects", a.effects, "needed (skip work that cannot change a bit of the frame) or all (disables "
                                          "every saving: the full reference workload); the images are identical")
       ->check(CLI::IsMember({"needed", "all"}))
@@ -35,6 +33,12 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
                   fmt::format("Re-simulate the trace's inputs with this debris cap ({}..{}); balls and bricks play out "
                               "the same", limits::kMinDebrisCap, limits::kMaxDebrisCap))
       ->check(CLI::Range(limits::kMinDebrisCap, limits::kMaxDebrisCap));
+}
+
+void addThreadsOption(CLI::App* cmd, unsigned& threads, const std::string& what) {
+  cmd->add_option("--threads", threads, fmt::format("{}, 0..{} (0: every core)", what, limits::kMaxCpuThreads))
+      ->check(CLI::Range(0u, limits::kMaxCpuThreads))
+      ->capture_default_str();
 }
 
 void addBackendOptions(CLI::App* cmd, RenderArgs& a) {

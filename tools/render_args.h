@@ -30,6 +30,8 @@ struct RenderArgs {
 // Registers --trace, --frames, --size, --steps, --shadow-steps, --hit-epsilon, --mode and --threads.
 void addRenderOptions(CLI::App* cmd, RenderArgs& args);
 void addBackendOptions(CLI::App* cmd, RenderArgs& args);  // --backend, --device, --workgroup
+// --threads for the CPU reference: 0 (every core) to limits::kMaxCpuThreads.
+void addThreadsOption(CLI::App* cmd, unsigned& threads, const std::string& what);
 void addWorkgroupOption(CLI::App* cmd, std::string& workgroup);
 
 struct RenderJob {
