@@ -11,6 +11,7 @@
 #include <charconv>
 
 #include "base/check.h"
+#include "base/text.h"
 #include "shade/shapes.h"
 
 namespace rad::frame {
@@ -101,7 +102,8 @@ Result<FrameSet> parseFrames(std::string_view spec, std::uint32_t lastTick) {
   return set;
 }
 
-Result<Size> parseSize(std::string_view spec) {
+Result<Size> parseSize(std::string_view typed) {
+  const std::string spec = lowercase(typed);  // "1080P" and "1920X1080" mean what they say
   struct Preset {
     const char* name;
     Size size;
@@ -111,10 +113,11 @@ Result<Size> parseSize(std::string_view spec) {
   for (const Preset& p : kPresets) {
     if (spec == p.name) return p.size;
   }
-  const std::size_t x = spec.find('x');
+  const std::string_view text = spec;
+  const std::size_t x = text.find('x');
   Size s{};
-  if (x == std::string_view::npos || !parseU32(spec.substr(0, x), s.width) || !parseU32(spec.substr(x + 1), s.height)) {
-    return badInput(fmt::format("bad size '{}': expected WxH or one of 480p, 720p, 1080p, 2.5k, 4k", spec));
+  if (x == std::string_view::npos || !parseU32(text.substr(0, x), s.width) || !parseU32(text.substr(x + 1), s.height)) {
+    return badInput(fmt::format("bad size '{}': expected WxH or one of 480p, 720p, 1080p, 2.5k, 4k", typed));
   }
   if (s.width < 1 || s.height < 1 || s.width > kMaxWidth || s.height > kMaxHeight) {
     return badInput(fmt::format("size {}x{} is outside 1x1..{}x{}", s.width, s.height, kMaxWidth, kMaxHeight));

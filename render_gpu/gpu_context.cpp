@@ -6,6 +6,8 @@
 //   Buffers .......... host-visible coherent storage buffers, persistently mapped
 #include "gpu_context.h"
 
+#include "base/text.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -229,11 +231,6 @@ Result<std::vector<VkPhysicalDevice>> physicalDevices(VkInstance instance) {
   return devices;
 }
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 // ---- Choice ------------------------------------------------------------------------------------------------------
 
 Result<std::uint32_t> chooseDevice(const std::vector<DeviceInfo>& devices, const std::string& spec) {
@@ -251,13 +248,13 @@ Result<std::uint32_t> chooseDevice(const std::vector<DeviceInfo>& devices, const
     if (index < devices.size()) return index;
     return badInput(fmt::format("no Vulkan device {} (there are {}; see `radiance devices`)", index, devices.size()));
   }
-  std::string uuid = lower(spec);
+  std::string uuid = lowercase(spec);
   uuid.erase(std::remove(uuid.begin(), uuid.end(), '-'), uuid.end());
   for (const DeviceInfo& d : devices) {
     if (d.uuid == uuid) return d.index;
   }
   for (const DeviceInfo& d : devices) {
-    if (lower(d.name).find(lower(spec)) != std::string::npos) return d.index;
+    if (lowercase(d.name).find(lowercase(spec)) != std::string::npos) return d.index;
   }
   return badInput(fmt::format("no Vulkan device matches '{}' (by index, UUID or name; see `radiance devices`)", spec));
 }

@@ -353,6 +353,9 @@ TEST(Presets, MatchTheSpec) {
   EXPECT_EQ(x->width, 1920u);
   EXPECT_EQ(x->debris, 640u);
   EXPECT_FALSE(presetSettings("ultra").ok());
+  // Names are typed by people: any case gives the preset under its own name.
+  for (const char* typed : {"EXTREME", "Extreme", "rtx 5090", "Quick"}) EXPECT_TRUE(presetSettings(typed).ok()) << typed;
+  EXPECT_EQ(presetSettings("EXTREME")->preset, "extreme");
   Settings s = *d;
   s.runs = 3;
   EXPECT_FALSE(checkSettings(s).ok());

@@ -547,6 +547,8 @@ TEST(Frames, ParsesRangesAndRefusesNonsense) {
   EXPECT_EQ(frame::parseSize("480p")->width, 854u);
   EXPECT_EQ(frame::parseSize("4k")->height, 2160u);
   EXPECT_EQ(frame::parseSize("3x7")->height, 7u);
+  EXPECT_EQ(frame::parseSize("1080P")->width, 1920u);  // sizes are typed by people: any case
+  EXPECT_EQ(frame::parseSize("640X360")->height, 360u);
   for (const char* bad : {"0x5", "5x0", "4000x100", "x", "12", "axb"}) EXPECT_FALSE(frame::parseSize(bad).ok()) << bad;
 }
 

@@ -15,6 +15,7 @@
 
 #include "bench.h"
 #include "render_with_hooks.h"
+#include "base/text.h"
 
 namespace rad::bench {
 
@@ -39,7 +40,7 @@ Settings make(const char* name, std::uint32_t w, std::uint32_t h, std::uint32_t 
 }
 
 // Default and "RTX 5090" render every tick; Extreme renders one frame per 0.1 s sample (it is 20x the work of
-// Default per frame). The quick preset is sized to finish in about two minutes on 2 cores with lavapipe.
+// Default per frame). The quick preset is sized to finish in about three minutes on 2 cores with lavapipe.
 const Preset kPresets[] = {
     {"default", "Default", make("default", limits::kDefaultWidth, limits::kDefaultHeight, limits::kDefaultDebrisCap, 1)},
     {"rtx5090", "RTX 5090", make("rtx5090", 1280, 720, limits::kDefaultDebrisCap, 1)},
@@ -50,8 +51,9 @@ const Preset kPresets[] = {
 }  // namespace
 
 Result<Settings> presetSettings(std::string_view name) {
+  const std::string typed = lowercase(name);  // "Extreme", "EXTREME" and "rtx 5090" name their presets too
   for (const Preset& p : kPresets) {
-    if (name == p.name || name == p.alias) return p.settings;
+    if (typed == p.name || typed == lowercase(p.alias)) return p.settings;
   }
   return badInput(fmt::format("unknown preset '{}': choose default, rtx5090 (\"RTX 5090\"), extreme or quick", name));
 }
