@@ -201,6 +201,11 @@ TEST_F(Cli, UnwritableOutputFoldersAreBadInputNotACrash) {
                 "/proc/x: cannot create output directory");
   expectRefused(radiance("render --trace " + trace + " --frames 10 --size 16x9 -o /proc/x"), 2,
                 "/proc/x: cannot create output directory");
+  // The message says why: here a file stands where a folder of the path must go.
+  const fs::path file = dir_ / "a_file";
+  std::ofstream(file) << "x";
+  expectRefused(radiance("render --trace " + trace + " --frames 10 --size 16x9 -o " + (file / "out").string()), 2,
+                file.string() + " is a file, not a folder");
 }
 
 // /proc is a folder that takes no new file, even for root: what a read-only mount looks like to a command. Each is

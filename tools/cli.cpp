@@ -57,6 +57,18 @@ Status takesFiles(const std::filesystem::path& dir, const std::string& shown) {
   return success();
 }
 
+// Why a folder could not be made: the system's reason, or the file that stands where a folder of the path must go.
+std::string whyNoDirectory(const std::string& dir, std::error_code ec) {
+  std::error_code ignored;
+  for (std::filesystem::path p = folderPath(dir); !p.empty(); p = p.parent_path()) {
+    if (std::filesystem::exists(p, ignored) && !std::filesystem::is_directory(p, ignored)) {
+      return fmt::format("{} is a file, not a folder", p.string());
+    }
+    if (p == p.root_path()) break;
+  }
+  return ec ? ec.message() : "it is not a folder";
+}
+
 }  // namespace
 
 Result<OutputDirectory> makeOutputDirectory(const std::string& dir) {
@@ -68,7 +80,7 @@ Result<OutputDirectory> makeOutputDirectory(const std::string& dir) {
     if (p == p.root_path()) break;
   }
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) return badInput(fmt::format("{}: cannot create output directory", dir));
+  if (ec || !std::filesystem::is_directory(dir)) return badInput(fmt::format("{}: cannot create output directory ({})", dir, whyNoDirectory(dir, ec)));
   OutputDirectory out(dir, firstMissing.string());
   if (auto s = takesFiles(dir, dir); !s) return s.error();
   return out;
