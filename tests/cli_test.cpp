@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "replay/replay.h"
 #include "test_paths.h"
@@ -59,10 +60,21 @@ void expectRefused(const Outcome& r, int status, const std::string& text) {
 
 TEST_F(Cli, HelpOnEveryCommand) {
   for (const char* cmd : {"", "record", "trace", "trace info", "trace verify", "trace dump", "trace diff",
-                          "render", "validate", "devices", "bench", "score"}) {
+                          "render", "validate", "devices", "bench", "score", "bench score", "accuracy", "play",
+                          "report", "report create", "report check", "report show"}) {
     const Outcome r = radiance(std::string(cmd) + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
+    // What an option takes reads in words: no CLI11 type names ("UINT:UINT in [1 - 1024]", "TEXT:{strict,fast}").
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);) {
+      const std::string opts = line.substr(0, std::min<std::size_t>(line.size(), 30));  // the column before the text
+      for (const char* typeName : {"UINT", "TEXT", "FLOAT", "VALUE"}) EXPECT_EQ(opts.find(typeName), std::string::npos) << cmd << ": " << line;
+    }
+  }
+  const Outcome render = radiance("render --help");
+  for (const char* shown : {"--trace FILE REQUIRED", "--steps N ", "--mode {strict,fast}=strict", "-o,--output PATH"}) {
+    EXPECT_NE(render.out.find(shown), std::string::npos) << shown << " in " << render.out;
   }
 }
 
