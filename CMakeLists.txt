@@ -38,10 +38,11 @@ if(RADIANCE_SANITIZE)
 endif()
 # Recorded into every trace so a bug report says exactly which build produced it.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+string(JOIN " " _build_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} -ffp-contract=off)  # no empty parts
 target_compile_definitions(radiance_flags INTERFACE
   RADIANCE_VERSION="${PROJECT_VERSION}"
   RADIANCE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  RADIANCE_BUILD_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} -ffp-contract=off")
+  RADIANCE_BUILD_FLAGS="${_build_flags}")
 
 find_package(glm REQUIRED)
 find_package(fmt REQUIRED)
