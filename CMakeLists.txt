@@ -38,7 +38,8 @@ if(RADIANCE_SANITIZE)
 endif()
 # Recorded into every trace so a bug report says exactly which build produced it.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
-string(JOIN " " _build_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} -ffp-contract=off)  # no empty parts
+string(JOIN " " _build_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} -ffp-contract=off)
+string(STRIP "${_build_flags}" _build_flags)  # no leading space where CMAKE_CXX_FLAGS is empty or starts with one
 target_compile_definitions(radiance_flags INTERFACE
   RADIANCE_VERSION="${PROJECT_VERSION}"
   RADIANCE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"

@@ -103,7 +103,8 @@ Result<FrameSet> parseFrames(std::string_view spec, std::uint32_t lastTick) {
 }
 
 Result<Size> parseSize(std::string_view typed) {
-  const std::string spec = lowercase(typed);  // "1080P" and "1920X1080" mean what they say
+  const std::string lower = lowercase(typed);  // "1080P" and "1920X1080" mean what they say
+  const std::string_view spec = lower;
   struct Preset {
     const char* name;
     Size size;
@@ -113,10 +114,9 @@ Result<Size> parseSize(std::string_view typed) {
   for (const Preset& p : kPresets) {
     if (spec == p.name) return p.size;
   }
-  const std::string_view text = spec;
-  const std::size_t x = text.find('x');
+  const std::size_t x = spec.find('x');
   Size s{};
-  if (x == std::string_view::npos || !parseU32(text.substr(0, x), s.width) || !parseU32(text.substr(x + 1), s.height)) {
+  if (x == std::string_view::npos || !parseU32(spec.substr(0, x), s.width) || !parseU32(spec.substr(x + 1), s.height)) {
     return badInput(fmt::format("bad size '{}': expected WxH or one of 480p, 720p, 1080p, 2.5k, 4k", typed));
   }
   if (s.width < 1 || s.height < 1 || s.width > kMaxWidth || s.height > kMaxHeight) {

@@ -248,13 +248,14 @@ Result<std::uint32_t> chooseDevice(const std::vector<DeviceInfo>& devices, const
     if (index < devices.size()) return index;
     return badInput(fmt::format("no Vulkan device {} (there are {}; see `radiance devices`)", index, devices.size()));
   }
-  std::string uuid = lowercase(spec);
+  const std::string wanted = lowercase(spec);
+  std::string uuid = wanted;
   uuid.erase(std::remove(uuid.begin(), uuid.end(), '-'), uuid.end());
   for (const DeviceInfo& d : devices) {
     if (d.uuid == uuid) return d.index;
   }
   for (const DeviceInfo& d : devices) {
-    if (lowercase(d.name).find(lowercase(spec)) != std::string::npos) return d.index;
+    if (lowercase(d.name).find(wanted) != std::string::npos) return d.index;
   }
   return badInput(fmt::format("no Vulkan device matches '{}' (by index, UUID or name; see `radiance devices`)", spec));
 }

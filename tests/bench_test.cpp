@@ -354,8 +354,13 @@ TEST(Presets, MatchTheSpec) {
   EXPECT_EQ(x->debris, 640u);
   EXPECT_FALSE(presetSettings("ultra").ok());
   // Names are typed by people: any case gives the preset under its own name.
-  for (const char* typed : {"EXTREME", "Extreme", "rtx 5090", "Quick"}) EXPECT_TRUE(presetSettings(typed).ok()) << typed;
-  EXPECT_EQ(presetSettings("EXTREME")->preset, "extreme");
+  const std::pair<const char*, const char*> typed[] = {
+      {"EXTREME", "extreme"}, {"rtx 5090", "rtx5090"}, {"RTX5090", "rtx5090"}, {"DEFAULT", "default"}, {"qUICK", "quick"}};
+  for (const auto& [name, preset] : typed) {
+    auto p = presetSettings(name);
+    ASSERT_TRUE(p.ok()) << name;
+    EXPECT_EQ(p->preset, preset) << name;
+  }
   Settings s = *d;
   s.runs = 3;
   EXPECT_FALSE(checkSettings(s).ok());

@@ -60,20 +60,20 @@ void expectRefused(const Outcome& r, int status, const std::string& text) {
 
 TEST_F(Cli, HelpOnEveryCommand) {
   for (const char* cmd : {"", "record", "trace", "trace info", "trace verify", "trace dump", "trace diff",
-                          "render", "validate", "devices", "bench", "score", "bench score", "accuracy", "play",
-                          "report", "report create", "report check", "report show"}) {
+                          "render", "validate", "devices", "bench", "score", "accuracy", "play", "report",
+                          "report create", "report check", "report info"}) {
     const Outcome r = radiance(std::string(cmd) + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
-    EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
+    EXPECT_NE(r.out.find("Usage: radiance " + std::string(cmd)), std::string::npos) << cmd;  // its own help
     // What an option takes reads in words: no CLI11 type names ("UINT:UINT in [1 - 1024]", "TEXT:{strict,fast}").
     std::istringstream lines(r.out);
     for (std::string line; std::getline(lines, line);) {
-      const std::string opts = line.substr(0, std::min<std::size_t>(line.size(), 30));  // the column before the text
+      const std::string opts = line.substr(0, line.find("  ", 2));  // the option column, up to its text
       for (const char* typeName : {"UINT", "TEXT", "FLOAT", "VALUE"}) EXPECT_EQ(opts.find(typeName), std::string::npos) << cmd << ": " << line;
     }
   }
   const Outcome render = radiance("render --help");
-  for (const char* shown : {"--trace FILE REQUIRED", "--steps N ", "--mode {strict,fast}=strict", "-o,--output PATH"}) {
+  for (const char* shown : {"--trace FILE REQUIRED", "--steps N ", "--mode {strict,fast}=strict", "-o,--output DIR", "--profile-repeats N (1..9)"}) {
     EXPECT_NE(render.out.find(shown), std::string::npos) << shown << " in " << render.out;
   }
 }
@@ -217,7 +217,7 @@ TEST_F(Cli, UnwritableOutputFoldersAreBadInputNotACrash) {
   const fs::path file = dir_ / "a_file";
   std::ofstream(file) << "x";
   expectRefused(radiance("render --trace " + trace + " --frames 10 --size 16x9 -o " + (file / "out").string()), 2,
-                file.string() + " is a file, not a folder");
+                file.string() + " is not a folder");
 }
 
 // /proc is a folder that takes no new file, even for root: what a read-only mount looks like to a command. Each is

@@ -57,30 +57,29 @@ Status takesFiles(const std::filesystem::path& dir, const std::string& shown) {
   return success();
 }
 
-// Why a folder could not be made: the system's reason, or the file that stands where a folder of the path must go.
-std::string whyNoDirectory(const std::string& dir, std::error_code ec) {
-  std::error_code ignored;
-  for (std::filesystem::path p = folderPath(dir); !p.empty(); p = p.parent_path()) {
-    if (std::filesystem::exists(p, ignored) && !std::filesystem::is_directory(p, ignored)) {
-      return fmt::format("{} is a file, not a folder", p.string());
-    }
-    if (p == p.root_path()) break;
-  }
-  return ec ? ec.message() : "it is not a folder";
-}
-
 }  // namespace
 
 Result<OutputDirectory> makeOutputDirectory(const std::string& dir) {
   std::error_code ec;
   // The outermost folder of the path that does not exist yet: what creating it makes, and all that is removed again.
-  std::filesystem::path firstMissing;
-  for (std::filesystem::path p = folderPath(dir); !p.empty() && !std::filesystem::exists(p, ec); p = p.parent_path()) {
+  // Above it, the nearest that exists: where a file standing in the way shows.
+  std::filesystem::path firstMissing, nearestExisting;
+  for (std::filesystem::path p = folderPath(dir); !p.empty(); p = p.parent_path()) {
+    if (std::filesystem::exists(p, ec)) {
+      nearestExisting = p;
+      break;
+    }
     firstMissing = p;
     if (p == p.root_path()) break;
   }
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) return badInput(fmt::format("{}: cannot create output directory ({})", dir, whyNoDirectory(dir, ec)));
+  if (ec || !std::filesystem::is_directory(dir)) {
+    std::error_code ignored;
+    const bool blocked = !nearestExisting.empty() && !std::filesystem::is_directory(nearestExisting, ignored);
+    const std::string why = blocked ? fmt::format("{} is not a folder", nearestExisting.string())
+                                    : (ec ? ec.message() : "not a folder");
+    return badInput(fmt::format("{}: cannot create output directory ({})", dir, why));
+  }
   OutputDirectory out(dir, firstMissing.string());
   if (auto s = takesFiles(dir, dir); !s) return s.error();
   return out;

@@ -70,7 +70,7 @@ void addRecordCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--keyframe-interval", args->keyframeInterval, "Ticks between keyframes (0: none)")
       ->check(CLI::Range(0u, replay::kMaxTicks));
   cmd->add_option("--name", args->name, "Name stored in the trace (default: the output file's stem)");
-  cmd->add_option("-o,--output", args->output, "Trace file to write")->required();
+  cmd->add_option("-o,--output", args->output, "Trace file to write")->type_name("FILE")->required();
   cmd->callback([&run, args] { run = [args] { return runRecord(*args); }; });
 }
 

@@ -174,7 +174,7 @@ void addReportCommand(CLI::App& app, Runner& run) {
     addBackendOptions(cmd, a->render);
     cmd->add_option("--note", a->note, "What the reporter saw");
     cmd->add_flag("--with-reference", a->withReference, "Also render on the CPU reference and record the comparison");
-    cmd->add_option("-o,--output", a->output, "The report file (.rreport)")->required();
+    cmd->add_option("-o,--output", a->output, "The report file (.rreport)")->type_name("FILE")->required();
     cmd->callback([&run, a] { run = [a] { return runCreate(*a); }; });
   }
   {

@@ -2,9 +2,9 @@
 // 3 environment (docs/RULES.md, "Exit statuses").
 #include <cstdio>
 #include <memory>
-#include <utility>
 #include <regex>
 #include <string>
+#include <utility>
 
 #include "cli.h"
 #include "tools/play/play.h"
@@ -14,41 +14,57 @@ namespace rad::cli { void addReportCommand(CLI::App& app, Runner& run); }  // to
 namespace {
 
 // --help names what an option takes in words, not in CLI11's type names: "--steps N" and "--mode {strict,fast}"
-// rather than "--steps UINT:UINT in [1 - 1024]" and "--mode TEXT:{strict,fast}" (each option's text gives the range).
+// rather than "--steps UINT:UINT in [1 - 1024]" and "--mode TEXT:{strict,fast}". A range stays, as "(1..1024)",
+// unless the option's own text gives it already.
+std::string typeInWords(const std::string& type, const std::string& description) {
+  static const std::regex kChoices(R"(TEXT:(\{[^}]*\}))");
+  static const std::regex kRange(R"((?:UINT|INT|FLOAT):(?:UINT|INT|FLOAT) in \[(\S+) - (\S+)\])");
+  static const std::regex kChecked(R"((?:TEXT|UINT|INT):([A-Z]+)[0-9]*)");  // TEXT:FILE, UINT:UINT64
+  std::smatch m;
+  if (std::regex_match(type, m, kChoices)) return m[1];
+  if (std::regex_match(type, m, kRange)) {
+    const std::string range = m[1].str() + ".." + m[2].str();
+    const std::string word = type.rfind("FLOAT", 0) == 0 ? "NUMBER" : "N";
+    return description.find(range) == std::string::npos ? word + " (" + range + ")" : word;
+  }
+  if (std::regex_match(type, m, kChecked)) return m[1] == "UINT" || m[1] == "INT" ? "N" : m[1].str();
+  if (type == "UINT" || type == "INT") return "N";
+  if (type == "FLOAT") return "NUMBER";
+  if (type == "TEXT") return "VALUE";  // a text option that nameTextOptions does not name
+  return type;
+}
+
 class HelpFormatter : public CLI::Formatter {
  public:
   std::string make_option_opts(const CLI::Option* opt) const override {
-    static const std::regex kChoices(R"(TEXT:(\{[^}]*\}))");
-    static const std::regex kRange(R"(\b(UINT|INT|FLOAT):[A-Z0-9]+( in \[[^\]]*\])?)");  // the text gives the range
-    static const std::regex kChecked(R"(\bTEXT:([A-Z]+)\b)");                              // TEXT:FILE: a file
-    static const std::regex kNumber(R"(\b(UINT|INT)\b)");
-    static const std::regex kReal(R"(\bFLOAT\b)");
-    static const std::regex kText(R"(\bTEXT\b)");
-    std::string out = std::regex_replace(CLI::Formatter::make_option_opts(opt), kChoices, "$1");
-    out = std::regex_replace(out, kRange, "$1");
-    out = std::regex_replace(out, kChecked, "$1");
-    out = std::regex_replace(out, kNumber, "N");
-    out = std::regex_replace(out, kReal, "X");
-    return std::regex_replace(out, kText, "VALUE");  // what no name above covers
+    std::string out = CLI::Formatter::make_option_opts(opt);
+    const std::string type = opt->get_type_name();
+    const std::size_t at = type.empty() ? std::string::npos : out.find(type);
+    if (at != std::string::npos) out.replace(at, type.size(), typeInWords(type, opt->get_description()));
+    return out;
   }
 };
 
-// What a text option takes, by its name, for --help ("--trace FILE"); options not named here read VALUE.
+// What a text option takes, by its name, for --help ("--trace FILE"). Options whose meaning differs by command (-o is
+// a folder for most, a file for record and report create) set their own type name where they are declared.
 void nameTextOptions(CLI::App& app) {
   static const std::pair<const char*, const char*> kNames[] = {
-      {"trace", "FILE"},      {"telemetry", "FILE"}, {"script", "FILE"},         {"record", "FILE"},
-      {"screenshot", "FILE"}, {"config", "FILE"},    {"write-reference", "FILE"}, {"html", "FILE"},
-      {"json", "FILE"},       {"ui-layout", "FILE"}, {"file", "FILE"},            {"a", "FILE"},
-      {"b", "FILE"},          {"output", "PATH"},    {"traces", "DIR"},           {"report-dir", "DIR"},
-      {"heatmaps", "DIR"},    {"size", "SIZE"},      {"window", "SIZE"},          {"frames", "TICKS"},
-      {"device", "DEVICE"},   {"workgroup", "WxH"},  {"preset", "NAME"},          {"note", "WORDS"},
-      {"name", "NAME"},       {"knobs", "LIST"},
-      {"mode", "MODE"},       {"vsync", "MODE"},     {"effects", "EFFECTS"},      {"presenter", "KIND"}};
+      {"trace", "FILE"},      {"telemetry", "FILE"},     {"record", "FILE"},          {"config", "FILE"},
+      {"write-reference", "FILE"}, {"html", "FILE"},     {"json", "FILE"},            {"ui-layout", "FILE"},
+      {"file", "FILE"},       {"a", "FILE"},             {"b", "FILE"},               {"screenshot", "TICK:FILE"},
+      {"output", "DIR"},      {"traces", "DIR"},         {"report-dir", "DIR"},       {"heatmaps", "DIR"},
+      {"size", "SIZE"},       {"window", "SIZE"},        {"frames", "TICKS"},         {"device", "DEVICE"},
+      {"workgroup", "WxH"},   {"preset", "NAME"},        {"note", "WORDS"},           {"name", "NAME"},
+      {"knobs", "LIST"},      {"mode", "{strict,fast}"}, {"effects", "{needed,all}"}, {"vsync", "{off,on,triple}"},
+      {"presenter", "{auto,window,headless-surface,ring}"}};
   for (CLI::Option* opt : app.get_options()) {
-    if (opt->get_type_name() != "TEXT") continue;  // numbers, flags and choices say what they take already
+    if (opt->get_type_name() != "TEXT") continue;  // numbers, flags, choices and named ones say what they take
     const std::string name = opt->get_lnames().empty() ? opt->get_name() : opt->get_lnames().front();
     for (const auto& [option, takes] : kNames) {
-      if (name == option) opt->type_name(takes);
+      if (name == option) {
+        opt->type_name(takes);
+        break;
+      }
     }
   }
   for (CLI::App* sub : app.get_subcommands({})) nameTextOptions(*sub);

@@ -95,7 +95,7 @@ struct Settings {
   // score); shade::SAVE_ALL (`--effects needed`) = the engine with its savings.
   std::uint32_t savings = 0;
 };
-Result<Settings> presetSettings(std::string_view name); // "RTX 5090" and "rtx5090" both name the 720p preset
+Result<Settings> presetSettings(std::string_view name); // any case; "RTX 5090" and "rtx5090" both name the 720p preset
 Status checkSettings(const Settings& s);
 
 // ---- Protocol ----------------------------------------------------------------------------------------------------

@@ -13,9 +13,9 @@
 #include <fmt/format.h>
 #include <xxhash.h>
 
+#include "base/text.h"
 #include "bench.h"
 #include "render_with_hooks.h"
-#include "base/text.h"
 
 namespace rad::bench {
 

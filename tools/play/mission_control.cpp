@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "base/limits.h"
+#include "base/text.h"
 #include "tools/cli.h"
 
 namespace rad::play {
@@ -90,7 +91,7 @@ McConfig readConfig(const std::string& path) {
     }
     if (j.contains("bench")) {
       const nlohmann::json& b = j.at("bench");
-      r.bench.preset = b.value("preset", r.bench.preset);
+      r.bench.preset = lowercase(b.value("preset", r.bench.preset));  // a hand-edited "Extreme" picks its button
       r.bench.size = b.value("size", r.bench.size);
       r.bench.debris = b.value("debris", r.bench.debris);
       r.bench.steps = b.value("steps", r.bench.steps);
