@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "base/text.h"
 #include "vk_presenter.h"
 
 namespace rad::play {
@@ -20,10 +21,9 @@ std::vector<VkPresentModeKHR> offeredModes(VkPhysicalDevice pd, VkSurfaceKHR sur
     std::stringstream list(only);
     std::string name;
     while (std::getline(list, name, ',')) {
+      const std::string wanted = lowercase(name);  // "mailbox" or "MAILBOX"
       for (VkPresentModeKHR m : modes) {
-        std::string upper = name;
-        std::transform(upper.begin(), upper.end(), upper.begin(), [](unsigned char ch) { return static_cast<char>(std::toupper(ch)); });
-        if (presentModeName(m) == upper) kept.push_back(m);
+        if (lowercase(presentModeName(m)) == wanted) kept.push_back(m);
       }
     }
     if (std::find(kept.begin(), kept.end(), VK_PRESENT_MODE_FIFO_KHR) == kept.end()) kept.push_back(VK_PRESENT_MODE_FIFO_KHR);
