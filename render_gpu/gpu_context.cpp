@@ -365,21 +365,31 @@ GpuContext::~GpuContext() {
 
 // ---- Buffers -----------------------------------------------------------------------------------------------------
 
+// EXPERIMENT: RADIANCE_UPLOAD_MEMORY=host puts the per-frame upload buffers where they were before (host memory).
+static bool uploadInHostMemory() {
+  const char* v = std::getenv("RADIANCE_UPLOAD_MEMORY");
+  return v != nullptr && std::string(v) == "host";
+}
+
 Result<Buffer> GpuContext::createBuffer(VkDeviceSize size, Memory where) {
   Buffer b;
   b.size = size;
   VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bi.size = size;
   bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  if (where == Memory::Upload) bi.usage |= VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT;
   bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   VK_CHECK(vkCreateBuffer(device, &bi, nullptr, &b.buffer));
   VkMemoryRequirements req{};
   vkGetBufferMemoryRequirements(device, b.buffer, &req);
-  const bool host = where == Memory::Host;
-  const VkMemoryPropertyFlags need =
-      host ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
-  // Readback from uncached (write-combined) memory is slow on the CPU: prefer cached host memory.
-  const VkMemoryPropertyFlags prefer = host ? need | VK_MEMORY_PROPERTY_HOST_CACHED_BIT : need;
+  const bool mapped = where != Memory::Device;
+  const VkMemoryPropertyFlags visible = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  const VkMemoryPropertyFlags need = mapped ? visible : VkMemoryPropertyFlags{VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT};
+  // Readback from uncached (write-combined) memory is slow on the CPU: prefer cached host memory. Uploads go the
+  // other way: the CPU only writes them, the GPU reads them billions of times a second.
+  VkMemoryPropertyFlags prefer = need;
+  if (where == Memory::Host) prefer = need | VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
+  if (where == Memory::Upload && !uploadInHostMemory()) prefer = need | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
   std::uint32_t type = UINT32_MAX;
   for (VkMemoryPropertyFlags want : {prefer, need}) {
     for (std::uint32_t i = 0; i < memory_.memoryTypeCount && type == UINT32_MAX; ++i) {
@@ -388,7 +398,7 @@ Result<Buffer> GpuContext::createBuffer(VkDeviceSize size, Memory where) {
   }
   if (type == UINT32_MAX) {
     vkDestroyBuffer(device, b.buffer, nullptr);
-    return environmentError(fmt::format("{} has no {} memory for a buffer", info.name, host ? "host-visible coherent" : "device-local"));
+    return environmentError(fmt::format("{} has no {} memory for a buffer", info.name, mapped ? "host-visible coherent" : "device-local"));
   }
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
@@ -398,7 +408,11 @@ Result<Buffer> GpuContext::createBuffer(VkDeviceSize size, Memory where) {
     return vkError(r, "vkAllocateMemory");
   }
   VK_CHECK(vkBindBufferMemory(device, b.buffer, b.memory, 0));
-  if (host) VK_CHECK(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+  if (std::getenv("RADIANCE_DEBUG_MEMORY") != nullptr) {  // EXPERIMENT
+    std::fprintf(stderr, "buffer of %llu bytes (%d): memory type %u, flags 0x%x, heap %u\n", (unsigned long long)size,
+                 static_cast<int>(where), type, memory_.memoryTypes[type].propertyFlags, memory_.memoryTypes[type].heapIndex);
+  }
+  if (mapped) VK_CHECK(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
   return b;
 }
 

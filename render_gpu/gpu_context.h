@@ -12,15 +12,17 @@
 
 namespace rad::render_gpu {
 
-// Where a buffer lives: Device (GPU-only data: fastest for the kernels) or Host (written or read by the CPU:
-// host-visible, coherent, cached where the device offers it, persistently mapped).
-enum class Memory { Device, Host };
+// Where a buffer lives: Device (GPU-only data: fastest for the kernels), Host (read back by the CPU: host-visible,
+// coherent, cached where the device offers it, persistently mapped) or Upload (written by the CPU every frame and
+// read by every invocation of the render kernel: host-visible and coherent, in device-local memory where the device
+// has such a type, so that the kernel's reads never cross the bus; persistently mapped).
+enum class Memory { Device, Host, Upload };
 
 struct Buffer {
   VkBuffer buffer = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
   VkDeviceSize size = 0;
-  void* mapped = nullptr;  // Host buffers only
+  void* mapped = nullptr;  // Host and Upload buffers only
 };
 
 class GpuContext {

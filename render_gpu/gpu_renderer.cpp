@@ -116,7 +116,11 @@ enum Binding : int {
   kCullBuffer = shade::BINDING_CULL,
   kGridBuffer = shade::BINDING_GRID,
   kProfileBuffer = shade::BINDING_PROFILE,
+  kFrameBlock = shade::BINDING_FRAME,
 };
+VkDescriptorType descriptorType(int binding) {
+  return binding == kFrameBlock ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+}
 bool perSlot(int binding) {
   return binding == kSceneBuffer || binding == kHdrBuffer || binding == kDiagBuffer || binding == kDisplayBuffer ||
          binding == kCullBuffer || binding == kGridBuffer || binding == kProfileBuffer;
@@ -222,7 +226,7 @@ class VulkanRenderer final : public GpuRenderer {
     VkDescriptorSetLayoutBinding b[kBindings]{};
     for (int i = 0; i < kBindings; ++i) {
       b[i].binding = static_cast<std::uint32_t>(i);
-      b[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      b[i].descriptorType = descriptorType(i);
       b[i].descriptorCount = 1;
       b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
     }
@@ -237,11 +241,12 @@ class VulkanRenderer final : public GpuRenderer {
     pl.pushConstantRangeCount = 1;
     pl.pPushConstantRanges = &range;
     VK_CHECK(vkCreatePipelineLayout(dev(), &pl, nullptr, &pipelineLayout_));
-    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * kFramesInFlight};
+    const VkDescriptorPoolSize ps[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (kBindings - 1) * kFramesInFlight},
+                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kFramesInFlight}};
     VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     dp.maxSets = kFramesInFlight;
-    dp.poolSizeCount = 1;
-    dp.pPoolSizes = &ps;
+    dp.poolSizeCount = 2;
+    dp.pPoolSizes = ps;
     VK_CHECK(vkCreateDescriptorPool(dev(), &dp, nullptr, &pool_));
     VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -259,13 +264,13 @@ class VulkanRenderer final : public GpuRenderer {
       qp.queryType = VK_QUERY_TYPE_TIMESTAMP;
       qp.queryCount = kMaxQueries;
       VK_CHECK(vkCreateQueryPool(dev(), &qp, nullptr, &s.queries));
-      auto scene = ctx_->createBuffer(sizeof(shade::SceneData), Memory::Host);
+      auto scene = ctx_->createBuffer(sizeof(shade::SceneData), Memory::Upload);
       if (!scene) return scene.error();
       s.own[kSceneBuffer] = *scene;
-      auto cull = ctx_->createBuffer(sizeof(shade::CullBounds) * (shade::BRICK_GROUPS + shade::DEBRIS_GROUPS), Memory::Host);
+      auto cull = ctx_->createBuffer(sizeof(shade::CullBounds) * (shade::BRICK_GROUPS + shade::DEBRIS_GROUPS), Memory::Upload);
       if (!cull) return cull.error();
       s.own[kCullBuffer] = *cull;
-      auto grid = ctx_->createBuffer(sizeof(std::uint32_t) * shade::GRID_WORDS, Memory::Host);
+      auto grid = ctx_->createBuffer(sizeof(std::uint32_t) * shade::GRID_WORDS, Memory::Upload);
       if (!grid) return grid.error();
       s.own[kGridBuffer] = *grid;
       auto profile = ctx_->createBuffer(kProfileBytes, Memory::Host);
@@ -393,11 +398,13 @@ class VulkanRenderer final : public GpuRenderer {
       VkWriteDescriptorSet writes[kBindings];
       for (int i = 0; i < kBindings; ++i) {
         infos[i] = {(perSlot(i) ? s.own[i] : shared_[i]).buffer, 0, VK_WHOLE_SIZE};
+        // The frame block is the front of the slot's scene buffer.
+        if (i == kFrameBlock) infos[i] = {s.own[kSceneBuffer].buffer, 0, shade::kFrameBlockBytes};
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[i].dstSet = s.set;
         writes[i].dstBinding = static_cast<std::uint32_t>(i);
         writes[i].descriptorCount = 1;
-        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        writes[i].descriptorType = descriptorType(i);
         writes[i].pBufferInfo = &infos[i];
       }
       vkUpdateDescriptorSets(dev(), kBindings, writes, 0, nullptr);
