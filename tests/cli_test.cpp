@@ -322,6 +322,20 @@ TEST_F(Cli, TheCpuRefusesFastMode) {
   expectRefused(radiance("accuracy --knobs steps,steps --trace " + trace + " -o " + path("b")), 2, "named twice");
 }
 
+// A choice is a name in any case, and the command goes on with it spelled as its set spells it: the CPU's refusal
+// of fast mode names "--mode fast" however it was written, and an upper-case strict CPU render renders.
+TEST_F(Cli, ChoicesAreNamesInAnyCase) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  const Outcome refused = radiance("render --backend CPU --mode FAST --trace " + trace + " -o " + path("b"));
+  expectRefused(refused, 2, "--mode fast: the CPU reference renders strict only");
+  const Outcome rendered = radiance("render --backend Cpu --mode STRICT --effects ALL --trace " + trace +
+                                    " --frames 10 --size 16x9 --no-exr -o " + path("r"));
+  ASSERT_EQ(rendered.status, 0) << rendered.err;
+  EXPECT_TRUE(fs::exists(dir_ / "r" / "frame_000010.png"));
+  expectRefused(radiance("render --mode quick --trace " + trace + " -o " + path("b")), 2, "quick not in {strict,fast}");
+  expectRefused(radiance("play --vsync sometimes"), 2, "sometimes not in {off,on,triple}");
+}
+
 TEST_F(Cli, RenderWithoutOutputWritesIntoRadianceResults) {
   const std::string cmd = "cd " + dir_.string() + " && " + test::radianceBinary() + " render --trace " +
                           test::tracePath("test_short.rtrace") + " --frames 10 --size 16x9 --no-exr >" + path("stdout") +

@@ -18,6 +18,8 @@
 
 namespace rad::cli {
 
+CLI::Validator oneOf(std::vector<std::string> names) { return CLI::IsMember(std::move(names), CLI::ignore_case); }
+
 CLI::Validator seedDigits() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

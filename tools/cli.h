@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "replay/replay.h"
 #include "base/result.h"
@@ -27,6 +28,9 @@ void addAccuracyCommand(CLI::App& app, Runner& run);
 // For a 64-bit seed: CLI11 would read "-1" into an unsigned option as 2^64 - 1 and clamp a number that overflows, so
 // a seed must be plain decimal digits that fit in 64 bits.
 CLI::Validator seedDigits();
+
+// One of a fixed set of names, in any case ("FAST" is fast): the option then holds the name as the set spells it.
+CLI::Validator oneOf(std::vector<std::string> names);
 
 // Prints "radiance: <message>" on stderr and returns the error's exit status.
 Exit report(const Error& error);

@@ -55,8 +55,7 @@ void nameTextOptions(CLI::App& app) {
       {"output", "DIR"},      {"traces", "DIR"},         {"report-dir", "DIR"},       {"heatmaps", "DIR"},
       {"size", "SIZE"},       {"window", "SIZE"},        {"frames", "TICKS"},         {"device", "DEVICE"},
       {"workgroup", "WxH"},   {"preset", "NAME"},        {"note", "WORDS"},           {"name", "NAME"},
-      {"knobs", "LIST"},      {"mode", "{strict,fast}"}, {"effects", "{needed,all}"}, {"vsync", "{off,on,triple}"},
-      {"presenter", "{auto,window,headless-surface,ring}"}};
+      {"knobs", "LIST"}};
   for (CLI::Option* opt : app.get_options()) {
     if (opt->get_type_name() != "TEXT") continue;  // numbers, flags, choices and named ones say what they take
     const std::string name = opt->get_lnames().empty() ? opt->get_name() : opt->get_lnames().front();

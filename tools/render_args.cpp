@@ -1,6 +1,8 @@
 // tools/render_args.cpp — shared rendering options and the back-end factory.
 #include "render_args.h"
 
+#include "cli.h"
+
 #include <fmt/format.h>
 
 #include "render_cpu/render_cpu.h"
@@ -22,12 +24,12 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
       ->capture_default_str();
   cmd->add_option("--hit-epsilon", a.hitEpsilon, "Scene distance below which a ray hits")->capture_default_str();
   cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic; the CPU reference always renders strict)")
-      ->check(CLI::IsMember({"strict", "fast"}))
+      ->transform(oneOf({"strict", "fast"}))
       ->capture_default_str();
   addThreadsOption(cmd, a.threads, "CPU threads");
   cmd->add_option("--effects", a.effects, "needed (skip work that cannot change a bit of the frame) or all (disables "
                                          "every saving: the full reference workload); the images are identical")
-      ->check(CLI::IsMember({"needed", "all"}))
+      ->transform(oneOf({"needed", "all"}))
       ->capture_default_str();
   cmd->add_option("--debris-cap", a.debrisCap,
                   fmt::format("Re-simulate the trace's inputs with this debris cap ({}..{}); balls and bricks play out "
@@ -43,7 +45,7 @@ void addThreadsOption(CLI::App* cmd, unsigned& threads, const std::string& what)
 
 void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--backend", a.backend, "cpu (reference) or gpu (Vulkan compute)")
-      ->check(CLI::IsMember({"cpu", "gpu"}))
+      ->transform(oneOf({"cpu", "gpu"}))
       ->capture_default_str();
   cmd->add_option("--device", a.device, "GPU back end: device index, name or UUID (see `radiance devices`)");
   addWorkgroupOption(cmd, a.workgroup);

@@ -173,15 +173,19 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--level", a->level, "Starting level")->check(CLI::Range(0, sim::kLevelCount - 1));
   cmd->add_option("--seed", a->seed, "RNG seed (default: from the clock; the trace keeps it)")->check(cli::seedDigits());
   cmd->add_flag("--autoplay", a->autoplay, "Start with autoplay on");
-  cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE, default), on (FIFO) or triple (MAILBOX); F2 cycles");
-  cmd->add_option("--mode", a->mode, "fast (default) or strict (bit-identical to the CPU reference)");
-  cmd->add_option("--effects", a->effects, "needed (default: skip work that cannot change a bit) or all");
+  cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE, default), on (FIFO) or triple (MAILBOX); F2 cycles")
+      ->transform(oneOf({"off", "on", "triple"}));
+  cmd->add_option("--mode", a->mode, "fast (default) or strict (bit-identical to the CPU reference)")
+      ->transform(oneOf({"strict", "fast"}));
+  cmd->add_option("--effects", a->effects, "needed (default: skip work that cannot change a bit) or all")
+      ->transform(oneOf({"needed", "all"}));
   cmd->add_option("--device", a->device, "Vulkan device: index, UUID or part of the name (see `radiance devices`)");
   cmd->add_option("--record", a->record, "Where the session's trace goes (default: radiance_<date>_<time>.rtrace here)");
   cmd->add_option("--trace", a->trace, "Watch this trace instead of playing (pause, step, seek, speed)");
   cmd->add_flag("--headless", a->headless, "No display: a VK_EXT_headless_surface swapchain where offered, else an "
                                            "offscreen ring of images; watching a trace so ends with the trace");
-  cmd->add_option("--presenter", a->presenter, "auto (default), window, headless-surface or ring");
+  cmd->add_option("--presenter", a->presenter, "auto (default), window, headless-surface or ring")
+      ->transform(oneOf({"auto", "window", "headless-surface", "ring"}));
   cmd->add_flag("--no-hud", a->noHud, "No HUD: the window shows the rendered frame only");
   cmd->add_option("--script", a->script, "Input script applied on top of the keyboard ('TICK ACTION [ARG]' lines, as "
                                          "for record)")
