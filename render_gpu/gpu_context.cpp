@@ -365,12 +365,6 @@ GpuContext::~GpuContext() {
 
 // ---- Buffers -----------------------------------------------------------------------------------------------------
 
-// EXPERIMENT: RADIANCE_UPLOAD_MEMORY=host puts the per-frame upload buffers where they were before (host memory).
-static bool uploadInHostMemory() {
-  const char* v = std::getenv("RADIANCE_UPLOAD_MEMORY");
-  return v != nullptr && std::string(v) == "host";
-}
-
 Result<Buffer> GpuContext::createBuffer(VkDeviceSize size, Memory where) {
   Buffer b;
   b.size = size;
@@ -389,7 +383,7 @@ Result<Buffer> GpuContext::createBuffer(VkDeviceSize size, Memory where) {
   // other way: the CPU only writes them, the GPU reads them billions of times a second.
   VkMemoryPropertyFlags prefer = need;
   if (where == Memory::Host) prefer = need | VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
-  if (where == Memory::Upload && !uploadInHostMemory()) prefer = need | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+  if (where == Memory::Upload) prefer = need | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
   std::uint32_t type = UINT32_MAX;
   for (VkMemoryPropertyFlags want : {prefer, need}) {
     for (std::uint32_t i = 0; i < memory_.memoryTypeCount && type == UINT32_MAX; ++i) {
@@ -408,10 +402,6 @@ Result<Buffer> GpuContext::createBuffer(VkDeviceSize size, Memory where) {
     return vkError(r, "vkAllocateMemory");
   }
   VK_CHECK(vkBindBufferMemory(device, b.buffer, b.memory, 0));
-  if (std::getenv("RADIANCE_DEBUG_MEMORY") != nullptr) {  // EXPERIMENT
-    std::fprintf(stderr, "buffer of %llu bytes (%d): memory type %u, flags 0x%x, heap %u\n", (unsigned long long)size,
-                 static_cast<int>(where), type, memory_.memoryTypes[type].propertyFlags, memory_.memoryTypes[type].heapIndex);
-  }
   if (mapped) VK_CHECK(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
   return b;
 }
