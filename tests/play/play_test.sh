@@ -50,7 +50,7 @@ set +e
 "$radiance" play --vsync sometimes --headless >log 2>&1; rc=$?
 set -e
 [ $rc -eq 2 ] || fail "unknown --vsync: exit $rc, wanted 2"
-grep -q "unknown mode 'sometimes'" log || fail "unknown --vsync: message: $(cat log)"
+grep -q 'sometimes not in {off,on,triple}' log || fail "unknown --vsync: message: $(cat log)"
 "$radiance" record --seed 5 --ticks 120 -o ok.rtrace >/dev/null
 head -c 200 ok.rtrace >damaged.rtrace
 set +e
