@@ -371,7 +371,6 @@ Result<Buffer> GpuContext::createBuffer(VkDeviceSize size, Memory where) {
   VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bi.size = size;
   bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  if (where == Memory::Upload) bi.usage |= VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT;
   bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   VK_CHECK(vkCreateBuffer(device, &bi, nullptr, &b.buffer));
   VkMemoryRequirements req{};

@@ -116,11 +116,7 @@ enum Binding : int {
   kCullBuffer = shade::BINDING_CULL,
   kGridBuffer = shade::BINDING_GRID,
   kProfileBuffer = shade::BINDING_PROFILE,
-  kFrameBlock = shade::BINDING_FRAME,
 };
-VkDescriptorType descriptorType(int binding) {
-  return binding == kFrameBlock ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-}
 bool perSlot(int binding) {
   return binding == kSceneBuffer || binding == kHdrBuffer || binding == kDiagBuffer || binding == kDisplayBuffer ||
          binding == kCullBuffer || binding == kGridBuffer || binding == kProfileBuffer;
@@ -226,7 +222,7 @@ class VulkanRenderer final : public GpuRenderer {
     VkDescriptorSetLayoutBinding b[kBindings]{};
     for (int i = 0; i < kBindings; ++i) {
       b[i].binding = static_cast<std::uint32_t>(i);
-      b[i].descriptorType = descriptorType(i);
+      b[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       b[i].descriptorCount = 1;
       b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
     }
@@ -241,12 +237,11 @@ class VulkanRenderer final : public GpuRenderer {
     pl.pushConstantRangeCount = 1;
     pl.pPushConstantRanges = &range;
     VK_CHECK(vkCreatePipelineLayout(dev(), &pl, nullptr, &pipelineLayout_));
-    const VkDescriptorPoolSize ps[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (kBindings - 1) * kFramesInFlight},
-                                        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kFramesInFlight}};
+    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * kFramesInFlight};
     VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     dp.maxSets = kFramesInFlight;
-    dp.poolSizeCount = 2;
-    dp.pPoolSizes = ps;
+    dp.poolSizeCount = 1;
+    dp.pPoolSizes = &ps;
     VK_CHECK(vkCreateDescriptorPool(dev(), &dp, nullptr, &pool_));
     VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -398,13 +393,11 @@ class VulkanRenderer final : public GpuRenderer {
       VkWriteDescriptorSet writes[kBindings];
       for (int i = 0; i < kBindings; ++i) {
         infos[i] = {(perSlot(i) ? s.own[i] : shared_[i]).buffer, 0, VK_WHOLE_SIZE};
-        // The frame block is the front of the slot's scene buffer.
-        if (i == kFrameBlock) infos[i] = {s.own[kSceneBuffer].buffer, 0, shade::kFrameBlockBytes};
         writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         writes[i].dstSet = s.set;
         writes[i].dstBinding = static_cast<std::uint32_t>(i);
         writes[i].descriptorCount = 1;
-        writes[i].descriptorType = descriptorType(i);
+        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         writes[i].pBufferInfo = &infos[i];
       }
       vkUpdateDescriptorSets(dev(), kBindings, writes, 0, nullptr);

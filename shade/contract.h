@@ -137,7 +137,7 @@ SHADE_FN uint halfSize(uint n) {
 
 // ---- Bindings ----------------------------------------------------------------------------------------------------
 
-// One descriptor set, the same for every kernel: storage buffers, and one uniform buffer.
+// One descriptor set of storage buffers, the same for every kernel.
 SHADE_CONST uint BINDING_SCENE = 0u;      // { FrameParams frame; SceneBall balls[MAX_BALLS]; Brick bricks[BRICK_SLOTS]; }
 SHADE_CONST uint BINDING_SHAPES = 1u;     // DebrisShape[]: the debris as the render kernel draws it
 SHADE_CONST uint BINDING_PARTICLES = 2u;  // Particle[]: the debris as the physics kernel steps it
@@ -149,12 +149,7 @@ SHADE_CONST uint BINDING_DISPLAY = 7u;    // uint per pixel: packDisplay
 SHADE_CONST uint BINDING_CULL = 8u;       // CullBounds[BRICK_GROUPS + DEBRIS_GROUPS]
 SHADE_CONST uint BINDING_GRID = 9u;       // uint[GRID_WORDS]
 SHADE_CONST uint BINDING_PROFILE = 10u;   // uint[PROFILE_WORDS]: the work counted (the counting variant only)
-// The scene buffer's first part, { FrameParams frame; SceneBall balls[MAX_BALLS]; }, again, as a uniform buffer (its
-// std140 layout is the std430 one: vec4s and scalars only). Every invocation of a dispatch reads the same frame and
-// balls, which a GPU serves from its constant cache; the bricks, read at indices that differ between neighbouring
-// pixels, stay a storage buffer.
-SHADE_CONST uint BINDING_FRAME = 11u;
-SHADE_CONST uint BINDING_COUNT = 12u;
+SHADE_CONST uint BINDING_COUNT = 11u;
 
 // The push constants of every kernel (16 bytes). The frame's size, bloom strength and every other per-frame value
 // come from FrameParams alone, so a kernel's bounds check and its camera mapping cannot disagree.
@@ -250,8 +245,6 @@ struct SceneData {
   SceneBall balls[MAX_BALLS];
   Brick bricks[BRICK_SLOTS];
 };
-// The bytes of SceneData that BINDING_FRAME covers.
-constexpr std::size_t kFrameBlockBytes = offsetof(SceneData, bricks);
 }  // namespace rad::shade
 static_assert(offsetof(rad::shade::SceneData, balls) == 144 && offsetof(rad::shade::SceneData, bricks) == 144 + 12 * 32 &&
               sizeof(rad::shade::SceneData) == 144 + 12 * 32 + 80 * 16, "SceneData must match its std430 layout");

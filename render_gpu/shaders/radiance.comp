@@ -32,11 +32,6 @@ layout(std430, binding = BINDING_SCENE) readonly buffer SceneBuffer {
   SceneBall balls[MAX_BALLS];
   Brick bricks[BRICK_SLOTS];
 } scene;
-// The same frame and balls as a uniform buffer (shade/contract.h, BINDING_FRAME): every read of them below goes here.
-layout(std140, binding = BINDING_FRAME) uniform FrameBlock {
-  FrameParams frame;
-  SceneBall balls[MAX_BALLS];
-} uniforms;
 #if defined(KERNEL_RENDER)
 // The render kernel only reads the shapes that the shapes kernel wrote before it.
 layout(std430, binding = BINDING_SHAPES) readonly buffer ShapesBuffer { DebrisShape shapes[]; };
@@ -65,8 +60,8 @@ void count(uint counter, uint n) {
 }
 
 // The accessors shade/contract.h declares: storage-buffer reads (counted in the counting variant).
-FrameParams sceneFrame() { return uniforms.frame; }
-SceneBall sceneBall(uint i) { count(COUNT_BALLS, 1u); return uniforms.balls[i]; }
+FrameParams sceneFrame() { return scene.frame; }
+SceneBall sceneBall(uint i) { count(COUNT_BALLS, 1u); return scene.balls[i]; }
 Brick sceneBrick(uint i) {
   Brick b = scene.bricks[i];
   count(COUNT_BRICKS, b.hits != 0u ? 1u : 0u);
@@ -101,10 +96,10 @@ bool profileStageEnd(uint stage, uint sceneEvals) {
 }
 
 // The frame's size and its bloom image's, from FrameParams alone.
-uint frameWidth() { return uniforms.frame.width; }
-uint frameHeight() { return uniforms.frame.height; }
-uint bloomWidth() { return halfSize(uniforms.frame.width); }
-uint bloomHeight() { return halfSize(uniforms.frame.height); }
+uint frameWidth() { return scene.frame.width; }
+uint frameHeight() { return scene.frame.height; }
+uint bloomWidth() { return halfSize(scene.frame.width); }
+uint bloomHeight() { return halfSize(scene.frame.height); }
 
 #include "shade/exact.h"
 #if STRICT
@@ -183,7 +178,7 @@ void main() {
   vec4 h = hdr[i];
   vec3 c = vec3(h.x, h.y, h.z);
   if (BLOOM_ENABLED) {
-    c = bloomComposite(c, bloomUpsample(int(x), int(y), int(bloomWidth()), int(bloomHeight())), uniforms.frame.bloomStrength);
+    c = bloomComposite(c, bloomUpsample(int(x), int(y), int(bloomWidth()), int(bloomHeight())), scene.frame.bloomStrength);
     hdr[i] = vec4(c, 0.0f);
   }
   uvec3 d = displayLevels(c);
