@@ -3,7 +3,7 @@
 //   Instance ......... Vulkan 1.1; the Khronos validation layer and a debug messenger when RADIANCE_VK_VALIDATION=1
 //   Devices .......... properties, driver and float controls for `radiance devices`
 //   Choice ........... --device by index, UUID or name; otherwise a real GPU first, lavapipe (CPU) last
-//   Buffers .......... host-visible coherent storage buffers, persistently mapped
+//   Buffers .......... storage buffers: device-local, host-visible for readback, or uploads (device-local where mapped)
 #include "gpu_context.h"
 
 #include "base/text.h"

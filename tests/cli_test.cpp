@@ -332,6 +332,7 @@ TEST_F(Cli, ChoicesAreNamesInAnyCase) {
                                     " --frames 10 --size 16x9 --no-exr -o " + path("r"));
   ASSERT_EQ(rendered.status, 0) << rendered.err;
   EXPECT_TRUE(fs::exists(dir_ / "r" / "frame_000010.png"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "r" / "render.json")).at("effects").get<std::string>(), "all");
   expectRefused(radiance("render --mode quick --trace " + trace + " -o " + path("b")), 2, "quick not in {strict,fast}");
   expectRefused(radiance("play --vsync sometimes"), 2, "sometimes not in {off,on,triple}");
 }

@@ -330,7 +330,7 @@ void addBenchCommands(CLI::App& app, Runner& run) {
       ->transform(oneOf({"strict", "fast"}));
   cmd->add_option("--effects", args->effects, "all (the full reference workload, scored by default) or needed (the "
                                               "engine skips work that cannot change a bit; the result says which)")
-      ->transform(oneOf({"all", "needed"}))
+      ->transform(oneOf({"needed", "all"}))
       ->capture_default_str();
   cmd->add_option("--traces", args->traces, "Directory holding bench_warmup.rtrace, bench_1..4.rtrace and reference/ "
                                            "(default: ./traces, else the source tree's traces/)")

@@ -32,12 +32,7 @@ layout(std430, binding = BINDING_SCENE) readonly buffer SceneBuffer {
   SceneBall balls[MAX_BALLS];
   Brick bricks[BRICK_SLOTS];
 } scene;
-#if defined(KERNEL_RENDER)
-// The render kernel only reads the shapes that the shapes kernel wrote before it.
-layout(std430, binding = BINDING_SHAPES) readonly buffer ShapesBuffer { DebrisShape shapes[]; };
-#else
 layout(std430, binding = BINDING_SHAPES) buffer ShapesBuffer { DebrisShape shapes[]; };
-#endif
 layout(std430, binding = BINDING_PARTICLES) buffer ParticleBuffer { Particle particles[]; };
 layout(std430, binding = BINDING_HDR) buffer HdrBuffer { vec4 hdr[]; };
 layout(std430, binding = BINDING_DIAG) buffer DiagBuffer { uvec4 diag[]; };

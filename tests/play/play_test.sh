@@ -70,8 +70,19 @@ set -e
 # Watching headless, nobody can press Q: it ends with the trace (120 ticks, 2 s of game time).
 timeout 60 "$radiance" play --trace ok.rtrace --headless --size 16x8 >log 2>&1 || fail "headless watch did not end by itself: $(tail -2 log)"
 grep -q "ticks 0..120 of 120; in sync" log || fail "headless watch: $(tail -2 log)"
+# Mission Control's state file takes its names in any case, as the command line does; a name outside its set makes
+# the file damaged (the defaults and a warning), not another setting.
+echo '{"vsync": "ON", "bench": {"preset": "Custom", "effects": "NEEDED", "vsync": "Triple"}}' >upper.json
+echo '{"bench": {"effects": "some"}}' >unknown.json
+for c in upper unknown; do
+  timeout 120 "$radiance" play --headless --presenter ring --size 16x8 --quit-after-ticks 2 --config $c.json \
+    --record $c.rtrace >$c.log 2>&1 || fail "config $c: $(tail -2 $c.log)"
+done
+grep -q "damaged Mission Control config" upper.log && fail "config names in upper case read as damaged: $(cat upper.log)"
+grep -q "damaged Mission Control config unknown.json (bench.effects)" unknown.log ||
+  fail "an unknown bench effects in the config: $(cat unknown.log)"
 cd ..
-echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace), nothing written; a headless watch ends with its trace"
+echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace), nothing written; a headless watch ends with its trace; config names in any case, unknown ones refused"
 
 # ---- Xvfb ----------------------------------------------------------------------------------------------------------
 display=""

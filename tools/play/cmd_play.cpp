@@ -46,9 +46,8 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
   if (!size) return size.error();
   o.render.width = size->width;
   o.render.height = size->height;
-  if (a.mode != "fast" && a.mode != "strict") return badInput(fmt::format("--mode: '{}' is neither fast nor strict", a.mode));
+  // --mode, --effects and --presenter hold a name of their set (cli::oneOf checked and spelled them).
   o.render.accuracy = a.mode == "strict" ? frame::Accuracy::Strict : frame::Accuracy::Fast;
-  if (a.effects != "needed" && a.effects != "all") return badInput(fmt::format("--effects: '{}' is neither needed nor all", a.effects));
   o.render.savings = frame::savingsOf(a.effects);
   o.render.images = true;
   o.render.displayOnly = true;
@@ -68,10 +67,8 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
     o.presenter = play::PresenterKind::Window;
   } else if (a.presenter == "headless-surface") {
     o.presenter = play::PresenterKind::HeadlessSurface;
-  } else if (a.presenter == "ring") {
-    o.presenter = play::PresenterKind::Ring;
   } else {
-    return badInput(fmt::format("--presenter: unknown '{}' (auto, window, headless-surface or ring)", a.presenter));
+    o.presenter = play::PresenterKind::Ring;
   }
   if (a.headless && o.presenter == play::PresenterKind::Window) {
     return badInput("--headless and --presenter window exclude each other");

@@ -96,7 +96,9 @@ McConfig readConfig(const std::string& path) {
       r.bench.debris = b.value("debris", r.bench.debris);
       r.bench.steps = b.value("steps", r.bench.steps);
       r.bench.frameStep = b.value("frame_step", r.bench.frameStep);
-      r.bench.effectsAll = b.value("effects", std::string("all")) == "all";
+      const std::string effects = lowercase(b.value("effects", std::string("all")));
+      if (effects != "all" && effects != "needed") throw std::runtime_error("bench.effects");
+      r.bench.effectsAll = effects == "all";
       auto v = parseVsync(b.value("vsync", std::string("off")));
       if (!v) throw std::runtime_error("bench.vsync");
       r.bench.vsync = *v;

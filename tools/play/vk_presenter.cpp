@@ -2,6 +2,8 @@
 // the per-frame upload, blit, ImGui pass and screenshot read-back.
 #include "vk_presenter.h"
 
+#include "base/text.h"
+
 #include <fmt/format.h>
 #include <imgui.h>
 #include <backends/imgui_impl_vulkan.h>
@@ -23,9 +25,10 @@ std::string_view vsyncName(Vsync v) {
 }
 
 Result<Vsync> parseVsync(std::string_view text) {
-  if (text == "off") return Vsync::Off;
-  if (text == "on") return Vsync::On;
-  if (text == "triple") return Vsync::Triple;
+  const std::string name = lowercase(text);  // the config file's "ON" as the command line's
+  if (name == "off") return Vsync::Off;
+  if (name == "on") return Vsync::On;
+  if (name == "triple") return Vsync::Triple;
   return badInput(fmt::format("--vsync: unknown mode '{}' (off, on or triple)", text));
 }
 
