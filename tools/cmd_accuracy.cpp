@@ -170,7 +170,7 @@ void addAccuracyCommand(CLI::App& app, Runner& run) {
                                                         limits::kMinDebrisCap, limits::kMaxDebrisCap))
       ->check(CLI::Range(limits::kMinDebrisCap, limits::kMaxDebrisCap));
   cmd->add_option("--mode", args->mode, "Mode of every setting but the mode knob's (default: fast on the GPU, strict on the CPU)")
-      ->transform(oneOf({"strict", "fast"}));
+      ->transform(modeChoice());
   cmd->add_option("--repeats", args->timing.minRounds,
                   "Timed rounds at least: each round renders every setting of a knob once, in turn (ABC ABC ...), "
                   "after one untimed pass per setting; the time is the median of the rounds")
@@ -182,7 +182,7 @@ void addAccuracyCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--time-limit", args->timing.timeLimitS,
                   "Seconds of timed rounds per knob after which no round is added (0: exactly --repeats rounds)")
       ->capture_default_str();
-  cmd->add_option("--backend", args->backend, "gpu or cpu")->transform(oneOf({"cpu", "gpu"}))->capture_default_str();
+  cmd->add_option("--backend", args->backend, "gpu or cpu")->transform(backendChoice())->capture_default_str();
   cmd->add_option("--device", args->device, "GPU device: index, name or UUID");
   cmd->add_option("-o,--output", args->output, "Output directory for accuracy.json and accuracy.html (created if missing)")
       ->capture_default_str();

@@ -321,16 +321,16 @@ void addBenchCommands(CLI::App& app, Runner& run) {
   cmd->add_option("--frame-step", args->frameStep, "Render every k-th tick: 1, 2, 3 or 6");
   cmd->add_option("--verify-frames", args->verifyFrames, "Strict frames per run checked against the CPU reference (0: none)");
   cmd->add_option("--backend", args->backend, "gpu (Vulkan) or cpu (the reference renderer)")
-      ->transform(oneOf({"cpu", "gpu"}))
+      ->transform(backendChoice())
       ->capture_default_str();
   cmd->add_option("--device", args->device, "GPU device: index, name or UUID (see `radiance devices`)");
   addWorkgroupOption(cmd, args->workgroup);
   cmd->add_option("--mode", args->mode, "Accuracy of the measured frames: fast (native GPU arithmetic; the GPU's "
                                         "default) or strict (the CPU reference's only mode)")
-      ->transform(oneOf({"strict", "fast"}));
+      ->transform(modeChoice());
   cmd->add_option("--effects", args->effects, "all (the full reference workload, scored by default) or needed (the "
                                               "engine skips work that cannot change a bit; the result says which)")
-      ->transform(oneOf({"needed", "all"}))
+      ->transform(effectsChoice())
       ->capture_default_str();
   cmd->add_option("--traces", args->traces, "Directory holding bench_warmup.rtrace, bench_1..4.rtrace and reference/ "
                                            "(default: ./traces, else the source tree's traces/)")

@@ -184,7 +184,7 @@ void addReportCommand(CLI::App& app, Runner& run) {
     cmd->add_option("file", a->file, "Report file (.rreport)")->required();
     cmd->add_option("--device", a->device, "GPU device: index, name or UUID (see `radiance devices`)");
     cmd->add_option("--mode", a->mode, "Render the local GPU in this mode instead of the report's (strict or fast)")
-        ->transform(oneOf({"strict", "fast"}));
+        ->transform(modeChoice());
     addThreadsOption(cmd, a->threads, "CPU reference threads");
     cmd->add_option("-o,--output", a->output, "Write check.html (one offline page) into this directory");
     cmd->callback([&run, a] { run = [a] { return runCheck(*a); }; });

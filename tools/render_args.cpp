@@ -10,6 +10,17 @@
 
 namespace rad::cli {
 
+CLI::Validator modeChoice() {
+  return oneOf({std::string(frame::accuracyName(frame::Accuracy::Strict)),
+                std::string(frame::accuracyName(frame::Accuracy::Fast))});
+}
+
+CLI::Validator effectsChoice() {
+  return oneOf({std::string(frame::effectsName(shade::SAVE_ALL)), std::string(frame::effectsName(0u))});
+}
+
+CLI::Validator backendChoice() { return oneOf({"cpu", "gpu"}); }
+
 void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--trace", a.trace, "Trace file (.rtrace)")->required();
   cmd->add_option("--frames", a.frames, "Ticks to render: A, or A:B[:STEP] inclusive (tick t = state after t ticks)")
@@ -24,12 +35,12 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
       ->capture_default_str();
   cmd->add_option("--hit-epsilon", a.hitEpsilon, "Scene distance below which a ray hits")->capture_default_str();
   cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic; the CPU reference always renders strict)")
-      ->transform(oneOf({"strict", "fast"}))
+      ->transform(modeChoice())
       ->capture_default_str();
   addThreadsOption(cmd, a.threads, "CPU threads");
   cmd->add_option("--effects", a.effects, "needed (skip work that cannot change a bit of the frame) or all (disables "
                                          "every saving: the full reference workload); the images are identical")
-      ->transform(oneOf({"needed", "all"}))
+      ->transform(effectsChoice())
       ->capture_default_str();
   cmd->add_option("--debris-cap", a.debrisCap,
                   fmt::format("Re-simulate the trace's inputs with this debris cap ({}..{}); balls and bricks play out "
@@ -45,7 +56,7 @@ void addThreadsOption(CLI::App* cmd, unsigned& threads, const std::string& what)
 
 void addBackendOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--backend", a.backend, "cpu (reference) or gpu (Vulkan compute)")
-      ->transform(oneOf({"cpu", "gpu"}))
+      ->transform(backendChoice())
       ->capture_default_str();
   cmd->add_option("--device", a.device, "GPU back end: device index, name or UUID (see `radiance devices`)");
   addWorkgroupOption(cmd, a.workgroup);

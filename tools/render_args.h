@@ -27,6 +27,12 @@ struct RenderArgs {
   std::string workgroup;  // the GPU render kernel's WxH; empty: base/limits.h's default
 };
 
+// The choices the rendering commands share, each spelled once (any case, cli::oneOf): --mode {strict,fast} and
+// --effects {needed,all} as frame names them, --backend {cpu,gpu}.
+CLI::Validator modeChoice();
+CLI::Validator effectsChoice();
+CLI::Validator backendChoice();
+
 // Registers --trace, --frames, --size, --steps, --shadow-steps, --hit-epsilon, --mode and --threads.
 void addRenderOptions(CLI::App* cmd, RenderArgs& args);
 void addBackendOptions(CLI::App* cmd, RenderArgs& args);  // --backend, --device, --workgroup
