@@ -218,7 +218,8 @@ PixelProbe probeRay(const frame::PackedScene& scene, const float origin[3], cons
   shade::tlBinding = shade::sceneBinding(scene);
   const vec3 ro(origin[0], origin[1], origin[2]);
   const vec3 rd(direction[0], direction[1], direction[2]);
-  const shade::MarchResult m = shade::march(ro, rd, maxSteps, scene.data.frame.hitEpsilon);
+  const shade::PrimaryResult primary = shade::tracePrimary(ro, rd, maxSteps, scene.data.frame.hitEpsilon);
+  const shade::MarchResult& m = primary.march;
   PixelProbe p;
   p.hit = m.hit;
   p.t = m.t;
@@ -229,10 +230,9 @@ PixelProbe probeRay(const frame::PackedScene& scene, const float origin[3], cons
   p.position[1] = end.y;
   p.position[2] = end.z;
   if (m.hit) {
-    const vec3 n = shade::sceneNormal(ro + rd * m.t, -rd);
-    p.normal[0] = n.x;
-    p.normal[1] = n.y;
-    p.normal[2] = n.z;
+    p.normal[0] = primary.normal.x;
+    p.normal[1] = primary.normal.y;
+    p.normal[2] = primary.normal.z;
   }
   return p;
 }
@@ -248,7 +248,7 @@ BoundsProbe probeBounds(const frame::PackedScene& scene, const float point[3], f
   const shade::FrameParams& f = scene.data.frame;
   BoundsProbe b;
   b.arena = shade::mapArena(p).d;
-  const shade::OpaqueProbe o = shade::probeOpaque(p, cap);
+  const shade::OpaqueProbe o = shade::probeOpaque(p, cap, false);
   b.probeArena = o.arena;
   b.probeObjects = o.clearance;
   b.capped = o.hit.d;

@@ -18,40 +18,81 @@ struct MarchResult {
   uint steps;    // scene evaluations spent (never more than the budget)
 };
 
-// Sphere tracing: step by the scene distance until it drops below hitEpsilon (hit), t passes MARCH_ESCAPE (escape)
-// or the budget runs out (treated as a miss, as a real-time raymarcher would).
-SHADE_FN MarchResult march(vec3 ro, vec3 rd, uint maxSteps, float hitEpsilon) {
-  MarchResult r;
-  r.hit = false;
-  r.t = 0.0f;
-  r.steps = 0u;
-  r.nearest = makeHit(MARCH_ESCAPE, MAT_NONE, 0u);
-  for (uint i = 0u; i < maxSteps; i++) {
-    PRECISE vec3 p = ro + rd * r.t;
-    SceneHit h = mapScene(p);
-    r.steps = r.steps + 1u;
-    if (h.d < hitEpsilon) {
-      r.hit = true;
-      r.nearest = h;
-      break;
-    }
-    r.t = r.t + h.d;
-    if (r.t > MARCH_ESCAPE) {
-      break;
-    }
-  }
-  return r;
+// The tetrahedron of the surface normal: corner i is the hit point plus NORMAL_EPSILON times the sign pattern
+// normalCorner(i) (+--, --+, -+-, +++), and the normal is the gradient of the distance field: the sum of the patterns
+// times the corners' distances, added in corner order, normalized.
+SHADE_CONST uint NORMAL_CORNERS = 4u;
+
+SHADE_FN vec3 normalCorner(uint i) {
+  return vec3((i == 0u || i == 3u) ? 1.0f : -1.0f, i >= 2u ? 1.0f : -1.0f, (i & 1u) != 0u ? 1.0f : -1.0f);
 }
 
-// Surface normal from four scene evaluations on a tetrahedron (the gradient of the distance field).
-SHADE_FN vec3 sceneNormal(vec3 p, vec3 fallback) {
-  PRECISE float e = NORMAL_EPSILON;
-  PRECISE float a = mapScene(p + vec3(e, -e, -e)).d;
-  PRECISE float b = mapScene(p + vec3(-e, -e, e)).d;
-  PRECISE float c = mapScene(p + vec3(-e, e, -e)).d;
-  PRECISE float d = mapScene(p + vec3(e, e, e)).d;
-  PRECISE vec3 g = vec3(a - b - c + d, -a - b + c + d, -a + b - c + d);
-  return normalize3(g, fallback);
+// The primary ray and, at a hit, its normal. Sphere tracing steps by the scene distance until it drops below
+// hitEpsilon (hit), t passes MARCH_ESCAPE (escape) or the budget of maxSteps evaluations runs out (treated as a miss,
+// as a real-time raymarcher would); a hit then evaluates the normal's four corners. Both go through one loop and one
+// call of the scene evaluation, so that a kernel holds one copy of it (the evaluation with its culling is most of the
+// code; one copy for the march and four for the normal made the CPU reference a fifth slower), and the lanes of a
+// SIMD group that hit early evaluate their corners while the others still march. The primary stage ends at the hit,
+// or at the end of a march that hits nothing (profileStageEnd).
+struct PrimaryResult {
+  MarchResult march;
+  vec3 normal;   // at a hit: the surface normal (the corners' gradient; -rd where it has no length)
+  bool stopped;  // a profile's truncated kernel ended after the primary march
+};
+
+SHADE_FN PrimaryResult tracePrimary(vec3 ro, vec3 rd, uint maxSteps, float hitEpsilon) {
+  PrimaryResult r;
+  r.march.hit = false;
+  r.march.t = 0.0f;
+  r.march.steps = 0u;
+  r.march.nearest = makeHit(MARCH_ESCAPE, MAT_NONE, 0u);
+  r.normal = vec3(0.0f);
+  r.stopped = false;
+  PRECISE vec3 p = ro;            // the hit point, once found
+  PRECISE vec3 g = vec3(0.0f);    // the normal's gradient so far
+  uint corner = NORMAL_CORNERS;   // the next corner to evaluate; NORMAL_CORNERS while marching
+  SHADE_NO_UNROLL
+  for (uint i = 0u; i < maxSteps + NORMAL_CORNERS; i++) {
+    bool marching = corner == NORMAL_CORNERS;
+    PRECISE vec3 s = normalCorner(corner);
+    PRECISE vec3 q = marching ? ro + rd * r.march.t : p + s * NORMAL_EPSILON;
+    SceneHit h = mapScene(q);
+    if (marching) {
+      r.march.steps = r.march.steps + 1u;
+      if (h.d < hitEpsilon) {
+        r.march.hit = true;
+        r.march.nearest = h;
+        p = ro + rd * r.march.t;
+        corner = 0u;
+        if (profileStageEnd(STAGE_PRIMARY, r.march.steps)) {
+          r.stopped = true;
+          break;
+        }
+        continue;
+      }
+      r.march.t = r.march.t + h.d;
+      if (r.march.t > MARCH_ESCAPE || r.march.steps == maxSteps) {
+        break;
+      }
+    } else {
+      PRECISE vec3 term = s * h.d;
+      if (corner == 0u) {
+        g = term;
+      } else {
+        g = g + term;
+      }
+      corner = corner + 1u;
+      if (corner == NORMAL_CORNERS) {
+        break;
+      }
+    }
+  }
+  if (!r.march.hit) {
+    r.stopped = profileStageEnd(STAGE_PRIMARY, r.march.steps);
+  } else if (!r.stopped) {
+    r.normal = normalize3(g, vec3(-rd.x, -rd.y, -rd.z));
+  }
+  return r;
 }
 
 struct ShadowResult {
@@ -131,14 +172,11 @@ SHADE_FN ShadowResult softShadow(vec3 ro, vec3 rd, float maxDist, float noise, u
       t = t + SHADOW_MAX_STEP;
     } else {
       r.evals = r.evals + 1u;
-      float h;
-      if (objectsClear) {  // only the arena can come within the cap, so its distance is what the step would get
-        h = mapArena(p).d;
-        arenaUntil = t + h;
-      } else {
-        OpaqueProbe o = probeOpaque(p, cap);
-        h = o.hit.d;
-        arenaUntil = t + o.arena;
+      // Where only the arena can come within the cap, its distance is what the step would get.
+      OpaqueProbe o = probeOpaque(p, cap, objectsClear);
+      float h = o.hit.d;
+      arenaUntil = t + o.arena;
+      if (!objectsClear) {
         clearUntil = t + o.clearance;
       }
       if (quotientMayLower(SHADOW_K * h, t, res)) {

@@ -7,6 +7,7 @@
 //   * structs are built with a make*() function (GLSL has constructors, C++ has aggregates; neither spelling is shared);
 //   * every function is declared with SHADE_FN so the C++ side gets `inline`; constants with SHADE_CONST
 //     (constexpr in C++, const in GLSL);
+//   * SHADE_NO_UNROLL before a loop asks GLSL's compilers to keep it a loop (C++ leaves the choice to the compiler);
 //   * locals that feed a result are declared PRECISE: GLSL's `precise` forbids contraction into FMA, which the C++
 //     side already guarantees with -ffp-contract=off.
 #ifndef RADIANCE_SHADE_PRELUDE_H
@@ -27,13 +28,16 @@ using uint = std::uint32_t;
 #define SHADE_ACCESSOR inline
 #define SHADE_CONST constexpr
 #define PRECISE
+#define SHADE_NO_UNROLL
 #else
 #define SHADE_BEGIN
 #define SHADE_END
 #define SHADE_FN
 #define SHADE_ACCESSOR
 #define SHADE_CONST const
+#extension GL_EXT_control_flow_attributes : require
 #define PRECISE precise
+#define SHADE_NO_UNROLL [[dont_unroll]]
 #endif
 
 #endif

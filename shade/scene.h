@@ -301,7 +301,9 @@ SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
 // the arena's own distance, and `clearance` (culling on only; 0 otherwise), every other object's, from the paddle's
 // box, the bricks' group bounds and the debris grid's floor or the debris group bounds. Every such object is farther
 // than it (up to the bounds' rounding, which CULL_MARGIN covers), whether evaluated or culled. The soft shadows use
-// both to prove steps they need not evaluate (see march.h).
+// both to prove steps they need not evaluate (see march.h). `arenaAlone`: the arena's distance only (the hit is the
+// arena's, uncapped), for a soft-shadow step that has proven every other object farther; through this one call, so
+// that a kernel holds one copy of the arena's evaluation for both kinds of shadow step.
 //
 // The object loops take eight objects per iteration. Same objects, same order, same result; but Mesa's lavapipe
 // stops every loop of a shader invocation once their iterations add up to 65535, so fewer, fatter iterations let
@@ -320,10 +322,13 @@ SHADE_FN OpaqueProbe makeProbe(SceneHit hit, float arena, float clearance) {
   return o;
 }
 
-SHADE_FN OpaqueProbe probeOpaque(vec3 p, float cap) {
+SHADE_FN OpaqueProbe probeOpaque(vec3 p, float cap, bool arenaAlone) {
   FrameParams f = sceneFrame();
   SceneHit h = mapArena(p);
   float arena = h.d;
+  if (arenaAlone) {  // the caller has proven every other object farther than cap (march.h, softShadow)
+    return makeProbe(h, arena, 0.0f);
+  }
   PRECISE vec3 paddleP = p - vec3(f.paddle.x, f.paddle.y, 0.0f);
   vec3 paddleHalf = vec3(f.paddle.z, f.paddle.w, PADDLE_HALF_DEPTH);
   BoxParts paddleParts = roundBoxParts(paddleP, paddleHalf, PADDLE_ROUNDING);
@@ -420,7 +425,7 @@ SHADE_FN OpaqueProbe probeOpaque(vec3 p, float cap) {
 }
 
 SHADE_FN SceneHit mapOpaque(vec3 p, float cap) {
-  return probeOpaque(p, cap).hit;
+  return probeOpaque(p, cap, false).hit;
 }
 
 // The whole scene: opaque objects plus the emissive balls, four per loop iteration.

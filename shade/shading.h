@@ -99,56 +99,64 @@ struct Lighting {
   uint rays;
 };
 
-// One ball's coloured light at a surface point, with its soft shadow (nothing when the ball is behind the surface).
-SHADE_FN Lighting ballLight(SceneBall b, vec3 p, vec3 origin, vec3 n, vec3 v, Surface s, float noise, FrameParams f) {
-  Lighting L;
-  L.radiance = vec3(0.0f);
-  L.evals = 0u;
-  L.rays = 0u;
-  PRECISE vec3 toBall = vec3(b.pos.x, b.pos.y, b.pos.z) - p;
-  float dist = length3(toBall);
-  vec3 lb = normalize3(toBall, n);
-  PRECISE float nl = ftz(max(dot3(n, lb), 0.0f));
-  if (nl > 0.0f && dist > b.pos.w) {
-    ShadowResult sh = softShadow(origin, lb, dist - b.pos.w, noise, f.shadowSteps);
-    L.evals = sh.evals;
-    L.rays = 1u;
-    PRECISE float atten = sdiv(b.colour.w * f.glow * 6.0f, 1.0f + dist * dist * 0.08f);
-    PRECISE vec3 c = vec3(b.colour.x, b.colour.y, b.colour.z) * (atten * sh.light);
-    L.radiance = s.albedo * c * nl + c * (s.shininess * 0.5f * specular32(n, lb, v));
-  }
-  return L;
-}
+SHADE_CONST vec3 KEY_LIGHT_POS = vec3(-8.0f, 30.0f, 36.0f);
 
+// Direct light at a surface point. Light 0 is the key light (warm white, soft shadow up to 60 units), light i > 0
+// ball i - 1's coloured light (nothing when the point is inside the ball). One loop serves both so that the kernel
+// holds one copy of the soft-shadow march (the longest loop it runs); each light's sums keep the association they
+// had when the key light was shaded on its own: (radiance + diffuse) + specular for the key, radiance + (diffuse +
+// specular) for a ball.
 SHADE_FN Lighting lightSurface(vec3 p, vec3 n, vec3 v, Surface s, float noise, FrameParams f) {
   Lighting L;
   L.radiance = s.albedo * 0.04f + s.emission;
   L.evals = 0u;
   L.rays = 0u;
   PRECISE vec3 origin = p + n * SURFACE_OFFSET;
-
-  PRECISE vec3 toKey = vec3(-8.0f, 30.0f, 36.0f) - p;
-  float keyDist = length3(toKey);
-  vec3 l = normalize3(toKey, n);
-  PRECISE float lambert = ftz(max(dot3(n, l), 0.0f));
-  if (lambert > 0.0f) {
-    ShadowResult sh = softShadow(origin, l, min(keyDist, 60.0f), noise, f.shadowSteps);
-    L.evals = L.evals + sh.evals;
-    L.rays = L.rays + 1u;
-    PRECISE float k = sh.light * f.brightness;
-    PRECISE vec3 key = vec3(1.0f, 0.95f, 0.88f) * (k * 0.6f);
-    L.radiance = L.radiance + s.albedo * key * lambert + key * (s.shininess * specular32(n, l, v));
-  }
-  if (profileStageEnd(STAGE_KEY_LIGHT, L.evals)) {
-    return L;
-  }
-
-  for (uint i = 0u; i < f.lightCount; i++) {
-    Lighting b = ballLight(sceneBall(i), p, origin, n, v, s, noise, f);
-    L.radiance = L.radiance + b.radiance;
-    L.evals = L.evals + b.evals;
-    L.rays = L.rays + b.rays;
-    if (profileStageEnd(STAGE_BALL_LIGHT + i, b.evals)) {
+  for (uint i = 0u; i <= f.lightCount; i++) {
+    bool key = i == 0u;
+    PRECISE vec3 target = KEY_LIGHT_POS;
+    PRECISE vec4 colour = vec4(1.0f, 0.95f, 0.88f, 0.0f);
+    float radius = 0.0f;
+    if (!key) {
+      SceneBall b = sceneBall(i - 1u);
+      target = vec3(b.pos.x, b.pos.y, b.pos.z);
+      radius = b.pos.w;
+      colour = b.colour;
+    }
+    PRECISE vec3 toLight = target - p;
+    float dist = length3(toLight);
+    vec3 l = normalize3(toLight, n);
+    PRECISE float facing = ftz(max(dot3(n, l), 0.0f));
+    uint evals = 0u;
+    PRECISE vec3 ball = vec3(0.0f);
+    if (facing > 0.0f && (key || dist > radius)) {
+      ShadowResult sh = softShadow(origin, l, key ? min(dist, 60.0f) : dist - radius, noise, f.shadowSteps);
+      evals = sh.evals;
+      L.rays = L.rays + 1u;
+      PRECISE float w;
+      PRECISE float lobe;
+      if (key) {
+        w = sh.light * f.brightness * 0.6f;
+        lobe = s.shininess;
+      } else {
+        PRECISE float atten = sdiv(colour.w * f.glow * 6.0f, 1.0f + dist * dist * 0.08f);
+        w = atten * sh.light;
+        lobe = s.shininess * 0.5f;
+      }
+      PRECISE vec3 c = vec3(colour.x, colour.y, colour.z) * w;
+      PRECISE vec3 diffuse = s.albedo * c * facing;
+      PRECISE vec3 specular = c * (lobe * specular32(n, l, v));
+      if (key) {
+        L.radiance = L.radiance + diffuse + specular;
+      } else {
+        ball = diffuse + specular;
+      }
+    }
+    if (!key) {
+      L.radiance = L.radiance + ball;
+    }
+    L.evals = L.evals + evals;
+    if (profileStageEnd(STAGE_KEY_LIGHT + i, evals)) {  // contract.h numbers ball light i - 1's stage so
       break;
     }
   }
@@ -199,7 +207,8 @@ SHADE_FN PixelResult shadePixel(uint x, uint y) {
   vec3 ro = vec3(0.0f, 0.0f, CAMERA_Z);
   vec3 rd = cameraRay(uv);
 
-  MarchResult m = march(ro, rd, f.maxSteps, f.hitEpsilon);
+  PrimaryResult primary = tracePrimary(ro, rd, f.maxSteps, f.hitEpsilon);
+  MarchResult m = primary.march;
   PixelResult r;
   r.steps = m.steps;
   r.evals = m.steps;
@@ -207,14 +216,14 @@ SHADE_FN PixelResult shadePixel(uint x, uint y) {
   r.depth = MARCH_ESCAPE;
   r.material = MAT_NONE;
   PRECISE vec3 colour = background(w);
-  if (profileStageEnd(STAGE_PRIMARY, m.steps)) {
+  if (primary.stopped) {
     r.hdr = colour;
     return r;
   }
   if (m.hit) {
     PRECISE vec3 p = ro + rd * m.t;
     vec3 v = vec3(-rd.x, -rd.y, -rd.z);
-    vec3 n = sceneNormal(p, v);
+    vec3 n = primary.normal;
     r.evals = r.evals + 4u;
     if (profileStageEnd(STAGE_NORMALS, 4u)) {
       r.hdr = n;
