@@ -16,7 +16,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <sstream>
 #include <vector>
 
 #include "render_gpu/vk_check.h"  // Vulkan, with the struct-initialisation idiom allowed
@@ -869,6 +871,43 @@ TEST(GpuSpirv, ProfileConstantsFoldAwayInTheRenderKernels) {
     EXPECT_EQ(folded.find("OpSpec"), std::string::npos);
     const std::string counting = disassemble(k.words, k.bytes, k.name, "--set-spec-const-default-value 3:true " + fold);
     EXPECT_NE(counting.find("OpAtomicIAdd"), std::string::npos) << counting.substr(0, 400);
+  }
+}
+
+// How many instructions call the function glslang names `signature` (its OpName, e.g. "mapScene(vf3;"), in a module
+// disassembled with raw ids; -1 where the module has no such function.
+int callSites(const std::string& text, const std::string& signature) {
+  std::istringstream lines(text);
+  std::string line;
+  std::string id;
+  std::vector<std::string> calls;
+  while (std::getline(lines, line)) {
+    std::istringstream tokens(line);
+    std::vector<std::string> t{std::istream_iterator<std::string>(tokens), std::istream_iterator<std::string>()};
+    if (t.size() >= 3 && t[0] == "OpName" && t[2] == "\"" + signature + "\"") id = t[1];
+    if (t.size() >= 5 && t[2] == "OpFunctionCall") calls.push_back(t[4]);
+  }
+  if (id.empty()) return -1;
+  return static_cast<int>(std::count(calls.begin(), calls.end(), id));
+}
+
+// Every call of the shared code is inlined by the GPU's compiler, so a call site is a copy of the callee's code. The
+// scene evaluation is most of the render kernel: it has one call for the primary march and its normal, and the
+// shadow probe one for every light (shade/march.h, shade/shading.h), so that the kernel holds one copy of each.
+TEST(GpuSpirv, TheRenderKernelHoldsOneCopyOfEachSceneEvaluation) {
+  if (!spirvToolsInstalled()) GTEST_SKIP() << "spirv-dis and spirv-opt are not installed (Debian: spirv-tools)";
+  const std::pair<const char*, int> expected[] = {
+      {"tracePrimary(vf3;vf3;u1;f1;", 1}, {"mapScene(vf3;", 1}, {"mapOpaque(vf3;f1;", 1},
+      {"softShadow(vf3;vf3;f1;f1;u1;", 1}, {"probeOpaque(vf3;f1;b1;", 2},  // mapOpaque's and softShadow's
+      {"mapArena(vf3;", 1}};
+  for (const EmbeddedKernel& k : {EmbeddedKernel{"render_strict", kSpvRenderStrict, sizeof kSpvRenderStrict, true},
+                                  EmbeddedKernel{"render_fast", kSpvRenderFast, sizeof kSpvRenderFast, false}}) {
+    SCOPED_TRACE(k.name);
+    const std::string text = disassemble(k.words, k.bytes, k.name);
+    ASSERT_NE(text.find("OpFunctionCall"), std::string::npos) << text.substr(0, 400);
+    for (const auto& [signature, calls] : expected) {
+      EXPECT_EQ(callSites(text, signature), calls) << signature;
+    }
   }
 }
 
