@@ -27,6 +27,10 @@ bool parseU32(std::string_view s, std::uint32_t& out) {
 std::string_view accuracyName(Accuracy a) { return a == Accuracy::Strict ? "strict" : "fast"; }
 std::uint32_t savingsOf(std::string_view effects) { return effects == "all" ? 0u : shade::SAVE_ALL; }
 std::string_view effectsName(std::uint32_t savings) { return savings == 0u ? "all" : "needed"; }
+std::vector<std::string> accuracyNames() {
+  return {std::string(accuracyName(Accuracy::Strict)), std::string(accuracyName(Accuracy::Fast))};
+}
+std::vector<std::string> effectsNames() { return {std::string(effectsName(shade::SAVE_ALL)), std::string(effectsName(0u))}; }
 
 std::string_view passName(Pass p) {
   static constexpr std::string_view kNames[kPassCount] = {"physics", "shapes", "render", "bloom_down", "blur_x",

@@ -32,10 +32,12 @@ using replay::Trace;
 
 enum class Accuracy { Strict, Fast };
 std::string_view accuracyName(Accuracy a);
+std::vector<std::string> accuracyNames();  // every mode's name, as `--mode` offers them: strict, fast
 
 // `--effects`: "needed" = every saving (shade::SAVE_ALL), "all" = none (the full reference workload), and back.
 std::uint32_t savingsOf(std::string_view effects);
 std::string_view effectsName(std::uint32_t savings);
+std::vector<std::string> effectsNames();  // needed, all
 
 inline constexpr std::uint32_t kMaxWidth = limits::kMaxWidth;
 inline constexpr std::uint32_t kMaxHeight = limits::kMaxHeight;

@@ -31,8 +31,8 @@ SHADE_FN vec3 normalCorner(uint i) {
 // hitEpsilon (hit), t passes MARCH_ESCAPE (escape) or the budget of maxSteps evaluations runs out (treated as a miss,
 // as a real-time raymarcher would); a hit then evaluates the normal's four corners. Both go through one loop and one
 // call of the scene evaluation, so that a kernel holds one copy of it (the evaluation with its culling is most of the
-// code; one copy for the march and four for the normal made the CPU reference a fifth slower), and the lanes of a
-// SIMD group that hit early evaluate their corners while the others still march. The primary stage ends at the hit,
+// code; docs/PERFORMANCE.md, "One copy of each scene evaluation"), and the lanes of a SIMD group that hit early can
+// evaluate their corners while the others still march. The primary stage ends at the hit,
 // or at the end of a march that hits nothing (profileStageEnd).
 struct PrimaryResult {
   MarchResult march;
@@ -51,8 +51,9 @@ SHADE_FN PrimaryResult tracePrimary(vec3 ro, vec3 rd, uint maxSteps, float hitEp
   PRECISE vec3 p = ro;            // the hit point, once found
   PRECISE vec3 g = vec3(0.0f);    // the normal's gradient so far
   uint corner = NORMAL_CORNERS;   // the next corner to evaluate; NORMAL_CORNERS while marching
+  uint evaluations = maxSteps > 0u ? maxSteps + NORMAL_CORNERS : 0u;  // no budget: no step, as the march had it
   SHADE_NO_UNROLL
-  for (uint i = 0u; i < maxSteps + NORMAL_CORNERS; i++) {
+  for (uint i = 0u; i < evaluations; i++) {
     bool marching = corner == NORMAL_CORNERS;
     PRECISE vec3 s = normalCorner(corner);
     PRECISE vec3 q = marching ? ro + rd * r.march.t : p + s * NORMAL_EPSILON;

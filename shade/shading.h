@@ -112,6 +112,7 @@ SHADE_FN Lighting lightSurface(vec3 p, vec3 n, vec3 v, Surface s, float noise, F
   L.evals = 0u;
   L.rays = 0u;
   PRECISE vec3 origin = p + n * SURFACE_OFFSET;
+  SHADE_NO_UNROLL  // nor peeled for the key light: that would be a second copy of the march
   for (uint i = 0u; i <= f.lightCount; i++) {
     bool key = i == 0u;
     PRECISE vec3 target = KEY_LIGHT_POS;

@@ -10,15 +10,8 @@
 
 namespace rad::cli {
 
-CLI::Validator modeChoice() {
-  return oneOf({std::string(frame::accuracyName(frame::Accuracy::Strict)),
-                std::string(frame::accuracyName(frame::Accuracy::Fast))});
-}
-
-CLI::Validator effectsChoice() {
-  return oneOf({std::string(frame::effectsName(shade::SAVE_ALL)), std::string(frame::effectsName(0u))});
-}
-
+CLI::Validator modeChoice() { return oneOf(frame::accuracyNames()); }
+CLI::Validator effectsChoice() { return oneOf(frame::effectsNames()); }
 CLI::Validator backendChoice() { return oneOf({"cpu", "gpu"}); }
 
 void addRenderOptions(CLI::App* cmd, RenderArgs& a) {

@@ -28,7 +28,7 @@ struct RenderArgs {
 };
 
 // The choices the rendering commands share, each spelled once (any case, cli::oneOf): --mode {strict,fast} and
-// --effects {needed,all} as frame names them, --backend {cpu,gpu}.
+// --effects {needed,all} as frame names them (play's window takes the same names), --backend {cpu,gpu}.
 CLI::Validator modeChoice();
 CLI::Validator effectsChoice();
 CLI::Validator backendChoice();

@@ -173,9 +173,9 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE, default), on (FIFO) or triple (MAILBOX); F2 cycles")
       ->transform(oneOf({"off", "on", "triple"}));
   cmd->add_option("--mode", a->mode, "fast (default) or strict (bit-identical to the CPU reference)")
-      ->transform(oneOf({"strict", "fast"}));
+      ->transform(oneOf(frame::accuracyNames()));
   cmd->add_option("--effects", a->effects, "needed (default: skip work that cannot change a bit) or all")
-      ->transform(oneOf({"needed", "all"}));
+      ->transform(oneOf(frame::effectsNames()));
   cmd->add_option("--device", a->device, "Vulkan device: index, UUID or part of the name (see `radiance devices`)");
   cmd->add_option("--record", a->record, "Where the session's trace goes (default: radiance_<date>_<time>.rtrace here)");
   cmd->add_option("--trace", a->trace, "Watch this trace instead of playing (pause, step, seek, speed)");
