@@ -25,12 +25,15 @@ bool parseU32(std::string_view s, std::uint32_t& out) {
 }  // namespace
 
 std::string_view accuracyName(Accuracy a) { return a == Accuracy::Strict ? "strict" : "fast"; }
-std::uint32_t savingsOf(std::string_view effects) { return effects == "all" ? 0u : shade::SAVE_ALL; }
-std::string_view effectsName(std::uint32_t savings) { return savings == 0u ? "all" : "needed"; }
+std::uint32_t savingsFor(bool fullWorkload) { return fullWorkload ? kNoSavings : shade::SAVE_ALL; }
+std::string_view effectsName(std::uint32_t savings) { return savings == kNoSavings ? "all" : "needed"; }
+std::uint32_t savingsOf(std::string_view effects) { return savingsFor(effects == effectsName(kNoSavings)); }
 std::vector<std::string> accuracyNames() {
   return {std::string(accuracyName(Accuracy::Strict)), std::string(accuracyName(Accuracy::Fast))};
 }
-std::vector<std::string> effectsNames() { return {std::string(effectsName(shade::SAVE_ALL)), std::string(effectsName(0u))}; }
+std::vector<std::string> effectsNames() {
+  return {std::string(effectsName(shade::SAVE_ALL)), std::string(effectsName(kNoSavings))};
+}
 
 std::string_view passName(Pass p) {
   static constexpr std::string_view kNames[kPassCount] = {"physics", "shapes", "render", "bloom_down", "blur_x",

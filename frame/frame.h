@@ -35,7 +35,9 @@ std::string_view accuracyName(Accuracy a);
 std::vector<std::string> accuracyNames();  // every mode's name, as `--mode` offers them: strict, fast
 
 // `--effects`: "needed" = every saving (shade::SAVE_ALL), "all" = none (the full reference workload), and back.
+inline constexpr std::uint32_t kNoSavings = 0u;  // --effects all
 std::uint32_t savingsOf(std::string_view effects);
+std::uint32_t savingsFor(bool fullWorkload);  // kNoSavings for the full workload, else shade::SAVE_ALL
 std::string_view effectsName(std::uint32_t savings);
 std::vector<std::string> effectsNames();  // needed, all
 

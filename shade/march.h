@@ -36,6 +36,7 @@ SHADE_FN vec3 normalCorner(uint i) {
 // or at the end of a march that hits nothing (profileStageEnd).
 struct PrimaryResult {
   MarchResult march;
+  vec3 point;    // at a hit: ro + rd * march.t
   vec3 normal;   // at a hit: the surface normal (the corners' gradient; -rd where it has no length)
   bool stopped;  // a profile's truncated kernel ended after the primary march
 };
@@ -46,6 +47,7 @@ SHADE_FN PrimaryResult tracePrimary(vec3 ro, vec3 rd, uint maxSteps, float hitEp
   r.march.t = 0.0f;
   r.march.steps = 0u;
   r.march.nearest = makeHit(MARCH_ESCAPE, MAT_NONE, 0u);
+  r.point = ro;
   r.normal = vec3(0.0f);
   r.stopped = false;
   PRECISE vec3 p = ro;            // the hit point, once found
@@ -55,8 +57,7 @@ SHADE_FN PrimaryResult tracePrimary(vec3 ro, vec3 rd, uint maxSteps, float hitEp
   SHADE_NO_UNROLL
   for (uint i = 0u; i < evaluations; i++) {
     bool marching = corner == NORMAL_CORNERS;
-    PRECISE vec3 s = normalCorner(corner);
-    PRECISE vec3 q = marching ? ro + rd * r.march.t : p + s * NORMAL_EPSILON;
+    PRECISE vec3 q = marching ? ro + rd * r.march.t : p + normalCorner(corner) * NORMAL_EPSILON;
     SceneHit h = mapScene(q);
     if (marching) {
       r.march.steps = r.march.steps + 1u;
@@ -76,7 +77,7 @@ SHADE_FN PrimaryResult tracePrimary(vec3 ro, vec3 rd, uint maxSteps, float hitEp
         break;
       }
     } else {
-      PRECISE vec3 term = s * h.d;
+      PRECISE vec3 term = normalCorner(corner) * h.d;
       if (corner == 0u) {
         g = term;
       } else {
@@ -91,6 +92,7 @@ SHADE_FN PrimaryResult tracePrimary(vec3 ro, vec3 rd, uint maxSteps, float hitEp
   if (!r.march.hit) {
     r.stopped = profileStageEnd(STAGE_PRIMARY, r.march.steps);
   } else if (!r.stopped) {
+    r.point = p;
     r.normal = normalize3(g, vec3(-rd.x, -rd.y, -rd.z));
   }
   return r;

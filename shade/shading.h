@@ -222,7 +222,7 @@ SHADE_FN PixelResult shadePixel(uint x, uint y) {
     return r;
   }
   if (m.hit) {
-    PRECISE vec3 p = ro + rd * m.t;
+    vec3 p = primary.point;
     vec3 v = vec3(-rd.x, -rd.y, -rd.z);
     vec3 n = primary.normal;
     r.evals = r.evals + 4u;

@@ -6,6 +6,7 @@
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,7 +30,7 @@ Result<bench::Settings> benchSettings(const BenchChoice& c) {
   if (!s) return s.error();
   s->runs = c.multi ? 4 : 1;
   s->accuracy = frame::Accuracy::Fast;  // as `radiance bench` on the GPU
-  s->savings = frame::savingsOf("all");
+  s->savings = frame::kNoSavings;
   if (custom) {
     auto size = frame::parseSize(c.size);
     if (!size) return size.error();
@@ -38,7 +39,7 @@ Result<bench::Settings> benchSettings(const BenchChoice& c) {
     s->debris = static_cast<std::uint32_t>(std::max(0, c.debris));
     s->steps = static_cast<std::uint32_t>(std::max(0, c.steps));
     s->frameStep = static_cast<std::uint32_t>(std::max(0, c.frameStep));
-    s->savings = frame::savingsOf(c.effectsAll ? "all" : "needed");
+    s->savings = frame::savingsFor(c.effectsAll);
   }
   if (auto st = bench::checkSettings(*s); !st) return st.error();
   return s;
@@ -49,7 +50,7 @@ std::string benchCommandLine(const BenchChoice& c) {
   std::string line = fmt::format("radiance bench --preset {}", custom ? "default" : c.preset);
   if (custom) {
     line += fmt::format(" --size {} --debris {} --steps {} --frame-step {} --effects {}", c.size, c.debris, c.steps,
-                        c.frameStep, c.effectsAll ? "all" : "needed");
+                        c.frameStep, frame::effectsName(frame::savingsFor(c.effectsAll)));
   }
   line += fmt::format(" --runs {}", c.multi ? 4 : 1);
   return line;
@@ -96,9 +97,10 @@ McConfig readConfig(const std::string& path) {
       r.bench.debris = b.value("debris", r.bench.debris);
       r.bench.steps = b.value("steps", r.bench.steps);
       r.bench.frameStep = b.value("frame_step", r.bench.frameStep);
-      const std::string effects = lowercase(b.value("effects", std::string("all")));
-      if (effects != "all" && effects != "needed") throw std::runtime_error("bench.effects");
-      r.bench.effectsAll = effects == "all";
+      const std::string effects = lowercase(b.value("effects", std::string(frame::effectsName(frame::kNoSavings))));
+      const std::vector<std::string> names = frame::effectsNames();
+      if (std::find(names.begin(), names.end(), effects) == names.end()) throw std::runtime_error("bench.effects");
+      r.bench.effectsAll = frame::savingsOf(effects) == frame::kNoSavings;
       auto v = parseVsync(b.value("vsync", std::string("off")));
       if (!v) throw std::runtime_error("bench.vsync");
       r.bench.vsync = *v;
@@ -121,7 +123,7 @@ Status writeConfig(const std::string& path, const McConfig& c) {
   if (c.windowWidth && c.windowHeight) j["window"] = {*c.windowWidth, *c.windowHeight};
   if (c.vsync) j["vsync"] = std::string(vsyncName(*c.vsync));
   j["bench"] = {{"preset", c.bench.preset}, {"size", c.bench.size},      {"debris", c.bench.debris},
-                {"steps", c.bench.steps}, {"frame_step", c.bench.frameStep},   {"effects", c.bench.effectsAll ? "all" : "needed"},
+                {"steps", c.bench.steps}, {"frame_step", c.bench.frameStep},   {"effects", std::string(frame::effectsName(frame::savingsFor(c.bench.effectsAll)))},
                 {"vsync", std::string(vsyncName(c.bench.vsync))}, {"runs", c.bench.multi ? 4 : 1}};
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);

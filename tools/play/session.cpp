@@ -69,7 +69,7 @@ bool PlaySource::poll(std::vector<Command>& rest) {
         restart_ = true;
         break;
       case Action::SetEffects:
-        savings_ = frame::savingsOf(c.value != 0.0f ? "all" : "needed");
+        savings_ = frame::savingsFor(c.value != 0.0f);
         restart_ = true;
         break;
       case Action::StartBenchmark:
@@ -306,7 +306,7 @@ Exit runSession(SessionOptions& o) {
       panel.fpsGraph = hud.fpsGraph();
       panel.gpuGraph = hud.gpuGraph();
       panel.accuracy = options.accuracy;
-      panel.effectsAll = options.savings == frame::savingsOf("all");
+      panel.effectsAll = options.savings == frame::kNoSavings;
       panel.native = source->nativeResolution();
     }
     auto drawHud = [&] {
