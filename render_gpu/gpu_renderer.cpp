@@ -488,7 +488,9 @@ class VulkanRenderer final : public GpuRenderer {
   }
 
   // Mesa's lavapipe ends every loop of a shader invocation once their iterations add up to 65535 (gallivm's
-  // LP_MAX_TGSI_LOOP_ITERATIONS), silently. Warn when a frame's worst pixel could need more.
+  // LP_MAX_TGSI_LOOP_ITERATIONS), silently. Warn when a frame's worst pixel could need more: every step of every ray,
+  // each visiting every object group once (the full workload's loops; with culling a group entered adds its eight
+  // objects' iterations, but a step enters few, and the tests compare lavapipe with the CPU on the heaviest frames).
   void warnAboutLoopCap(const shade::FrameParams& f) {
     if (warnedLoopCap_ || ctx_->info.driverName.find("llvmpipe") == std::string::npos) return;
     const std::uint64_t evals = std::uint64_t{f.maxSteps} + 4 + std::uint64_t{1 + f.lightCount} * f.shadowSteps;

@@ -307,7 +307,11 @@ SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
 //
 // The object loops take eight objects per iteration. Same objects, same order, same result; but Mesa's lavapipe
 // stops every loop of a shader invocation once their iterations add up to 65535, so fewer, fatter iterations let
-// far longer marches run to completion there.
+// far longer marches run to completion there. The full workload writes the eight out one by one: it evaluates every
+// object of every group. With culling on, a group is entered only where its bound cannot rule it out, a few times a
+// step, so there the eight go through a loop kept rolled: the same objects in the same order, in code a fraction of
+// the size (docs/PERFORMANCE.md, "Rolled object groups": lavapipe and the CPU reference 1.1-1.6x faster with the
+// savings), at the price of eight loop iterations per group entered.
 struct OpaqueProbe {
   SceneHit hit;
   float arena;      // the arena's distance at p (where strict mode skipped the walls' root: the floor's, which they cannot undercut)
@@ -365,6 +369,13 @@ SHADE_FN OpaqueProbe probeOpaque(vec3 p, float cap, bool arenaAlone) {
       h = nearestBrickOfGroup(h, p, i);
       continue;
     }
+    if (cull) {  // the savings: one object at a time (see above)
+      SHADE_NO_UNROLL
+      for (uint j = 0u; j < 8u; j++) {
+        h = nearerBrick(h, p, i + j);
+      }
+      continue;
+    }
     h = nearerBrick(h, p, i);
     h = nearerBrick(h, p, i + 1u);
     h = nearerBrick(h, p, i + 2u);
@@ -403,6 +414,13 @@ SHADE_FN OpaqueProbe probeOpaque(vec3 p, float cap, bool arenaAlone) {
     }
     if (sparingExactOps()) {
       h = nearestDebrisOfGroup(h, p, i);
+      continue;
+    }
+    if (cull) {  // the savings: one object at a time (see above)
+      SHADE_NO_UNROLL
+      for (uint j = 0u; j < 8u; j++) {
+        h = nearerDebris(h, p, i + j);
+      }
       continue;
     }
     h = nearerDebris(h, p, i);

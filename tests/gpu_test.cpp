@@ -208,6 +208,31 @@ TEST_F(Gpu, FastModeStaysWithinItsBounds) {
   }
 }
 
+// With the savings a group of eight objects that the culling lets through loops over them (shade/scene.h), eight
+// iterations of lavapipe's loop budget each (docs/ARCHITECTURE.md, rule 9), where the full workload spends one. Fast
+// mode keeps the strict kernels' exactness of the savings on lavapipe, so the heaviest frames of Extreme (640 debris,
+// four ball lights) must come out of the fast kernel with the same bits either way: a pixel cut short by the budget
+// would differ.
+TEST_F(Gpu, FastSavingsKeepTheFullWorkloadsBitsOnExtremesHeaviestFrames) {
+  struct Case {
+    const char* trace;
+    std::uint32_t tick;
+  };
+  for (const Case& c : {Case{"bench_2.rtrace", 1860}, Case{"bench_4.rtrace", 2076}}) {
+    SCOPED_TRACE(c.trace);
+    const replay::Trace t = replay::withDebrisCap(test::loadTrace(c.trace), 640);
+    frame::RenderOptions o = sized(96, 54, frame::Accuracy::Fast);
+    const auto saved = render(*gpu_, t, {c.tick}, o);
+    o.savings = frame::kNoSavings;
+    const auto full = render(*gpu_, t, {c.tick}, o);
+    ASSERT_EQ(saved.size(), 1u);
+    ASSERT_EQ(full.size(), 1u);
+    EXPECT_EQ(saved[0].counts.lights, 4u) << "not the four-light frame this test is for";
+    EXPECT_EQ(frame::hashHdr(saved[0]), frame::hashHdr(full[0])) << "the savings changed the fast kernel's image";
+    EXPECT_LT(saved[0].evals, full[0].evals) << "the savings should have proven shadow steps clear";
+  }
+}
+
 TEST_F(Gpu, PhysicsKernelMatchesTheCpuSimEveryTick) {
   // test_manual toggles, clears and re-caps debris; cap_churn changes the cap while debris flies. Rendering every
   // tick (with two frames in flight) checks the GPU's debris against the CPU's after every single tick.
