@@ -9,6 +9,7 @@
 //   Hashing .......... per-pixel jitter from an integer hash of the pixel and frame (no stateful RNG)
 //   Denormals ........ ftz(): values that could feed a subnormal are flushed to 0 at the few places that need it;
 //                      tests check with the CPU's floating-point exception flags that no subnormal ever arises.
+//                      The fast render kernel defines ftz() as the identity (render_gpu/shaders/radiance.comp).
 #ifndef RADIANCE_SHADE_MATH_H
 #define RADIANCE_SHADE_MATH_H
 #include "prelude.h"
@@ -17,9 +18,15 @@ SHADE_BEGIN
 
 SHADE_CONST float TINY = 8.673617379884035e-19f;  // 2^-60: squares and products of two such values stay normal
 
-SHADE_FN float ftz(float x) {
+SHADE_FN float flushBelowTiny(float x) {
   return (x < TINY && x > -TINY) ? 0.0f : x;
 }
+#ifdef __cplusplus
+SHADE_FN float ftz(float x) { return flushBelowTiny(x); }
+#else
+// Defined by the kernel: flushBelowTiny, except in the fast render kernels, which leave subnormals to the device.
+float ftz(float x);
+#endif
 SHADE_FN vec3 ftz3(vec3 v) {
   return vec3(ftz(v.x), ftz(v.y), ftz(v.z));
 }

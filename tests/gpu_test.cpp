@@ -881,6 +881,28 @@ TEST(GpuSpirv, StrictAndPhysicsKernelsDeclareRoundingModeRteAndOthersDoNot) {
   }
 }
 
+// ftz() flushes values below TINY (2^-60) to zero so that no subnormal arises where bits must match the CPU's: the
+// strict render kernel, and the shapes and composite kernels of both modes, which use it. The fast render kernel
+// leaves subnormals to the device, like its native division and sqrt (render_gpu/shaders/radiance.comp). The flush's
+// `x > -TINY` is the only use of the constant -TINY, so it tells which kernels still flush.
+TEST(GpuSpirv, OnlyTheFastRenderKernelLeavesSubnormalsToTheDevice) {
+  if (!spirvToolsInstalled()) GTEST_SKIP() << "spirv-dis and spirv-opt are not installed (Debian: spirv-tools)";
+  const std::string live = "--eliminate-dead-functions --eliminate-dead-code-aggressive --eliminate-dead-const";
+  const std::pair<EmbeddedKernel, bool> kernels[] = {
+      {{"RenderFast", kSpvRenderFast, sizeof kSpvRenderFast, false}, false},
+      {{"RenderStrict", kSpvRenderStrict, sizeof kSpvRenderStrict, true}, true},
+      {{"ShapesFast", kSpvShapesFast, sizeof kSpvShapesFast, false}, true},
+      {{"ShapesStrict", kSpvShapesStrict, sizeof kSpvShapesStrict, true}, true},
+      {{"CompositeFast", kSpvCompositeFast, sizeof kSpvCompositeFast, false}, true},
+      {{"CompositeStrict", kSpvCompositeStrict, sizeof kSpvCompositeStrict, true}, true}};
+  for (const auto& [k, flushes] : kernels) {
+    SCOPED_TRACE(k.name);
+    const std::string text = disassemble(k.words, k.bytes, k.name, live);
+    ASSERT_NE(text.find("OpFunction "), std::string::npos) << text.substr(0, 400);
+    EXPECT_EQ(text.find(" -8.67361738e-19\n") != std::string::npos, flushes);
+  }
+}
+
 // The profile's specialization constants cost the kernels that render frames nothing: specialized with the
 // defaults, the render kernel's counting code (its only atomics) folds away entirely; the counting variant keeps it.
 TEST(GpuSpirv, ProfileConstantsFoldAwayInTheRenderKernels) {
