@@ -489,8 +489,10 @@ class VulkanRenderer final : public GpuRenderer {
 
   // Mesa's lavapipe ends every loop of a shader invocation once their iterations add up to 65535 (gallivm's
   // LP_MAX_TGSI_LOOP_ITERATIONS), silently. Warn when a frame's worst pixel could need more: every step of every ray,
-  // each visiting every object group once (the full workload's loops; with culling a group entered adds its eight
-  // objects' iterations, but a step enters few, and the tests compare lavapipe with the CPU on the heaviest frames).
+  // each visiting every object group once (the full workload's loops). With culling that is no bound: a group entered
+  // adds its eight objects' iterations in the fast kernel (the strict kernels fold a group without a loop), but a step
+  // enters few, and a test requires the fast kernel's image of Extreme's heaviest frames with the savings to equal the
+  // full workload's.
   void warnAboutLoopCap(const shade::FrameParams& f) {
     if (warnedLoopCap_ || ctx_->info.driverName.find("llvmpipe") == std::string::npos) return;
     const std::uint64_t evals = std::uint64_t{f.maxSteps} + 4 + std::uint64_t{1 + f.lightCount} * f.shadowSteps;

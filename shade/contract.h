@@ -221,7 +221,7 @@ SHADE_FN uint profileWord(uint stage, uint counter) {
 // ---- Accessors ---------------------------------------------------------------------------------------------------
 
 // Declared here, defined by each host before it includes scene.h / post.h (GLSL takes prototypes; C++ declares them
-// inline and render_cpu defines them). Division and square root (sdiv, ssqrt) are declared in math.h.
+// inline and render_cpu defines them). Division, square root and the flush of tiny values (sdiv, ssqrt, ftz) are declared in math.h.
 SHADE_ACCESSOR FrameParams sceneFrame();
 SHADE_ACCESSOR SceneBall sceneBall(uint i);
 SHADE_ACCESSOR Brick sceneBrick(uint i);

@@ -310,8 +310,8 @@ SHADE_FN SceneHit nearerBall(SceneHit h, vec3 p, uint i) {
 // far longer marches run to completion there. The full workload writes the eight out one by one: it evaluates every
 // object of every group. With culling on, a group is entered only where its bound cannot rule it out, a few times a
 // step, so there the eight go through a loop kept rolled: the same objects in the same order, in code a fraction of
-// the size (docs/PERFORMANCE.md, "Rolled object groups": lavapipe and the CPU reference 1.1-1.6x faster with the
-// savings), at the price of eight loop iterations per group entered.
+// the size (docs/PERFORMANCE.md, "Rolled object groups": lavapipe 1.5x faster with the savings, the CPU reference
+// unchanged), at the price of eight loop iterations per group entered.
 struct OpaqueProbe {
   SceneHit hit;
   float arena;      // the arena's distance at p (where strict mode skipped the walls' root: the floor's, which they cannot undercut)

@@ -98,7 +98,7 @@ TEST_F(Gpu, StrictIsBitExactWithTheCpuOnEveryShippedTrace) {
     EXPECT_EQ(frame::hashHdr(reference[0]), frame::hashHdr(frames[0]));
     EXPECT_EQ(reference[0].evals, frames[0].evals);
     auto full = options;
-    full.savings = 0u;  // --effects all
+    full.savings = frame::kNoSavings;  // --effects all
     const auto unsaved = render(*gpu_, t, {c.tick}, full);
     ASSERT_EQ(unsaved.size(), 1u);
     EXPECT_EQ(frame::hashHdr(unsaved[0]), frame::hashHdr(frames[0])) << "the savings changed the GPU's image";
@@ -184,7 +184,7 @@ TEST_P(HardCases, FiniteInBudgetInsideTheArenaAndCpuEqualsGpu) {
   EXPECT_TRUE(d.identical()) << d.hdrDifferingPixels << " pixels differ, max " << d.hdrMaxUlp << " ulp; "
                              << d.stepsDiffering << " differ in march steps";
   // With every saving off (--effects all), the GPU must give the same bits again.
-  o.savings = 0u;
+  o.savings = frame::kNoSavings;
   const auto full = render(*gpu_, t, {c.tick}, o);
   ASSERT_EQ(full.size(), 1u);
   EXPECT_EQ(frame::hashHdr(full[0]), frame::hashHdr(frames[0])) << "the savings changed the GPU's image";
@@ -882,7 +882,8 @@ TEST(GpuSpirv, StrictAndPhysicsKernelsDeclareRoundingModeRteAndOthersDoNot) {
 }
 
 // ftz() flushes values below TINY (2^-60) to zero so that no subnormal arises where bits must match the CPU's: the
-// strict render kernel, and the shapes and composite kernels of both modes, which use it. The fast render kernel
+// strict render kernel, and the shapes, bloom blur and composite kernels of both modes, which use it (the physics
+// kernels have their own flush, and bloom's downsample uses none). The fast render kernel
 // leaves subnormals to the device, like its native division and sqrt (render_gpu/shaders/radiance.comp). The flush's
 // `x > -TINY` is the only use of the constant -TINY, so it tells which kernels still flush.
 TEST(GpuSpirv, OnlyTheFastRenderKernelLeavesSubnormalsToTheDevice) {
@@ -893,6 +894,9 @@ TEST(GpuSpirv, OnlyTheFastRenderKernelLeavesSubnormalsToTheDevice) {
       {{"RenderStrict", kSpvRenderStrict, sizeof kSpvRenderStrict, true}, true},
       {{"ShapesFast", kSpvShapesFast, sizeof kSpvShapesFast, false}, true},
       {{"ShapesStrict", kSpvShapesStrict, sizeof kSpvShapesStrict, true}, true},
+      {{"BloomBlurXFast", kSpvBloomBlurXFast, sizeof kSpvBloomBlurXFast, false}, true},
+      {{"BloomBlurYFast", kSpvBloomBlurYFast, sizeof kSpvBloomBlurYFast, false}, true},
+      {{"BloomBlurXStrict", kSpvBloomBlurXStrict, sizeof kSpvBloomBlurXStrict, true}, true},
       {{"CompositeFast", kSpvCompositeFast, sizeof kSpvCompositeFast, false}, true},
       {{"CompositeStrict", kSpvCompositeStrict, sizeof kSpvCompositeStrict, true}, true}};
   for (const auto& [k, flushes] : kernels) {

@@ -120,10 +120,11 @@ vec3 postInput(int x, int y) { vec4 v = bloomB[y * int(bloomWidth()) + x]; retur
 #include "shade/post.h"
 #include "shade/shading.h"
 
-// math.h declares ftz(): the flush of values below TINY, which keeps subnormals out of every strict kernel and of the
-// physics and shapes kernels, whose results must match the CPU's bit for bit. The fast render kernel leaves subnormals
-// to the device instead, like its native division and sqrt: they arise only from values below 2^-60, far inside fast
-// mode's tolerance, and the flush costs every distance and colour a compare-and-select.
+// math.h declares ftz(): the flush of values below TINY (2^-60), which keeps subnormals out of every strict kernel and
+// of the shapes kernels, whose debris shapes must match the CPU's bit for bit (the physics kernels have their own flush,
+// debris.h). The fast render kernel leaves subnormals to the device instead, like its native division and sqrt: the
+// flush costs every distance and colour a compare-and-select, and what it changes (values below 2^-60, and where a
+// branch tests one, such as a light's facing above 0, the branch) stays far inside fast mode's tolerance.
 #if STRICT || !defined(KERNEL_RENDER)
 float ftz(float x) { return flushBelowTiny(x); }
 #else

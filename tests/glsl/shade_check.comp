@@ -35,6 +35,7 @@ bool sparingExactOps() { return false; }  // native sqrt: no monotonicity to rel
 #include "shade/exact.h"
 #include "shade/post.h"
 #include "shade/shading.h"
+float ftz(float x) { return flushBelowTiny(x); }  // math.h's prototype; defined once math.h is in, as the kernels do
 
 void main() {
   uvec2 id = gl_GlobalInvocationID.xy;
