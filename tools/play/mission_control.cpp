@@ -24,6 +24,10 @@ namespace rad::play {
 
 // ---- The benchmark's settings ------------------------------------------------------------------------------------
 
+namespace {
+std::string effectsOf(const BenchChoice& c) { return std::string(frame::effectsName(frame::savingsFor(c.effectsAll))); }
+}  // namespace
+
 Result<bench::Settings> benchSettings(const BenchChoice& c) {
   const bool custom = c.preset == "custom";
   auto s = bench::presetSettings(custom ? "default" : c.preset);
@@ -50,7 +54,7 @@ std::string benchCommandLine(const BenchChoice& c) {
   std::string line = fmt::format("radiance bench --preset {}", custom ? "default" : c.preset);
   if (custom) {
     line += fmt::format(" --size {} --debris {} --steps {} --frame-step {} --effects {}", c.size, c.debris, c.steps,
-                        c.frameStep, frame::effectsName(frame::savingsFor(c.effectsAll)));
+                        c.frameStep, effectsOf(c));
   }
   line += fmt::format(" --runs {}", c.multi ? 4 : 1);
   return line;
@@ -123,7 +127,7 @@ Status writeConfig(const std::string& path, const McConfig& c) {
   if (c.windowWidth && c.windowHeight) j["window"] = {*c.windowWidth, *c.windowHeight};
   if (c.vsync) j["vsync"] = std::string(vsyncName(*c.vsync));
   j["bench"] = {{"preset", c.bench.preset}, {"size", c.bench.size},      {"debris", c.bench.debris},
-                {"steps", c.bench.steps}, {"frame_step", c.bench.frameStep},   {"effects", std::string(frame::effectsName(frame::savingsFor(c.bench.effectsAll)))},
+                {"steps", c.bench.steps}, {"frame_step", c.bench.frameStep},   {"effects", effectsOf(c.bench)},
                 {"vsync", std::string(vsyncName(c.bench.vsync))}, {"runs", c.bench.multi ? 4 : 1}};
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
