@@ -274,6 +274,27 @@ TEST_F(Cli, RenderJsonNamesTheThreadCountThatRan) {
   }
 }
 
+TEST_F(Cli, RenderNoExrWritesNoExrEvenWithDiagnostics) {
+  const Outcome r = radiance("render --trace " + test::tracePath("test_short.rtrace") +
+                             " --frames 10 --size 16x9 --no-exr --diagnostics -o " + path("d"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir_ / "d")) files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"frame_000010.png", "frame_000010_depth.png", "frame_000010_material.png",
+                                             "frame_000010_steps.png", "render.json"}));
+}
+
+// A folder where a later frame's file must go is refused before the first frame is rendered: nothing written.
+TEST_F(Cli, RenderRefusesAFolderInPlaceOfAFrameFileBeforeRendering) {
+  fs::create_directories(dir_ / "c" / "frame_000020.png");
+  expectRefused(radiance("render --trace " + test::tracePath("test_short.rtrace") +
+                         " --frames 10:20:10 --size 16x9 --no-exr -o " + path("c")),
+                2, "frame_000020.png: is a folder, not a file name");
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "frame_000010.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "render.json"));
+}
+
 // The CPU reference counts but does not time stages: its table shows "-" for the times, render.json null.
 TEST_F(Cli, RenderProfilePrintsATableAndWritesItIntoRenderJson) {
   const Outcome r = radiance("render --trace " + test::tracePath("bench_1.rtrace") +

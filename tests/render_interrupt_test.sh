@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# tests/render_interrupt_test.sh RADIANCE TRACES OUT — Ctrl-C (SIGINT) during `radiance render` on the CPU reference:
-# the frame in hand is written, the render stops, render.json lists exactly the frames written and says it is not
-# complete, a message on stderr says so, and the exit status is 1 (a run stopped early, docs/RULES.md).
+# tests/render_interrupt_test.sh RADIANCE TRACES OUT — Ctrl-C (SIGINT), SIGTERM and SIGHUP during `radiance render`
+# on the CPU reference: the frame in hand is written, the render stops, render.json lists exactly the frames written
+# and says it is not complete, a message on stderr names the signal, and the exit status is 1 (a run stopped early,
+# docs/RULES.md). Then SIGTERM ends a headless `radiance play` session (as `timeout` does) with its trace written and
+# verifying.
 set -euo pipefail
 radiance=$(realpath "$1")
 traces=$(realpath "$2")
@@ -10,17 +12,20 @@ rm -rf "$out"
 mkdir -p "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$radiance" render --backend cpu --trace "$traces/bench_1.rtrace" --frames 0:2400:10 --size 96x54 --no-exr \
-  -o "$out/r" >"$out/r.out" 2>"$out/r.err" &
-pid=$!
-for _ in $(seq 600); do [ -n "$(ls "$out/r" 2>/dev/null | grep '^frame_.*\.png$')" ] && break; sleep 0.1; done
-kill -INT "$pid"
-s=0
-wait "$pid" || s=$?
-[ "$s" = 1 ] || { cat "$out/r.err"; fail "render interrupted by SIGINT exits $s, expected 1"; }
-grep -q 'stopped (Ctrl-C) after [0-9]* frames* of 241; .*render.json lists them' "$out/r.err" ||
-  { cat "$out/r.err"; fail "no 'stopped' message"; }
-python3 - "$out/r" <<'PY' || fail "render.json does not match the frames written"
+# interrupted SIGNAL NAME: one render stopped by kill -SIGNAL, checked as above.
+interrupted() {
+  local signal=$1 name=$2 r="$out/r_$1"
+  "$radiance" render --backend cpu --trace "$traces/bench_1.rtrace" --frames 0:2400:10 --size 96x54 --no-exr \
+    -o "$r" >"$r.out" 2>"$r.err" &
+  local pid=$!
+  for _ in $(seq 600); do [ -n "$(ls "$r" 2>/dev/null | grep '^frame_.*\.png$')" ] && break; sleep 0.1; done
+  kill -"$signal" "$pid"
+  local s=0
+  wait "$pid" || s=$?
+  [ "$s" = 1 ] || { cat "$r.err"; fail "render stopped by SIG$signal exits $s, expected 1"; }
+  grep -q "stopped ($name) after [0-9]* frames* of 241; .*render.json lists them" "$r.err" ||
+    { cat "$r.err"; fail "no 'stopped ($name)' message"; }
+  python3 - "$r" <<'PY' || fail "render.json does not match the frames written (SIG$signal)"
 import json, os, sys
 d = sys.argv[1]
 j = json.load(open(os.path.join(d, "render.json")))
@@ -29,4 +34,27 @@ listed = sorted(f for fr in j["frames"] for f in fr["files"])
 written = sorted(f for f in os.listdir(d) if f.startswith("frame_"))
 assert listed == written and 0 < len(j["frames"]) < 241, (listed, written)
 PY
-echo "Ctrl-C during render: exit 1, $(grep -o '[0-9]* frames* of 241' "$out/r.err") written and listed, marked incomplete"
+  echo "SIG$signal during render: exit 1, $(grep -o '[0-9]* frames* of 241' "$r.err") written and listed, marked incomplete"
+}
+interrupted INT Ctrl-C
+interrupted TERM SIGTERM
+interrupted HUP SIGHUP
+
+# A headless play session ended by SIGTERM keeps its trace (lavapipe here; exit 3 without a Vulkan device: skipped).
+"$radiance" play --headless --size 32x18 --seed 2 --autoplay --record "$out/play.rtrace" >"$out/play.log" 2>&1 &
+game=$!
+for _ in $(seq 1200); do grep -q "first frame shown" "$out/play.log" 2>/dev/null && break; kill -0 $game 2>/dev/null || break; sleep 0.1; done
+if grep -q "first frame shown" "$out/play.log"; then
+  sleep 1
+  kill -TERM $game
+  s=0
+  wait $game || s=$?
+  [ "$s" = 0 ] || { cat "$out/play.log"; fail "play stopped by SIGTERM exits $s, expected 0"; }
+  "$radiance" trace verify "$out/play.rtrace" >"$out/verify.log" || { cat "$out/verify.log"; fail "play's trace after SIGTERM"; }
+  echo "SIGTERM during play: the session's trace written, $(grep -o '[0-9]* ticks' "$out/verify.log" | head -1) verified"
+else
+  s=0
+  wait $game || s=$?
+  [ "$s" = 3 ] || { cat "$out/play.log"; fail "play never showed a frame and exited $s"; }
+  echo "play: no Vulkan device (exit 3), SIGTERM not tried"
+fi

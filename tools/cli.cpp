@@ -115,7 +115,9 @@ Status writeTextFile(const std::string& path, const std::string& text) {
 
 namespace {
 std::atomic<bool> gStopRequested{false};
+std::atomic<int> gStopSignal{0};
 std::atomic<std::int64_t> gFirstInterruptNs{0};
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
 std::int64_t monotonicNs() {
   timespec t{};
@@ -123,28 +125,40 @@ std::int64_t monotonicNs() {
   return std::int64_t{t.tv_sec} * 1000000000 + t.tv_nsec;
 }
 
-// The first SIGINT asks the command to stop after its frame. A second one ends the process at once, removing the
-// temporary file being written if any; but not one within half a second of the first, because `timeout -s INT` (and a
-// shell's job control) signal the process and then its process group, which delivers one Ctrl-C twice.
-extern "C" void onInterrupt(int) {
+// The first SIGINT, SIGTERM or SIGHUP asks the command to stop after its frame, so that `timeout`, a closed terminal
+// or a service manager keep what a session made, as Ctrl-C does. A second one ends the process at once, removing the
+// temporary file being written if any; but not one within half a second of the first, because `timeout -s INT` (and
+// a shell's job control) signal the process and then its process group, which delivers one Ctrl-C twice.
+extern "C" void onInterrupt(int signal) {
   const std::int64_t now = monotonicNs();
   if (!gStopRequested.load()) {
     gFirstInterruptNs.store(now);
+    gStopSignal.store(signal);
     gStopRequested.store(true);
     return;
   }
   if (now - gFirstInterruptNs.load() < 500000000) return;
   if (const char* temporary = replay::temporaryFileInProgress()) ::unlink(temporary);
-  ::_exit(130);
+  ::_exit(128 + signal);
 }
 }  // namespace
 
 InterruptWatch::InterruptWatch() {
   gStopRequested.store(false);
-  std::signal(SIGINT, onInterrupt);
+  gStopSignal.store(0);
+  for (int signal : kStopSignals) std::signal(signal, onInterrupt);
 }
-InterruptWatch::~InterruptWatch() { std::signal(SIGINT, SIG_DFL); }
+InterruptWatch::~InterruptWatch() {
+  for (int signal : kStopSignals) std::signal(signal, SIG_DFL);
+}
 const std::atomic<bool>* InterruptWatch::stop() const { return &gStopRequested; }
+std::string_view InterruptWatch::reason() const {
+  switch (gStopSignal.load()) {
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "Ctrl-C";
+  }
+}
 
 namespace {
 

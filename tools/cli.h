@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -62,9 +63,9 @@ Status checkOutputFile(const std::string& path);
 // Writes text atomically (temporary file, then rename): nothing half-written.
 Status writeTextFile(const std::string& path, const std::string& text);
 
-// Ctrl-C while one lives: the first SIGINT sets stop() (the command finishes its frame and keeps what it has), a
-// second (half a second later or more: one Ctrl-C can arrive twice) ends the process with status 130 and removes
-// the temporary file being written.
+// Ctrl-C while one lives: the first SIGINT (or SIGTERM, or SIGHUP) sets stop() (the command finishes its frame and
+// keeps what it has), a second (half a second later or more: one Ctrl-C can arrive twice) ends the process with
+// status 128 + the signal (130 for SIGINT) and removes the temporary file being written.
 class InterruptWatch {
  public:
   InterruptWatch();
@@ -72,6 +73,7 @@ class InterruptWatch {
   InterruptWatch(const InterruptWatch&) = delete;
   InterruptWatch& operator=(const InterruptWatch&) = delete;
   const std::atomic<bool>* stop() const;
+  std::string_view reason() const;  // what asked to stop, for messages: "Ctrl-C", "SIGTERM" or "SIGHUP"
 };
 
 // The build that is running, recorded into every trace.

@@ -79,21 +79,55 @@ std::size_t countOlderFrameFiles(const std::string& dir, const json& frames) {
   return older;
 }
 
-Status writeFrameFiles(const std::string& dir, const frame::Frame& f, const RenderCommandArgs& a, json& files) {
-  const std::string stem = fmt::format("{}/frame_{:06}", dir, f.tick);
-  auto record = [&](const std::string& path) { files.push_back(std::filesystem::path(path).filename().string()); };
-  if (!a.noExr) {
-    if (auto s = images::writeExr(stem + ".exr", f.width, f.height, 3, f.hdr); !s) return s;
-    record(stem + ".exr");
+// The files a frame gets (its stem frame_NNNNNN + suffix), in the order they are written.
+struct FrameFile {
+  const char* suffix;
+  bool exr;          // skipped with --no-exr
+  bool diagnostic;   // only with --diagnostics
+  Status (*write)(const std::string& path, const frame::Frame& f);
+};
+using FramePath = const std::string&;
+using FrameIn = const frame::Frame&;
+constexpr FrameFile kFrameFiles[] = {
+    {".exr", true, false, [](FramePath p, FrameIn f) { return images::writeExr(p, f.width, f.height, 3, f.hdr); }},
+    {".png", false, false, [](FramePath p, FrameIn f) { return images::writePng(p, f.width, f.height, 3, f.display); }},
+    {"_depth.exr", true, true,
+     [](FramePath p, FrameIn f) { return images::writeExr(p, f.width, f.height, 1, f.depth); }},
+    {"_depth.png", false, true,
+     [](FramePath p, FrameIn f) { return images::writePng(p, f.width, f.height, 1, depthImage(f)); }},
+    {"_material.png", false, true,
+     [](FramePath p, FrameIn f) { return images::writePng(p, f.width, f.height, 3, materialImage(f)); }},
+    {"_steps.png", false, true,
+     [](FramePath p, FrameIn f) { return images::writePng(p, f.width, f.height, 3, stepsImage(f)); }},
+};
+
+bool writesFile(const FrameFile& file, const RenderCommandArgs& a) {
+  return !(file.exr && a.noExr) && !(file.diagnostic && !a.diagnostics);
+}
+
+std::string frameStem(const std::string& dir, std::uint32_t tick) { return fmt::format("{}/frame_{:06}", dir, tick); }
+
+// A folder where a frame's file goes would fail the render midway: refuse it before the work.
+Status checkFrameFilePaths(const std::string& dir, const std::vector<std::uint32_t>& ticks,
+                           const RenderCommandArgs& a) {
+  std::error_code ec;
+  for (std::uint32_t tick : ticks) {
+    for (const FrameFile& file : kFrameFiles) {
+      const std::string path = frameStem(dir, tick) + file.suffix;
+      if (writesFile(file, a) && std::filesystem::is_directory(path, ec)) {
+        return badInput(fmt::format("{}: is a folder, not a file name", path));
+      }
+    }
   }
-  if (auto s = images::writePng(stem + ".png", f.width, f.height, 3, f.display); !s) return s;
-  record(stem + ".png");
-  if (a.diagnostics) {
-    if (auto s = images::writeExr(stem + "_depth.exr", f.width, f.height, 1, f.depth); !s) return s;
-    if (auto s = images::writePng(stem + "_depth.png", f.width, f.height, 1, depthImage(f)); !s) return s;
-    if (auto s = images::writePng(stem + "_material.png", f.width, f.height, 3, materialImage(f)); !s) return s;
-    if (auto s = images::writePng(stem + "_steps.png", f.width, f.height, 3, stepsImage(f)); !s) return s;
-    for (const char* suffix : {"_depth.exr", "_depth.png", "_material.png", "_steps.png"}) record(stem + suffix);
+  return success();
+}
+
+Status writeFrameFiles(const std::string& dir, const frame::Frame& f, const RenderCommandArgs& a, json& files) {
+  for (const FrameFile& file : kFrameFiles) {
+    if (!writesFile(file, a)) continue;
+    const std::string path = frameStem(dir, f.tick) + file.suffix;
+    if (auto s = file.write(path, f); !s) return s;
+    files.push_back(std::filesystem::path(path).filename().string());
   }
   return success();
 }
@@ -160,6 +194,7 @@ Exit runRender(const RenderCommandArgs& a) {
   if (!renderer) return report(renderer.error());
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
+  if (auto s = checkFrameFilePaths(a.output, job->frames.ticks, a); !s) return report(s.error());
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t total = job->frames.ticks.size();
@@ -198,12 +233,13 @@ Exit runRender(const RenderCommandArgs& a) {
     }
     if (interrupt.stop()->load() && frames.size() < total) {
       stoppedByUser = true;
-      return checkFailed("stopped (Ctrl-C)");
+      return checkFailed(fmt::format("stopped ({})", interrupt.reason()));
     }
     return success();
   });
   if (tty) std::fprintf(stderr, "\n");
-  if (!rendered && !stoppedByUser) return report(rendered.error());
+  // A render that failed midway (a file that could not be written, a device lost) still lists what it wrote.
+  const bool failed = !rendered && !stoppedByUser;
 
   const auto& o = job->options;
   const json summary = {
@@ -220,16 +256,22 @@ Exit runRender(const RenderCommandArgs& a) {
       {"effects", frame::effectsName(o.savings)},
       {"profile", a.profile ? json(kStageTimesNote) : json(nullptr)},
       {"frames", frames},
-      {"complete", !stoppedByUser},
+      {"complete", rendered.ok()},
       {"total_ms", totalMs},
       {"build", {{"version", RADIANCE_VERSION}, {"type", RADIANCE_BUILD_TYPE}}},
   };
   const std::string text = summary.dump(2) + "\n";
-  if (auto s = writeTextFile(a.output + "/render.json", text); !s) {
-    return report(s.error());
+  const Status written = writeTextFile(a.output + "/render.json", text);
+  if (failed) {
+    if (written) {
+      fmt::print(stderr, "radiance: {}/render.json lists the {} written before the error\n", a.output,
+                 counted(frames.size(), "frame"));
+    }
+    return report(rendered.error());
   }
+  if (!written) return report(written.error());
   if (stoppedByUser) {
-    fmt::print(stderr, "radiance: stopped (Ctrl-C) after {} of {}; {}/render.json lists them\n",
+    fmt::print(stderr, "radiance: stopped ({}) after {} of {}; {}/render.json lists them\n", interrupt.reason(),
                counted(frames.size(), "frame"), total, a.output);
     return Exit::CheckFailed;
   }
