@@ -150,6 +150,13 @@ TEST(AccuracySummary, OneRoundTellsNothingApartAndSaysSo) {
             "too few rounds to call it measured; every image identical to effects all");
   EXPECT_NE(knob(s, "debris").verdict.find("(with too few rounds to tell apart)"), std::string::npos) << knob(s, "debris").verdict;
   EXPECT_EQ(knob(s, "steps").verdict.find("within the spread"), std::string::npos) << knob(s, "steps").verdict;
+  EXPECT_EQ(knob(s, "mode").verdict,
+            "mode: strict took 4.6x the time of fast (900 ms against 197 ms), from too few rounds to call it measured; "
+            "mean error 0.01 against 0.1 levels");
+  // The headline's cheapest setting is ranked by medians: the page says that one round makes it a guess, and a
+  // sweep of measured spreads (the synthetic one) carries no such line.
+  EXPECT_NE(accuracyHtml(r, {}).find("Some settings were timed in fewer than 3 rounds"), std::string::npos);
+  EXPECT_EQ(accuracyHtml(test::syntheticSweep(), {}).find("fewer than 3 rounds"), std::string::npos);
 }
 
 TEST(AccuracySummary, InvisibleSettingsAsFastAsTheChosenOneAreNamed) {

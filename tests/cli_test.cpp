@@ -295,6 +295,15 @@ TEST_F(Cli, RenderRefusesAFolderInPlaceOfAFrameFileBeforeRendering) {
   EXPECT_FALSE(fs::exists(dir_ / "c" / "render.json"));
 }
 
+// The same for the accuracy sweep's two files: refused before the sweep, not after it.
+TEST_F(Cli, AccuracyRefusesAFolderInPlaceOfItsPageBeforeTheSweep) {
+  fs::create_directories(dir_ / "a" / "accuracy.html");
+  expectRefused(radiance("accuracy --trace " + test::tracePath("test_short.rtrace") +
+                         " --frames 10 --size 16x9 --knobs mode --repeats 1 -o " + path("a")),
+                2, "accuracy.html: is a folder, not a file name");
+  EXPECT_FALSE(fs::exists(dir_ / "a" / "accuracy.json"));
+}
+
 // The CPU reference counts but does not time stages: its table shows "-" for the times, render.json null.
 TEST_F(Cli, RenderProfilePrintsATableAndWritesItIntoRenderJson) {
   const Outcome r = radiance("render --trace " + test::tracePath("bench_1.rtrace") +

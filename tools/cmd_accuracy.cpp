@@ -111,6 +111,9 @@ Exit runAccuracy(const AccuracyArgs& a) {
   if (!reference) return report(reference.error());
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
+  for (const char* file : {"/accuracy.json", "/accuracy.html"}) {  // a folder in the way fails now, not after the sweep
+    if (auto s = checkOutputFile(a.output + file); !s) return report(s.error());
+  }
 
   bench::AccuracyConfig config;
   config.width = size->width;
@@ -140,8 +143,9 @@ Exit runAccuracy(const AccuracyArgs& a) {
     if (!png) return report(png.error());
     encoded.push_back(images::base64(*png));
   }
-  if (auto s = writeTextFile(a.output + "/accuracy.json", bench::accuracyJson(*result)); !s) return report(s.error());
-  if (auto s = writeTextFile(a.output + "/accuracy.html", bench::accuracyHtml(*result, encoded)); !s) return report(s.error());
+  // The table is printed whatever the disk says, so that a sweep's numbers are never lost to a write error.
+  Status written = writeTextFile(a.output + "/accuracy.json", bench::accuracyJson(*result));
+  if (written) written = writeTextFile(a.output + "/accuracy.html", bench::accuracyHtml(*result, encoded));
 
   printTable(*result);
   printSavings(result->points);
@@ -149,8 +153,9 @@ Exit runAccuracy(const AccuracyArgs& a) {
   const std::string ref = result->referenceMs > 0.0
                               ? fmt::format("reference (CPU, {} steps, strict): {:.0f} ms/frame", limits::kReferenceRaySteps, result->referenceMs)
                               : std::string("no reference needed for these knobs (debris is cost only; effects compare with \"effects all\")");
-  fmt::print("{}; {:.1f} s in all{}\nwrote {}/accuracy.json and {}/accuracy.html\n", ref, result->wallSeconds,
-             result->complete ? "" : " (INCOMPLETE: stopped early)", a.output, a.output);
+  fmt::print("{}; {:.1f} s in all{}\n", ref, result->wallSeconds, result->complete ? "" : " (INCOMPLETE: stopped early)");
+  if (!written) return report(written.error());
+  fmt::print("wrote {}/accuracy.json and {}/accuracy.html\n", a.output, a.output);
   return result->complete ? Exit::Ok : Exit::CheckFailed;
 }
 

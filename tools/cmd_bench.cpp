@@ -179,15 +179,17 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
   }
   for (const std::string& line : bench::referenceSummary(r)) fmt::print("Verification: {}\n", line);
   fmt::print("SCORE: {:.0f}{}  ({:.1f} s)\n", r.scored.overall.score, r.complete ? "" : " (incomplete)", r.wallSeconds);
-  fmt::print("Report: {}\n", reportPath);
+  fmt::print("Report: {}\n", reportPath.empty() ? "not written (the error follows)" : reportPath);
 }
 
 Status writeBenchResults(const bench::BenchResult& r, const std::string& dir, std::string& reportPath) {
+  reportPath.clear();
   const std::string base = dir + "/" + bench::resultBaseName(r);
   if (auto s = writeTextFile(base + ".json", bench::resultJson(r)); !s) return s;
   if (auto s = writeTextFile(base + ".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)); !s) return s;
+  if (auto s = writeTextFile(base + ".html", bench::reportHtml(r)); !s) return s;
   reportPath = base + ".html";
-  return writeTextFile(reportPath, bench::reportHtml(r));
+  return success();
 }
 
 namespace {
@@ -236,8 +238,9 @@ Exit runBench(const BenchArgs& a) {
   setBenchEnvironment(*result, env);
 
   std::string reportPath;
-  if (auto s = writeBenchResults(*result, a.output, reportPath); !s) return report(s.error());
-  printBenchSummary(*result, reportPath);
+  const Status written = writeBenchResults(*result, a.output, reportPath);
+  printBenchSummary(*result, reportPath);  // a full disk must not hide the score: it is shown, then the error
+  if (!written) return report(written.error());
   if (!a.writeReference.empty()) {  // the generator: a GPU's frames are cross-checked on the CPU reference first
     auto list = bench::makeReferenceList(*result, traces, *reference,
                                          {[&](const bench::Progress& p) { progress(p); }, nullptr}, a.backend == "gpu");

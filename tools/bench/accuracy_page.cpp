@@ -248,8 +248,13 @@ std::string modeVerdict(const AccuracyReport& r, const KnobSummary& k) {
   if (!strict || !fast) return "mode: only one mode was measured";
   const std::string errors = fmt::format("mean error {} against {} levels", levelsText(errorOf(*strict)),
                                          levelsText(errorOf(*fast)));
+  if (!spreadsMeasured(strict->ms, fast->ms)) {  // as for the effects: a ratio from a single draw is no verdict
+    return fmt::format("mode: strict took {:.1f}x the time of fast ({} against {}), from too few rounds to call it "
+                       "measured; {}",
+                       strict->ms.median / fast->ms.median, msText(strict->ms.median), msText(fast->ms.median), errors);
+  }
   if (indistinguishable(strict->ms, fast->ms)) {
-    return fmt::format("mode: strict and fast take the same time within their spread ({} against {}); {}",
+    return fmt::format("mode: strict and fast take the same time within the spread ({} against {}); {}",
                        msText(strict->ms.median), msText(fast->ms.median), errors);
   }
   return fmt::format("mode: strict takes {:.1f}x the time of fast ({} against {}); {}", strict->ms.median / fast->ms.median,
@@ -686,6 +691,11 @@ std::string picturesHtml(const AccuracyReport& r, std::span<const std::string> p
   return out.empty() ? out : "<div class=\"pictures\">\n" + out + "</div>\n";
 }
 
+bool everySpreadMeasured(const AccuracyReport& r) {
+  return std::all_of(r.points.begin(), r.points.end(),
+                     [](const AccuracyPoint& p) { return spreadsMeasured(p.ms, p.ms); });
+}
+
 std::string answer(const AccuracyReport& r, const AccuracySummary& s) {
   std::string out = "<ul class=\"verdicts\">\n";
   if (s.knee) {
@@ -698,6 +708,12 @@ std::string answer(const AccuracyReport& r, const AccuracySummary& s) {
                        s.nextCheaper ? fmt::format("; the next cheaper on the frontier, {}, shows", escapeHtml(r.points[*s.nextCheaper].label))
                                      : std::string(),
                        escapeHtml(asFastNote(asFastAndInvisible(r, every, k), k)));
+    if (!everySpreadMeasured(r)) {
+      out += fmt::format("<li>Some settings were timed in fewer than {0} rounds: their times rank by a draw of the "
+                         "noise, and the cheapest setting above is a guess until they are timed with --repeats {0} or "
+                         "more.</li>\n",
+                         limits::kAccuracySpreadRounds);
+    }
   } else if (!s.frontier.empty()) {
     out += "<li><b>No setting measured keeps 99 % of pixels within one level of the reference.</b></li>\n";
   }

@@ -105,12 +105,13 @@ BenchOutcome runWindowBenchmark(Presenter& presenter, frame::Renderer& renderer,
     return out;
   }
   cli::setBenchEnvironment(*result, env);
-  if (auto s = cli::writeBenchResults(*result, outputDir, out.reportPath); !s) {
-    out.error = s.error().message;
-    return out;
-  }
+  const Status written = cli::writeBenchResults(*result, outputDir, out.reportPath);
   cli::printBenchSummary(*result, out.reportPath);
   std::fflush(stdout);
+  if (!written) {
+    out.error = written.error().message;
+    return out;
+  }
   out.result = std::move(*result);
   return out;
 }
