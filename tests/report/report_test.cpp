@@ -97,6 +97,7 @@ TEST(Report, TrimmedTraceVerifiesAndKeepsOnlyWhatPrecedesTheLastFrame) {
 
 TEST(Report, RoundTripsFieldForField) {
   report::CreateOptions o = smallOptions({10, 30});
+  o.backend = "gpu";  // a device block belongs to a GPU's report (the frames are still the CPU's)
   o.device = report::Device{"dev", "cpu", "drv", "info", "1.3", "0x1", "00ff", 1, 2, true, false, true, true, false};
   o.options.steps = 48;
   o.options.hitEpsilon = 0.0007f;
@@ -213,6 +214,17 @@ TEST(Report, ForeignFilesNewerVersionsAndNonsenseBehindValidChecksums) {
   r = good;
   r.options.steps = 100000;
   refused(r, "'steps'");
+  // Swapped or edited images: each PNG must be the display image its display_hash names.
+  r = good;
+  r.frames[0].displayHash ^= 1;
+  refused(r, "frame at tick 5: the image does not match its display_hash");
+  // A device block exactly where a GPU rendered the frames.
+  r = good;
+  r.device = report::Device{"dev", "cpu", "drv", "info", "1.3", "0x1", "00ff", 1, 2, true, false, true, true, false};
+  refused(r, "back end 'cpu' with a GPU device");
+  r.device.reset();
+  r.backend = "gpu";
+  refused(r, "back end 'gpu' with no device");
 }
 
 TEST(Report, ClassifiesEveryFrameAndNamesTheOnesThatDiffer) {

@@ -136,7 +136,13 @@ Result<Device> readDevice(const Fields& f, const json& o) {
 }
 
 // Everything but the trace and the PNGs, which come from their own chunks.
-Status readManifest(std::string_view text, std::string_view name, Report& r, std::vector<std::uint64_t>& pngBytes) {
+// What the manifest says of the other chunks, checked against them once they are read.
+struct ChunkSizes {
+  std::vector<std::uint64_t> pngBytes;  // per frame
+  std::uint32_t traceTicks = 0;         // the embedded trace's
+};
+
+Status readManifest(std::string_view text, std::string_view name, Report& r, ChunkSizes& sizes) {
   if (!shallowJson(text)) return badInput(fmt::format("{}: manifest JSON is nested too deeply", name));
   const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) return badInput(fmt::format("{}: the manifest is not a JSON object", name));
@@ -162,6 +168,10 @@ Status readManifest(std::string_view text, std::string_view name, Report& r, std
     auto d = readDevice(f, *device);
     if (!d) return d.error();
     r.device = std::move(*d);
+  }
+  if (device->is_object() != (r.backend == "gpu")) {  // a GPU's frames name their device; the CPU reference has none
+    return badInput(fmt::format("{}: back end '{}' with {}", name, r.backend,
+                                device->is_object() ? "a GPU device" : "no device"));
   }
 
   const json* s = nullptr;
@@ -191,6 +201,7 @@ Status readManifest(std::string_view text, std::string_view name, Report& r, std
   REPORT_TRY(f.object(j, "trace", t));
   REPORT_TRY(f.string(*t, "name", r.traceName));
   REPORT_TRY(f.unsignedInt(*t, "original_ticks", 0, replay::kMaxTicks, r.originalTicks));
+  REPORT_TRY(f.unsignedInt(*t, "ticks", 0, replay::kMaxTicks, sizes.traceTicks));
 
   const json* frames = f.find(j, "frames");
   if (!frames || !frames->is_array()) return f.missing("frames", "an array");
@@ -225,7 +236,7 @@ Status readManifest(std::string_view text, std::string_view name, Report& r, std
       REPORT_TRY(f.unsignedInt(*ref, "depth_differing", 0, maxPixels, c.depthDiffering));
       rec.reference = c;
     }
-    pngBytes.push_back(bytes);
+    sizes.pngBytes.push_back(bytes);
     r.frames.push_back(std::move(rec));
   }
   return success();
@@ -355,8 +366,8 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
   Report r;
   const Chunk& man = chunks[0];
   if (man.payload.size() > kMaxManifestBytes) return fail(man.offset, "the manifest is over 1 MiB");
-  std::vector<std::uint64_t> pngBytes;
-  if (auto s = readManifest({reinterpret_cast<const char*>(man.payload.data()), man.payload.size()}, name, r, pngBytes); !s) {
+  ChunkSizes sizes;
+  if (auto s = readManifest({reinterpret_cast<const char*>(man.payload.data()), man.payload.size()}, name, r, sizes); !s) {
     return s.error();
   }
   if (r.frames.size() != chunks.size() - 2) {
@@ -365,6 +376,10 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
   auto trace = replay::decodeTrace(chunks[1].payload, fmt::format("{}: embedded trace", name));
   if (!trace) return trace.error();
   r.trace = std::move(*trace);
+  if (sizes.traceTicks != r.trace.meta.ticks) {
+    return fail(chunks[1].offset, fmt::format("the manifest says the embedded trace holds {} ticks, it holds {}",
+                                              sizes.traceTicks, r.trace.meta.ticks));
+  }
   if (r.frames.back().tick > r.trace.meta.ticks || r.trace.meta.ticks > r.originalTicks) {
     return fail(chunks[1].offset, fmt::format("frame tick {} lies past the embedded trace's {} ticks (of {})",
                                               r.frames.back().tick, r.trace.meta.ticks, r.originalTicks));
@@ -374,17 +389,22 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
     FrameRecord& f = r.frames[i];
     const std::size_t tiles = tileCount(r.options.width, r.options.height);
     if (c.payload.size() < 4 || getLe(c.payload.data(), 4) != f.tick || c.payload.size() - 4 < 4 * tiles ||
-        c.payload.size() - 4 - 4 * tiles != pngBytes[i]) {
+        c.payload.size() - 4 - 4 * tiles != sizes.pngBytes[i]) {
       return fail(c.offset, fmt::format("image {} does not match the manifest's frame at tick {}", i, f.tick));
     }
-    const auto png = c.payload.subspan(4, static_cast<std::size_t>(pngBytes[i]));
+    const auto png = c.payload.subspan(4, static_cast<std::size_t>(sizes.pngBytes[i]));
     f.png.assign(png.begin(), png.end());
     f.hdrTiles.resize(tiles);
     for (std::size_t k = 0; k < tiles; ++k) {
       f.hdrTiles[k] = static_cast<std::uint32_t>(getLe(c.payload.data() + 4 + png.size() + 4 * k, 4));
     }
-    if (auto pixels = decodePng(f.png, r.options.width, r.options.height); !pixels) {
-      return fail(c.offset, fmt::format("frame at tick {}: {}", f.tick, pixels.error().message));
+    auto pixels = decodePng(f.png, r.options.width, r.options.height);
+    if (!pixels) return fail(c.offset, fmt::format("frame at tick {}: {}", f.tick, pixels.error().message));
+    // The PNG is the reporter's display image, which its display_hash names: an image swapped or edited after the
+    // report was made would otherwise be compared as if the reporter's GPU had drawn it.
+    if (XXH3_64bits(pixels->data(), pixels->size()) != f.displayHash) {
+      return fail(c.offset, fmt::format("frame at tick {}: the image does not match its display_hash (the report "
+                                        "was altered)", f.tick));
     }
   }
   return r;
