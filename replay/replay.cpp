@@ -308,6 +308,13 @@ DiffReport diff(const Trace& a, const Trace& b) {
       break;
     }
   }
+  // Tick 0, the state before any tick, is no recorded hash but follows from the metadata (a seed, a level).
+  const TickHashes startA = tickHashes(sim::hashState(stateFromStart(a, 0)));
+  const TickHashes startB = tickHashes(sim::hashState(stateFromStart(b, 0)));
+  if (startA != startB) {
+    r.divergence = Divergence{0, differingParts(startA, startB), "initial state"};
+    return r;
+  }
   for (std::uint32_t i = 0; i < r.commonTicks; ++i) {
     if (a.hashes[i] != b.hashes[i]) {
       r.divergence = Divergence{i + 1, differingParts(a.hashes[i], b.hashes[i]), "hash"};

@@ -134,9 +134,9 @@ Trace withDebrisCap(const Trace& trace, std::uint32_t cap);
 // ---- Replay ------------------------------------------------------------------------------------------------------
 
 struct Divergence {
-  std::uint32_t tick = 0;          // the first tick (1-based: the state after this many ticks) that differs
+  std::uint32_t tick = 0;          // the first tick that differs: the state after this many ticks (0: the start)
   std::vector<sim::Part> parts;    // the parts whose hashes differ there
-  std::string what;                // "hash" or "keyframe"
+  std::string what;                // "hash", "keyframe" or (a diff of two traces only) "initial state"
 };
 std::string describe(const Divergence& d);
 

@@ -199,6 +199,19 @@ TEST(Diff, FindsFirstDivergentTickAndPart) {
   EXPECT_TRUE(diff(a, a).identical());
 }
 
+// Tick 0 is the state before any tick: two seeds part there (the RNG), before the first recorded hash.
+TEST(Diff, TwoSeedsPartAtTickZero) {
+  const Trace a = test::loadTrace("bench_3.rtrace");
+  Metadata other = a.meta;
+  other.seed = a.meta.seed + 1;
+  const Trace b = record(other, Script{a.inputs, a.events});
+  const DiffReport d = diff(a, b);
+  ASSERT_TRUE(d.divergence.has_value());
+  EXPECT_EQ(d.divergence->tick, 0u);
+  EXPECT_EQ(d.divergence->what, "initial state");
+  EXPECT_NE(std::find(d.divergence->parts.begin(), d.divergence->parts.end(), sim::Part::Rng), d.divergence->parts.end());
+}
+
 TEST(Diff, NamesTheFirstRenderSettingChangeThatDiffers) {
   const Trace a = test::loadTrace("bench_3.rtrace");
   Script script{a.inputs, a.events};
