@@ -43,6 +43,9 @@ inline constexpr std::uint32_t kMaxHeight = 2160;
 // Beyond the largest machines' core counts more threads only oversubscribe: a bigger number is a typo.
 inline constexpr std::uint32_t kMaxCpuThreads = 1024;
 
+// ---- Telemetry (`radiance score`) ----------------------------------------------------------------------------------
+inline constexpr double kMaxTelemetryFps = 1.0e9;  // far above any frame rate; keeps every score sum finite
+
 // ---- Debris ------------------------------------------------------------------------------------------------------
 inline constexpr std::uint32_t kDefaultDebrisCap = 80;
 inline constexpr std::uint32_t kMinDebrisCap = 8;

@@ -305,6 +305,9 @@ TEST(TelemetryCsv, RefusesMalformedFiles) {
       "time_s,fps,fps,bricks,debris,balls\n0.1,1,1,80,0,1\n",  // duplicate column
       "time_s,fps,bricks,debris,balls\n0.1,10 ,80,0,1x\n",  // trailing garbage
       "\"time_s\",fps,bricks,debris,balls\n0.1,10,80,0,1\n",  // quoting is not CSV we write
+      "time_s,fps,bricks,debris,balls\n0.1,1e308,80,0,1\n0.2,1e308,80,0,1\n",  // finite, but the score would not be
+      "time_s,fps,bricks,debris,balls\n0.2,10,80,0,1\n0.1,10,80,0,1\n",        // time going back within a run
+      "run,time_s,fps,bricks,debris,balls\n1,0.2,10,80,0,1\n1,0.1,10,80,0,1\n",
   };
   for (const char* text : bad) {
     auto s = parseTelemetryCsv(text);

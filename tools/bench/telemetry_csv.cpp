@@ -113,6 +113,15 @@ Result<std::vector<Sample>> parseTelemetryCsv(std::string_view text) {
       if (column < 0) continue;
       if (auto st = number(column, name, integer, *out); !st) return st.error();
     }
+    if (s.fps > limits::kMaxTelemetryFps) {
+      return badInput(fmt::format("telemetry CSV line {}: fps {} is beyond any frame rate (at most {:g})", lineNumber,
+                                  fields[static_cast<std::size_t>(columns->fps)], limits::kMaxTelemetryFps));
+    }
+    // Samples are in the order measured: within a run, trace time only moves on.
+    if (!samples.empty() && samples.back().run == static_cast<std::uint32_t>(run) && s.timeS < samples.back().timeS) {
+      return badInput(fmt::format("telemetry CSV line {}: time_s {} goes back (the run's previous sample is at {})",
+                                  lineNumber, s.timeS, samples.back().timeS));
+    }
     s.bricks = static_cast<std::uint32_t>(bricks);
     s.debris = static_cast<std::uint32_t>(debris);
     s.balls = static_cast<std::uint32_t>(balls);
