@@ -425,10 +425,22 @@ class Decoder {
         return fail(c.payloadOffset(), "keyframe at tick {} is out of order or past the end", k.tick);
       }
       if (k.tick != indexTicks_[i]) return fail(c.payloadOffset(), "keyframe tick {} disagrees with the index", k.tick);
+      // The recorder keeps one at every multiple of the interval: any other tick is a damaged or edited file.
+      const std::uint32_t expected = t.meta.keyframeInterval * static_cast<std::uint32_t>(t.keyframes.size() + 1);
+      if (t.meta.keyframeInterval == 0 || k.tick != expected) {
+        return fail(c.payloadOffset(), "keyframe at tick {} where keyframe_interval {} puts {}", k.tick,
+                    t.meta.keyframeInterval, t.meta.keyframeInterval == 0 ? std::string("none")
+                                                                         : fmt::format("one at tick {}", expected));
+      }
       if (k.rawSize > kMaxStateBytes) return fail(c.payloadOffset(), "keyframe claims {} bytes of state", k.rawSize);
       const auto rest = r.take(r.remaining());
       k.compressed.assign(rest.begin(), rest.end());
       t.keyframes.push_back(std::move(k));
+    }
+    const std::uint32_t expected = t.meta.keyframeInterval == 0 ? 0 : t.meta.ticks / t.meta.keyframeInterval;
+    if (t.keyframes.size() != expected) {
+      return fail(chunks_.back().offset, "{} keyframes where keyframe_interval {} over {} ticks puts {}",
+                  t.keyframes.size(), t.meta.keyframeInterval, t.meta.ticks, expected);
     }
     return success();
   }

@@ -314,6 +314,18 @@ TEST(Damage, MessagesNameTheProblem) {
   auto flippedHash = good;
   flippedHash[good.size() / 2] ^= 0x10;
   expectError(flippedHash, "checksum mismatch");
+  // Checksums all valid, keyframes not where the metadata puts them (test_short: one every 100 of 300 ticks).
+  const Trace shortTrace = test::loadTrace("test_short.rtrace");
+  ASSERT_EQ(shortTrace.keyframes.size(), 3u);
+  Trace otherInterval = shortTrace;
+  otherInterval.meta.keyframeInterval = 7;
+  expectError(encodeTrace(otherInterval), "keyframe at tick 100 where keyframe_interval 7 puts one at tick 7");
+  Trace missing = shortTrace;
+  missing.keyframes.pop_back();
+  expectError(encodeTrace(missing), "2 keyframes where keyframe_interval 100 over 300 ticks puts 3");
+  Trace noneExpected = shortTrace;
+  noneExpected.meta.keyframeInterval = 0;
+  expectError(encodeTrace(noneExpected), "keyframe at tick 100 where keyframe_interval 0 puts none");
 }
 
 }  // namespace

@@ -48,7 +48,11 @@ Exit runInfo(const std::string& path, bool asJson) {
   fmt::print("  seed            {}\n", m.seed);
   fmt::print("  start           level {}, debris cap {}, autoplay {}\n", m.level, m.debrisCap, m.autoplay ? "on" : "off");
   fmt::print("  ticks           {} ({:.2f} s at {} ticks/s)\n", m.ticks, m.ticks / double(m.tickRate), m.tickRate);
-  fmt::print("  keyframes       {} (every {} ticks)\n", t->keyframes.size(), m.keyframeInterval);
+  if (m.keyframeInterval == 0) {
+    fmt::print("  keyframes       none (keyframe interval 0: seeking re-simulates from tick 0)\n");
+  } else {
+    fmt::print("  keyframes       {} (every {} ticks)\n", t->keyframes.size(), m.keyframeInterval);
+  }
   fmt::print("  render          brightness {}, glow {}, steps {}; {}\n", m.render.brightness, m.render.glow,
              m.render.steps, counted(t->events.size(), "timed change"));
   fmt::print("  final hash      {}\n", t->hashes.empty() ? std::string("(none)") : hex(t->hashes.back().whole));
