@@ -199,6 +199,13 @@ bool MissionControl::button(const char* control, const std::function<void(const 
 
 namespace {
 void sameLine() { ImGui::SameLine(); }
+// A panel sized to its contents but never past the window's edges (8 px margins): in a small window it scrolls
+// instead of starting off screen.
+void fitNextWindowToDisplay() {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0.0f, 0.0f), ImVec2(std::max(display.x - 16.0f, 64.0f),
+                                                                 std::max(display.y - 16.0f, 64.0f)));
+}
 constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
                                          ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoCollapse;
 }  // namespace
@@ -211,6 +218,7 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
   const HudInfo& h = in.hud;
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(display.x - 8, 8), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+  fitNextWindowToDisplay();
   ImGui::SetNextWindowBgAlpha(0.85f);
   if (ImGui::Begin("Mission Control", nullptr, kPanelFlags)) {
     button("Launch Benchmark", post);
@@ -389,13 +397,17 @@ void MissionControl::drawReportNotice() {
 void MissionControl::drawDialog(const std::function<void(const Command&)>& post) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(8, display.y - 8), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+  fitNextWindowToDisplay();
   if (!ImGui::Begin("Launch Benchmark##dialog", nullptr, kPanelFlags)) {
     ImGui::End();
     return;
   }
-  const auto radio = [&](const char* label, bool active) {
-    const bool clicked = ImGui::RadioButton(label, active);
-    record(label);
+  // `shown` is what the user reads; `control` the name --ui-layout gives it (unique in the dialog, where several
+  // rows offer "all" or "off"). ImGui shows the part before "##" and identifies the button by the whole.
+  const auto radio = [&](const std::string& shown, bool active, const std::string& control = {}) {
+    const std::string& name = control.empty() ? shown : control;
+    const bool clicked = ImGui::RadioButton(control.empty() ? shown.c_str() : (shown + "##" + control).c_str(), active);
+    record(name.c_str());
     return clicked;
   };
   ImGui::TextUnformatted("Quick presets");
@@ -414,10 +426,7 @@ void MissionControl::drawDialog(const std::function<void(const Command&)>& post)
     ImGui::TextUnformatted("Resolution");
     for (const char* s : {"480p", "720p", "1080p", "2.5k", "4k"}) {
       sameLine();
-      const std::string label = fmt::format("{}##dialog", s);
-      const bool clicked = ImGui::RadioButton(label.c_str(), choice_.size == s);
-      record(fmt::format("dialog {}", s).c_str());
-      if (clicked) {
+      if (radio(s, choice_.size == s, fmt::format("dialog {}", s))) {
         choice_.size = s;
         std::snprintf(sizeText_, sizeof sizeText_, "%s", s);
       }
@@ -431,28 +440,27 @@ void MissionControl::drawDialog(const std::function<void(const Command&)>& post)
     ImGui::TextUnformatted("Debris");
     for (int d : {0, 80, 320, 640}) {
       sameLine();
-      const std::string label = fmt::format("dialog debris {}", d);
-      if (radio(label.c_str(), choice_.debris == d)) choice_.debris = d;
+      if (radio(std::to_string(d), choice_.debris == d, fmt::format("dialog debris {}", d))) choice_.debris = d;
     }
     ImGui::SetNextItemWidth(200);
-    ImGui::SliderInt("dialog steps", &choice_.steps, 1, 1024);
+    ImGui::SliderInt("steps##dialog", &choice_.steps, 1, 1024);
     record("dialog steps");
     ImGui::TextUnformatted("Render");
     for (int k : {1, 2, 3, 6}) {
       sameLine();
-      const std::string label = fmt::format("frame step {}", k);
-      if (radio(label.c_str(), choice_.frameStep == k)) choice_.frameStep = k;
+      if (radio(fmt::format("frame step {}", k), choice_.frameStep == k)) choice_.frameStep = k;
     }
-    if (radio("dialog effects all", choice_.effectsAll)) choice_.effectsAll = true;
+    if (radio("effects all", choice_.effectsAll, "dialog effects all")) choice_.effectsAll = true;
     sameLine();
-    if (radio("dialog effects needed", !choice_.effectsAll)) choice_.effectsAll = false;
+    if (radio("effects needed", !choice_.effectsAll, "dialog effects needed")) choice_.effectsAll = false;
   }
   ImGui::Separator();
   ImGui::TextUnformatted("VSync while it runs");
   for (Vsync v : {Vsync::Off, Vsync::On, Vsync::Triple}) {
     sameLine();
-    const std::string label = fmt::format("dialog VSync {}", vsyncName(v));
-    if (radio(label.c_str(), choice_.vsync == v)) choice_.vsync = v;
+    if (radio(std::string(vsyncName(v)), choice_.vsync == v, fmt::format("dialog VSync {}", vsyncName(v)))) {
+      choice_.vsync = v;
+    }
   }
   if (radio("single run (40 s)", !choice_.multi)) choice_.multi = false;
   sameLine();
@@ -476,6 +484,7 @@ void MissionControl::drawBenchmark(const BenchProgress& p, const std::function<v
   layout_.clear();
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(display.x * 0.5f, display.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  fitNextWindowToDisplay();
   ImGui::SetNextWindowBgAlpha(0.9f);
   if (ImGui::Begin("Benchmark running", nullptr, kPanelFlags)) {
     const bench::Progress& g = p.progress;
@@ -505,6 +514,7 @@ void MissionControl::drawOutcome(const std::function<void(const Command&)>& post
   const bench::BenchResult& r = o.result;
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(8, display.y - 8), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+  fitNextWindowToDisplay();
   ImGui::SetNextWindowBgAlpha(0.9f);
   if (ImGui::Begin("Benchmark result", nullptr, kPanelFlags)) {
     if (!o.error.empty()) {
