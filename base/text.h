@@ -25,6 +25,26 @@ inline std::string escapeHtml(std::string_view s) {
   return out;
 }
 
+// Text from a user's file quoted in a message: bytes outside printable ASCII as \xNN, and at most 40 of them, so that a
+// binary file named as a script gives a readable line rather than raw bytes on the terminal.
+inline std::string printable(std::string_view s) {
+  static constexpr std::size_t kMax = 40;
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (s.size() > kMax) out += "...";
+  return out;
+}
+
 // "1 frame", "3 frames": n and the noun, with an s unless n is 1.
 inline std::string counted(std::size_t n, std::string_view noun) {
   std::string out = std::to_string(n) + " ";

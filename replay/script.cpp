@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "base/text.h"
 #include "replay.h"
 
 namespace rad::replay {
@@ -82,7 +83,7 @@ Result<Script> parseScript(std::string_view text, std::string_view name, std::ui
     auto fail = [&](const std::string& why) { return badInput(fmt::format("{}:{}: {}", name, lineNo, why)); };
 
     std::uint32_t tick = 0;
-    if (!parseNumber(w[0], tick)) return fail(fmt::format("bad tick '{}': expected a whole number", w[0]));
+    if (!parseNumber(w[0], tick)) return fail(fmt::format("bad tick '{}': expected a whole number", printable(w[0])));
     if (tick >= ticks) return fail(fmt::format("tick {} is past the end of the run ({} ticks)", tick, ticks));
     if (w.size() < 2) return fail("missing action after the tick");
     if (w.size() > 3) return fail(fmt::format("too many words: expected TICK ACTION [ARG]"));
@@ -94,8 +95,8 @@ Result<Script> parseScript(std::string_view text, std::string_view name, std::ui
       known = true;
       std::uint32_t duration = 1;
       if (w.size() == 3) {
-        if (!a.takesDuration) return fail(fmt::format("'{}' takes no argument", action));
-        if (!parseNumber(w[2], duration) || duration == 0) return fail(fmt::format("bad duration '{}'", w[2]));
+        if (!a.takesDuration) return fail(fmt::format("'{}' takes no argument", printable(action)));
+        if (!parseNumber(w[2], duration) || duration == 0) return fail(fmt::format("bad duration '{}'", printable(w[2])));
       }
       if (duration > ticks - tick) return fail(fmt::format("'{}' for {} ticks runs past the end of the run", action, duration));
       for (std::uint32_t t = tick; t < tick + duration; ++t) script.inputs[t].buttons |= a.button;
@@ -112,7 +113,7 @@ Result<Script> parseScript(std::string_view text, std::string_view name, std::ui
                                  [](const RenderEvent& x, const RenderEvent& y) { return x.tick < y.tick; });
       script.events.insert(at, e);
     }
-    if (!known) return fail(fmt::format("unknown action '{}' (known: {})", action, scriptActions()));
+    if (!known) return fail(fmt::format("unknown action '{}' (known: {})", printable(action), scriptActions()));
   }
   return script;
 }

@@ -255,7 +255,9 @@ TEST(Script, ErrorsNameTheLine) {
                         Case{"1 launch now\n", "t:1: 'launch' takes no argument"},
                         Case{"1 steps 4096\n", "t:1: steps must be"},
                         Case{"1\n", "t:1: missing action"},
-                        Case{"5 left 9\n", "t:1: 'left' for 9 ticks runs past the end"}}) {
+                        Case{"5 left 9\n", "t:1: 'left' for 9 ticks runs past the end"},
+                        // A binary file given as a script: its bytes are named, never echoed raw.
+                        Case{"\xff\xfe\x01 launch\n", "t:1: bad tick '\\xff\\xfe\\x01'"}}) {
     auto s = parseScript(c.text, "t", 10);
     ASSERT_FALSE(s.ok()) << c.text;
     EXPECT_EQ(s.error().exit, Exit::BadInput);

@@ -247,7 +247,7 @@ Exit runBench(const BenchArgs& a) {
     progress.finish();
     if (!list) return report(list.error());
     if (auto s = writeTextFile(a.writeReference, *list); !s) return report(s.error());
-    fmt::print("Reference list: {} ({} frames)\n", a.writeReference, result->frameHashes.size());
+    fmt::print("Reference list: {} ({})\n", a.writeReference, counted(result->frameHashes.size(), "frame"));
   }
   return result->complete && (result->verified() || !a.writeReference.empty()) ? Exit::Ok : Exit::CheckFailed;
 }
@@ -298,8 +298,8 @@ Exit runScore(const ScoreArgs& a) {
     fmt::print("{}", bench::resultJson(r));
   } else {
     const bench::Stats& o = r.scored.overall;
-    fmt::print("{}: {} samples in {} run{}, {} outliers; cleaned average {:.3f} FPS; stability {:.3f}\nscore {:.3f}\n",
-               a.telemetry, o.samples, r.scored.runs.size(), r.scored.runs.size() == 1 ? "" : "s", o.outliers,
+    fmt::print("{}: {} in {}, {}; cleaned average {:.3f} FPS; stability {:.3f}\nscore {:.3f}\n", a.telemetry,
+               counted(o.samples, "sample"), counted(r.scored.runs.size(), "run"), counted(o.outliers, "outlier"),
                o.cleanedAvgFps, r.scored.stability, o.score);
     if (a.html) fmt::print("Report: {}\n", *a.html);
   }

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "base/text.h"
 #include "cli.h"
 
 namespace rad::cli {
@@ -45,8 +46,9 @@ Exit runRecord(const RecordArgs& a) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const std::vector<std::uint8_t> bytes = replay::encodeTrace(trace);
   if (auto s = replay::writeFileAtomically(a.output, bytes); !s) return report(s.error());
-  fmt::print("recorded {}: {} ticks ({:.1f} s of game time) in {:.1f} ms, {} keyframes, {} bytes; final hash {}\n",
-             a.output, a.ticks, a.ticks / double(sim::kTicksPerSecond), ms, trace.keyframes.size(), bytes.size(),
+  fmt::print("recorded {}: {} ({:.1f} s of game time) in {:.1f} ms, {}, {} bytes; final hash {}\n", a.output,
+             counted(a.ticks, "tick"), a.ticks / double(sim::kTicksPerSecond), ms, counted(trace.keyframes.size(), "keyframe"),
+             bytes.size(),
              trace.hashes.empty() ? std::string("(no ticks)") : hex(trace.hashes.back().whole));
   return Exit::Ok;
 }

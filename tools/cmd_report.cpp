@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "base/text.h"
 #include "cli.h"
 #include "render_args.h"
 #include "render_gpu/render_gpu.h"
@@ -105,8 +106,9 @@ Exit runCheck(const CheckArgs& a) {
     std::fprintf(stderr, "radiance: %s: embedded trace DESYNC, %s\n", a.file.c_str(), replay::describe(*c.desync).c_str());
     return Exit::CheckFailed;
   }
-  fmt::print("{}: trace verified ({} ticks, {} keyframes); {} frames at {}x{}, {} mode\n", a.file, c.verify.ticksChecked,
-             c.verify.keyframesChecked, c.frames.size(), rep->options.width, rep->options.height,
+  fmt::print("{}: trace verified ({}, {}); {} at {}x{}, {} mode\n", a.file, counted(c.verify.ticksChecked, "tick"),
+             counted(c.verify.keyframesChecked, "keyframe"), counted(c.frames.size(), "frame"), rep->options.width,
+             rep->options.height,
              frame::accuracyName(c.mode));
   fmt::print("  reporter:  {}\n  local GPU: {}\n  reference: {}\n", rep->renderer, c.localRenderer, c.referenceRenderer);
   std::size_t differing = 0;

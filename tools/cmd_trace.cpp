@@ -74,8 +74,8 @@ Exit runVerify(const std::string& path) {
     std::fprintf(stderr, "radiance: %s: DESYNC, %s\n", path.c_str(), replay::describe(*r->divergence).c_str());
     return Exit::CheckFailed;
   }
-  fmt::print("{}: OK, {} ticks and {} keyframes re-simulated bit-identically in {:.1f} ms ({:.0f} ticks/s); final hash {}\n",
-             path, r->ticksChecked, r->keyframesChecked, ms, ms > 0 ? r->ticksChecked / (ms / 1000.0) : 0.0,
+  fmt::print("{}: OK, {} and {} re-simulated bit-identically in {:.1f} ms ({:.0f} ticks/s); final hash {}\n", path,
+             counted(r->ticksChecked, "tick"), counted(r->keyframesChecked, "keyframe"), ms, ms > 0 ? r->ticksChecked / (ms / 1000.0) : 0.0,
              hex(r->finalHash));
   return Exit::Ok;
 }

@@ -55,8 +55,8 @@ std::string infoText(const Report& r, std::string_view path, std::uint64_t fileB
   std::string out = fmt::format("{}: Radiance bug report (version {}), {} bytes\n", path, kReportVersion, fileBytes);
   out += fmt::format("  created   {}\n", r.created);
   if (!r.note.empty()) out += fmt::format("  note      {}\n", r.note);
-  out += fmt::format("  trace     {} (seed {}), {} of {} ticks kept, {} keyframes\n", r.traceName, r.trace.meta.seed,
-                     r.trace.meta.ticks, r.originalTicks, r.trace.keyframes.size());
+  out += fmt::format("  trace     {} (seed {}), {} of {} ticks kept, {}\n", r.traceName, r.trace.meta.seed,
+                     r.trace.meta.ticks, r.originalTicks, counted(r.trace.keyframes.size(), "keyframe"));
   out += fmt::format("  settings  {}\n", settingsText(r.options));
   out += fmt::format("  renderer  {} ({})\n", r.renderer, r.backend);
   out += fmt::format("  device    {}\n", deviceText(r.device));
