@@ -501,9 +501,11 @@ class VulkanRenderer final : public GpuRenderer {
     if (worst <= 65535) return;
     warnedLoopCap_ = true;
     std::fprintf(stderr, "radiance: warning: lavapipe stops shader loops after 65535 iterations per pixel; this frame "
-                 "may need up to %llu (%u steps, %u shadow steps, %u debris): some pixels can be cut short and differ "
-                 "from the CPU reference. Real GPUs have no such limit.\n",
-                 static_cast<unsigned long long>(worst), f.maxSteps, f.shadowSteps, f.debrisCount);
+                 "may need up to %llu (%u steps, %u shadow steps, %u debris): every pixel that needs more is cut short "
+                 "and differs from the CPU reference, which at %.0fx the limit can be most of the frame. Real GPUs have "
+                 "no such limit.\n",
+                 static_cast<unsigned long long>(worst), f.maxSteps, f.shadowSteps, f.debrisCount,
+                 static_cast<double>(worst) / 65535.0);
   }
 
   // One frame into `s`: the ticks since the previous frame (CPU and GPU physics), shapes, a profile's extra renders,
