@@ -280,10 +280,13 @@ TEST(Report, ClassifiesEveryFrameAndNamesTheOnesThatDiffer) {
     EXPECT_FALSE(c->frames[0].reporterRaysDiffer);
     EXPECT_FALSE(c->reproduced());
   }
-  // A hash altered by one bit is a difference too.
+  // A hash altered by one bit is a difference too, the primary rays' as much as the images'.
   report::Report flipped = good;
   flipped.frames[2].displayHash ^= 1;
   EXPECT_EQ(verdicts(flipped, *cpu), (std::vector{V::AllAgree, V::AllAgree, V::ReporterDiffers}));
+  flipped = good;
+  flipped.frames[0].raysHash ^= 1;
+  EXPECT_EQ(verdicts(flipped, *cpu), (std::vector{V::ReporterDiffers, V::AllAgree, V::AllAgree}));
   // A fast report is checked by comparing the GPUs alone (the strict reference is not expected to match); here the
   // "reporter's" fast frames are the CPU's, which a fast render on the CPU repeats.
   report::Report fastGood = good, fastAltered = altered;

@@ -262,10 +262,13 @@ Result<CheckResult> checkReport(const Report& report, frame::Renderer& gpu, std:
         c.pixels = std::uint64_t{f.width} * f.height;
         const std::uint64_t lh = frame::hashHdr(f), ld = frame::hashDisplay(f);
         const std::uint64_t ch = frame::hashHdr(ref), cd = frame::hashDisplay(ref);
-        c.reporterEqualsLocal = sameImage(rec.hdrHash, rec.displayHash, lh, ld);
-        c.reporterEqualsReference = sameImage(rec.hdrHash, rec.displayHash, ch, cd);
-        c.localEqualsReference = sameImage(lh, ld, ch, cd);
-        c.reporterRaysDiffer = rec.raysHash != hashRays(ref);
+        // A frame is its images and its primary rays (steps, material, depth): a march that parted and still
+        // shaded the same bits is a difference too, and "reproduced exactly" must not hide it.
+        const std::uint64_t lr = hashRays(f), cr = hashRays(ref);
+        c.reporterEqualsLocal = sameImage(rec.hdrHash, rec.displayHash, lh, ld) && rec.raysHash == lr;
+        c.reporterEqualsReference = sameImage(rec.hdrHash, rec.displayHash, ch, cd) && rec.raysHash == cr;
+        c.localEqualsReference = sameImage(lh, ld, ch, cd) && lr == cr;
+        c.reporterRaysDiffer = rec.raysHash != cr;
         c.reporterImage = std::move(reporterImages.at(f.tick));
         const DisplayDiff rr = displayDiff(c.reporterImage, ref.display);
         c.reporterVsReferencePixels = rr.pixels;
