@@ -461,6 +461,14 @@ TEST_F(Cli, BenchRefusesBadSettingsBeforeRendering) {
   EXPECT_FALSE(fs::exists(path("b"))) << "a refused run leaves no output folder";
 }
 
+// More strict frames asked for than the run renders: every one of them (400 at the quick preset), the last included.
+TEST_F(Cli, BenchVerifiesEveryFrameWhenAskedForMoreThanItRenders) {
+  const Outcome r = radiance("bench --backend cpu --preset quick --size 8x8 --verify-frames 100000 -o " + path("v"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Verification: verified (400 strict frames bit-identical to the CPU reference)"),
+            std::string::npos) << r.out;
+}
+
 TEST_F(Cli, AFailedRunRemovesOnlyTheEmptyFoldersItMade) {
   // bench makes its output folder before it reads the traces: a missing trace folder fails after that.
   const std::string missing = " --backend cpu --traces " + path("none");

@@ -239,9 +239,13 @@ class RunRecorder {
 
 // ---- Verification ------------------------------------------------------------------------------------------------
 
-// `count` ticks spread evenly over the run, on its frame grid.
+// `count` ticks spread evenly over the run, on its frame grid (every tick it renders, where count reaches that many).
 std::vector<std::uint32_t> verifyTicks(std::uint32_t lastTick, std::uint32_t step, std::uint32_t count) {
   std::vector<std::uint32_t> ticks;
+  if (const std::uint32_t rendered = lastTick / step; count >= rendered) {  // as many as the run renders: all of them
+    for (std::uint32_t k = 1; k <= rendered; ++k) ticks.push_back(k * step);
+    return ticks;
+  }
   for (std::uint32_t i = 1; i <= count; ++i) {
     std::uint32_t t = static_cast<std::uint32_t>(std::uint64_t{lastTick} * i / (count + 1));
     t = std::max(step, t / step * step);
