@@ -169,7 +169,7 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
   std::size_t identical = 0;
   for (const bench::Verification& v : r.verifications) identical += v.identical() ? 1 : 0;
   if (r.verifications.empty()) {
-    fmt::print("Verification: none ran\n");
+    fmt::print("Verification: not verified (no strict frames were checked)\n");
   } else if (r.verified()) {
     fmt::print("Verification: verified ({} bit-identical to the CPU reference)\n", counted(identical, "strict frame"));
   } else {

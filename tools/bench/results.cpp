@@ -66,7 +66,7 @@ std::string verificationText(const BenchResult& r) {
   if (r.rescored) return "re-scored telemetry: verification is not part of the file";
   if (r.verifications.empty()) return "not verified (no strict frames were checked)";
   if (std::all_of(r.verifications.begin(), r.verifications.end(), [](const Verification& v) { return v.identical(); })) {
-    return fmt::format("verified ({} identical to the CPU reference)", counted(r.verifications.size(), "strict frame"));
+    return fmt::format("verified ({} bit-identical to the CPU reference)", counted(r.verifications.size(), "strict frame"));
   }
   std::string ticks;
   for (const Verification& v : r.verifications) {
