@@ -293,6 +293,11 @@ TEST_F(Cli, RenderRefusesAFolderInPlaceOfAFrameFileBeforeRendering) {
                 2, "frame_000020.png: is a folder, not a file name");
   EXPECT_FALSE(fs::exists(dir_ / "c" / "frame_000010.png"));
   EXPECT_FALSE(fs::exists(dir_ / "c" / "render.json"));
+  fs::create_directories(dir_ / "j" / "render.json");  // nor where render.json goes
+  expectRefused(radiance("render --trace " + test::tracePath("test_short.rtrace") +
+                         " --frames 10 --size 16x9 --no-exr -o " + path("j")),
+                2, "render.json: is a folder, not a file name");
+  EXPECT_FALSE(fs::exists(dir_ / "j" / "frame_000010.png"));
 }
 
 // The same for the accuracy sweep's two files: refused before the sweep, not after it.

@@ -40,6 +40,20 @@ interrupted INT Ctrl-C
 interrupted TERM SIGTERM
 interrupted HUP SIGHUP
 
+# Started with SIGHUP ignored (nohup, trap '' HUP), a render keeps it ignored and goes on.
+(trap '' HUP; exec "$radiance" render --backend cpu --trace "$traces/bench_1.rtrace" --frames 0:2400:10 --size 96x54 \
+  --no-exr -o "$out/nohup" >"$out/nohup.out" 2>"$out/nohup.err") &
+pid=$!
+for _ in $(seq 600); do [ -n "$(ls "$out/nohup" 2>/dev/null | grep '^frame_.*\.png$')" ] && break; sleep 0.1; done
+kill -HUP "$pid"
+sleep 1
+kill -0 "$pid" 2>/dev/null || { cat "$out/nohup.err"; fail "a render started with SIGHUP ignored stopped on SIGHUP"; }
+kill -INT "$pid"
+s=0
+wait "$pid" || s=$?
+[ "$s" = 1 ] || { cat "$out/nohup.err"; fail "then stopped by SIGINT it exits $s, expected 1"; }
+echo "SIGHUP ignored by the caller (nohup): the render went on, then stopped on Ctrl-C"
+
 # A headless play session ended by SIGTERM keeps its trace (lavapipe here; exit 3 without a Vulkan device: skipped).
 "$radiance" play --headless --size 32x18 --seed 2 --autoplay --record "$out/play.rtrace" >"$out/play.log" 2>&1 &
 game=$!

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cstdint>
 #include <csignal>
+#include <iterator>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -141,15 +142,33 @@ extern "C" void onInterrupt(int signal) {
   if (const char* temporary = replay::temporaryFileInProgress()) ::unlink(temporary);
   ::_exit(128 + signal);
 }
+
+// What each signal did before the watch, restored after it. SIGHUP or SIGTERM inherited as ignored (`nohup`,
+// `trap '' HUP`) stays ignored: whoever started the command asked for that. SIGINT is watched whatever it was: a
+// shell starts a script's background jobs with SIGINT ignored, and `kill -INT` is how scripts stop such a job.
+struct sigaction gPrevious[std::size(kStopSignals)];
+bool gWatched[std::size(kStopSignals)];
 }  // namespace
 
 InterruptWatch::InterruptWatch() {
   gStopRequested.store(false);
   gStopSignal.store(0);
-  for (int signal : kStopSignals) std::signal(signal, onInterrupt);
+  for (std::size_t i = 0; i < std::size(kStopSignals); ++i) {
+    struct sigaction before {};
+    ::sigaction(kStopSignals[i], nullptr, &before);
+    gWatched[i] = kStopSignals[i] == SIGINT || before.sa_handler != SIG_IGN;
+    if (!gWatched[i]) continue;
+    struct sigaction watch {};
+    watch.sa_handler = onInterrupt;
+    sigemptyset(&watch.sa_mask);
+    watch.sa_flags = SA_RESTART;  // as std::signal gives on glibc: a read in progress goes on
+    ::sigaction(kStopSignals[i], &watch, &gPrevious[i]);
+  }
 }
 InterruptWatch::~InterruptWatch() {
-  for (int signal : kStopSignals) std::signal(signal, SIG_DFL);
+  for (std::size_t i = 0; i < std::size(kStopSignals); ++i) {
+    if (gWatched[i]) ::sigaction(kStopSignals[i], &gPrevious[i], nullptr);
+  }
 }
 const std::atomic<bool>* InterruptWatch::stop() const { return &gStopRequested; }
 std::string_view InterruptWatch::reason() const {

@@ -125,16 +125,15 @@ Exit runAccuracy(const AccuracyArgs& a) {
   const std::string mode = a.mode.empty() ? (a.backend == "cpu" ? "strict" : "fast") : a.mode;
   config.baseMode = mode == "strict" ? frame::Accuracy::Strict : frame::Accuracy::Fast;
 
-  auto interrupt = std::make_unique<InterruptWatch>();
+  InterruptWatch interrupt;  // to the end: a signal while the files are written must not kill the process midway
   std::string lastPhase;
   bench::RunHooks hooks{[&](const bench::Progress& p) {
                           if (p.phase == lastPhase) return;
                           lastPhase = p.phase;
                           std::fprintf(stderr, "accuracy: %s\n", p.phase.c_str());
                         },
-                        interrupt->stop()};
+                        interrupt.stop()};
   auto result = bench::runAccuracySweep(config, *trace, **renderer, **reference, hooks);
-  interrupt.reset();
   if (!result) return report(result.error());
 
   std::vector<std::string> encoded;

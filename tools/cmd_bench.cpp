@@ -229,10 +229,9 @@ Exit runBench(const BenchArgs& a) {
   std::unique_ptr<frame::Renderer> reference = makeBenchReference();
 
   ProgressLine progress;
-  auto interrupt = std::make_unique<InterruptWatch>();
-  bench::RunHooks hooks{[&](const bench::Progress& p) { progress(p); }, interrupt->stop()};
+  InterruptWatch interrupt;  // to the end: a signal while the files are written must not kill the process midway
+  bench::RunHooks hooks{[&](const bench::Progress& p) { progress(p); }, interrupt.stop()};
   auto result = bench::runBenchmark(*settings, traces, *renderer, *reference, hooks);
-  interrupt.reset();
   progress.finish();
   if (!result) return report(result.error());
   setBenchEnvironment(*result, env);
@@ -243,7 +242,8 @@ Exit runBench(const BenchArgs& a) {
   if (!written) return report(written.error());
   if (!a.writeReference.empty()) {  // the generator: a GPU's frames are cross-checked on the CPU reference first
     auto list = bench::makeReferenceList(*result, traces, *reference,
-                                         {[&](const bench::Progress& p) { progress(p); }, nullptr}, a.backend == "gpu");
+                                         {[&](const bench::Progress& p) { progress(p); }, interrupt.stop()},
+                                         a.backend == "gpu");
     progress.finish();
     if (!list) return report(list.error());
     if (auto s = writeTextFile(a.writeReference, *list); !s) return report(s.error());

@@ -195,6 +195,7 @@ Exit runRender(const RenderCommandArgs& a) {
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
   if (auto s = checkFrameFilePaths(a.output, job->frames.ticks, a); !s) return report(s.error());
+  if (auto s = checkOutputFile(a.output + "/render.json"); !s) return report(s.error());
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t total = job->frames.ticks.size();

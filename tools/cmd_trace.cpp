@@ -51,7 +51,8 @@ Exit runInfo(const std::string& path, bool asJson) {
   if (m.keyframeInterval == 0) {
     fmt::print("  keyframes       none (keyframe interval 0: seeking re-simulates from tick 0)\n");
   } else {
-    fmt::print("  keyframes       {} (every {} ticks)\n", t->keyframes.size(), m.keyframeInterval);
+    fmt::print("  keyframes       {} (one every {}{})\n", t->keyframes.size(), counted(m.keyframeInterval, "tick"),
+               m.ticks < m.keyframeInterval ? "; the trace is shorter" : "");
   }
   fmt::print("  render          brightness {}, glow {}, steps {}; {}\n", m.render.brightness, m.render.glow,
              m.render.steps, counted(t->events.size(), "timed change"));
@@ -152,7 +153,7 @@ Exit runDiff(const std::string& pathA, const std::string& pathB) {
   }
   if (d.lengthsDiffer) fmt::print("lengths differ: {} vs {} ticks (compared the first {})\n", a->meta.ticks, b->meta.ticks, d.commonTicks);
   if (d.identical()) {
-    fmt::print("identical: {} ticks, same inputs, render settings and state every tick\n", d.commonTicks);
+    fmt::print("identical: {}, same inputs, render settings and state every tick\n", counted(d.commonTicks, "tick"));
     return Exit::Ok;
   }
   return Exit::CheckFailed;

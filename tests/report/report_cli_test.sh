@@ -112,7 +112,7 @@ kill -INT "$pid"
 s=0
 wait "$pid" || s=$?
 [ "$s" = 1 ] || { cat "$out/stopped.err"; fail "create interrupted by SIGINT exits $s, expected 1"; }
-grep -q "stopped (Ctrl-C or a signal): nothing written" "$out/stopped.err" || { cat "$out/stopped.err"; fail "SIGINT: no 'nothing written' message"; }
+grep -q "stopped: nothing written" "$out/stopped.err" || { cat "$out/stopped.err"; fail "SIGINT: no 'nothing written' message"; }
 [ -z "$(ls -A "$out/stopped")" ] || fail "SIGINT during create left files: $(ls -A "$out/stopped")"
 echo "Ctrl-C during create: exit 1, nothing written"
 

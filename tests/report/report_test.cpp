@@ -18,6 +18,7 @@
 #include "replay/replay.h"
 #include "tools/images.h"
 #include "tools/report/report.h"
+#include "../fuzz/repair.h"  // the fuzzer's checksum repair: edits that pass the checksums
 
 namespace rad {
 namespace {
@@ -225,6 +226,15 @@ TEST(Report, ForeignFilesNewerVersionsAndNonsenseBehindValidChecksums) {
   r.device.reset();
   r.backend = "gpu";
   refused(r, "back end 'gpu' with no device");
+  // The manifest's trace.ticks edited (one digit, checksums made true again): it must name the embedded trace.
+  b = report::encodeReport(good);
+  const std::string bytes(b.begin(), b.end());
+  const std::size_t at = bytes.find("\"ticks\":5");
+  ASSERT_NE(at, std::string::npos);
+  b[at + 8] = '4';
+  fuzz::repairChecksums(b, {40, 24, 32});
+  EXPECT_NE(message(b).find("the manifest says the embedded trace holds 4 ticks, it holds 5"), std::string::npos)
+      << message(b);
 }
 
 TEST(Report, ClassifiesEveryFrameAndNamesTheOnesThatDiffer) {

@@ -26,7 +26,7 @@ std::string utcNow() {
 }
 
 Status stopped(const std::atomic<bool>* stop) {
-  if (stop && stop->load()) return checkFailed("stopped (Ctrl-C or a signal): nothing written");
+  if (stop && stop->load()) return checkFailed("stopped: nothing written");
   return success();
 }
 
