@@ -33,7 +33,8 @@ set_tests_properties(gpu.Suite PROPERTIES TIMEOUT 1200)
 add_test(NAME bench.QuickRunAndReportInBrowser
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:radiance> ${CMAKE_CURRENT_BINARY_DIR}/bench_report)
 set_tests_properties(bench.QuickRunAndReportInBrowser PROPERTIES TIMEOUT 900)
-# Ctrl-C during a render: the frames written so far, listed in render.json as incomplete, exit 1.
+# Ctrl-C, SIGTERM and SIGHUP during a render: the frames written so far, listed in render.json as incomplete, exit 1;
+# SIGHUP ignored under nohup; SIGTERM ending a headless play session with its trace written.
 add_test(NAME render.InterruptKeepsTheFramesWritten
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupt_test.sh $<TARGET_FILE:radiance> ${PROJECT_SOURCE_DIR}/traces
           ${CMAKE_CURRENT_BINARY_DIR}/render_interrupt)

@@ -55,7 +55,9 @@ wait "$pid" || s=$?
 echo "SIGHUP ignored by the caller (nohup): the render went on, then stopped on Ctrl-C"
 
 # A headless play session ended by SIGTERM keeps its trace (lavapipe here; exit 3 without a Vulkan device: skipped).
-"$radiance" play --headless --size 32x18 --seed 2 --autoplay --record "$out/play.rtrace" >"$out/play.log" 2>&1 &
+# Leak detection off for this one process, as for the window tests (tests/play/CMakeLists.txt): in the sanitized
+# build a presentation session ends with 112 bytes that Mesa's unloaded presentation code allocated.
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$radiance" play --headless --size 32x18 --seed 2 --autoplay --record "$out/play.rtrace" >"$out/play.log" 2>&1 &
 game=$!
 for _ in $(seq 1200); do grep -q "first frame shown" "$out/play.log" 2>/dev/null && break; kill -0 $game 2>/dev/null || break; sleep 0.1; done
 if grep -q "first frame shown" "$out/play.log"; then

@@ -30,7 +30,8 @@ set_tests_properties(play.MissionControlBenchmarkAt96x54 PROPERTIES TIMEOUT 1800
 # In the sanitized build a window session ends with LeakSanitizer reporting 112 bytes in two allocations made inside
 # Mesa's X11 presentation code, a module the Vulkan loader has unloaded by exit (so LeakSanitizer can neither name nor
 # suppress it). Leak detection is off for the two window tests there; every other ASan and UBSan check stays on, and
-# the GPU suite and the bug-report tests keep leak detection.
+# the GPU suite and the bug-report tests keep leak detection (render.InterruptKeepsTheFramesWritten turns it off for
+# its one headless play process alone).
 if(RADIANCE_SANITIZE)
   set_tests_properties(play.WindowHeadlessAndTraces play.MissionControl PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
