@@ -98,10 +98,16 @@ OutputDirectory::~OutputDirectory() {
   }
 }
 
+Status checkNotAFolder(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return badInput(fmt::format("{}: is a folder, not a file name", path));
+  return success();
+}
+
 Status checkOutputFile(const std::string& path) {
   std::error_code ec;
   if (path.empty()) return badInput("an output file name is empty");
-  if (std::filesystem::is_directory(path, ec)) return badInput(fmt::format("{}: is a folder, not a file name", path));
+  if (auto s = checkNotAFolder(path); !s) return s;
   std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (parent.empty()) parent = ".";
   if (!std::filesystem::is_directory(parent, ec)) {

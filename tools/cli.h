@@ -60,6 +60,8 @@ Result<OutputDirectory> makeOutputDirectory(const std::string& dir);
 // The same proof for one output file named by an option (--write-reference, --record, record -o, report create -o):
 // its folder exists and takes a file, and the path is no folder. Exit status 2 otherwise.
 Status checkOutputFile(const std::string& path);
+// The part of that proof a file inside a proved output folder still needs: no folder stands where it goes.
+Status checkNotAFolder(const std::string& path);
 // Writes text atomically (temporary file, then rename): nothing half-written.
 Status writeTextFile(const std::string& path, const std::string& text);
 

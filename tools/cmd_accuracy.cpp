@@ -112,7 +112,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
   for (const char* file : {"/accuracy.json", "/accuracy.html"}) {  // a folder in the way fails now, not after the sweep
-    if (auto s = checkOutputFile(a.output + file); !s) return report(s.error());
+    if (auto s = checkNotAFolder(a.output + file); !s) return report(s.error());
   }
 
   bench::AccuracyConfig config;

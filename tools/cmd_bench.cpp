@@ -166,13 +166,9 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
   fmt::print("Stability (worst run / best run): {:.3f}\n", r.scored.stability);
   if (r.scored.fallingRunOverRun) fmt::print("WARNING: performance fell run over run: the device may be throttling\n");
   if (r.scored.manyOutliers) fmt::print("WARNING: more than 10 % of the samples are outliers: consider running again\n");
-  std::size_t identical = 0;
-  for (const bench::Verification& v : r.verifications) identical += v.identical() ? 1 : 0;
-  if (r.verifications.empty()) {
-    fmt::print("Verification: not verified (no strict frames were checked)\n");
-  } else if (r.verified()) {
-    fmt::print("Verification: verified ({} bit-identical to the CPU reference)\n", counted(identical, "strict frame"));
-  } else {
+  if (r.verifications.empty() || r.verified()) {
+    fmt::print("Verification: {}\n", bench::verificationText(r));
+  } else {  // a line per frame that differs, where the files list them in one
     for (const bench::Verification& v : r.verifications) {
       if (!v.identical()) fmt::print("Verification: run {} tick {} DIFFERS from the CPU reference\n", v.run, v.tick);
     }

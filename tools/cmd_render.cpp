@@ -107,19 +107,16 @@ bool writesFile(const FrameFile& file, const RenderCommandArgs& a) {
 
 std::string frameStem(const std::string& dir, std::uint32_t tick) { return fmt::format("{}/frame_{:06}", dir, tick); }
 
-// A folder where a frame's file goes would fail the render midway: refuse it before the work.
-Status checkFrameFilePaths(const std::string& dir, const std::vector<std::uint32_t>& ticks,
+// A folder where a frame's file or render.json goes would fail the render midway: refuse it before the work.
+Status checkOutputPaths(const std::string& dir, const std::vector<std::uint32_t>& ticks,
                            const RenderCommandArgs& a) {
-  std::error_code ec;
   for (std::uint32_t tick : ticks) {
     for (const FrameFile& file : kFrameFiles) {
-      const std::string path = frameStem(dir, tick) + file.suffix;
-      if (writesFile(file, a) && std::filesystem::is_directory(path, ec)) {
-        return badInput(fmt::format("{}: is a folder, not a file name", path));
-      }
+      if (!writesFile(file, a)) continue;
+      if (auto s = checkNotAFolder(frameStem(dir, tick) + file.suffix); !s) return s;
     }
   }
-  return success();
+  return checkNotAFolder(dir + "/render.json");
 }
 
 Status writeFrameFiles(const std::string& dir, const frame::Frame& f, const RenderCommandArgs& a, json& files) {
@@ -194,8 +191,7 @@ Exit runRender(const RenderCommandArgs& a) {
   if (!renderer) return report(renderer.error());
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
-  if (auto s = checkFrameFilePaths(a.output, job->frames.ticks, a); !s) return report(s.error());
-  if (auto s = checkOutputFile(a.output + "/render.json"); !s) return report(s.error());
+  if (auto s = checkOutputPaths(a.output, job->frames.ticks, a); !s) return report(s.error());
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t total = job->frames.ticks.size();

@@ -165,6 +165,9 @@ std::string resultJson(const BenchResult& r);
 std::string reportHtml(const BenchResult& r);
 // "benchmark_2026-12-13_101500" from the result's start time.
 std::string resultBaseName(const BenchResult& r);
+// The verification in one line, as the summary, the JSON and the report give it ("verified (2 strict frames
+// bit-identical to the CPU reference)", "not verified (...)", "NOT verified: differs ... at run 1 tick 800").
+std::string verificationText(const BenchResult& r);
 
 // The canonical inputs re-simulated with another debris cap; 0 switches debris off from the first tick.
 replay::Trace traceWithDebris(const replay::Trace& trace, std::uint32_t debris);

@@ -62,6 +62,8 @@ std::vector<std::string> warnings(const BenchResult& r) {
   return out;
 }
 
+}  // namespace
+
 std::string verificationText(const BenchResult& r) {
   if (r.rescored) return "re-scored telemetry: verification is not part of the file";
   if (r.verifications.empty()) return "not verified (no strict frames were checked)";
@@ -74,6 +76,8 @@ std::string verificationText(const BenchResult& r) {
   }
   return "NOT verified: differs from the CPU reference at " + ticks;
 }
+
+namespace {
 
 json resultObject(const BenchResult& r) {
   const Settings& s = r.settings;
