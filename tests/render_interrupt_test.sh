@@ -2,7 +2,7 @@
 # tests/render_interrupt_test.sh RADIANCE TRACES OUT — Ctrl-C (SIGINT), SIGTERM and SIGHUP during `radiance render`
 # on the CPU reference: the frame in hand is written, the render stops, render.json lists exactly the frames written
 # and says it is not complete, a message on stderr names the signal, and the exit status is 1 (a run stopped early,
-# docs/RULES.md). Then SIGTERM ends a headless `radiance play` session (as `timeout` does) with its trace written and
+# docs/RULES.md). SIGTERM stops `radiance validate` the same way. Then SIGTERM ends a headless `radiance play` session (as `timeout` does) with its trace written and
 # verifying.
 set -euo pipefail
 radiance=$(realpath "$1")
@@ -53,6 +53,34 @@ s=0
 wait "$pid" || s=$?
 [ "$s" = 1 ] || { cat "$out/nohup.err"; fail "then stopped by SIGINT it exits $s, expected 1"; }
 echo "SIGHUP ignored by the caller (nohup): the render went on, then stopped on Ctrl-C"
+
+# validate stopped by SIGTERM while it compares (lavapipe here; exit 3 without a Vulkan device: skipped): exit 1, the
+# --json summary lists exactly the frames compared, each with its heat map, and says it is incomplete and not passed.
+v="$out/validate"
+"$radiance" validate --trace "$traces/bench_1.rtrace" --frames 0:2400:40 --size 96x54 --json "$v.json" \
+  --heatmaps "$v" >"$v.out" 2>"$v.err" &
+pid=$!
+for _ in $(seq 1200); do [ -n "$(ls "$v" 2>/dev/null | grep '^diff_.*\.png$')" ] && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done
+kill -TERM $pid 2>/dev/null || true
+s=0
+wait $pid || s=$?
+if [ "$s" = 3 ]; then
+  echo "validate: no Vulkan device (exit 3), SIGTERM not tried"
+else
+  [ "$s" = 1 ] || { cat "$v.err"; fail "validate stopped by SIGTERM exits $s, expected 1"; }
+  grep -q "stopped (SIGTERM) after [0-9]* frames* of 61 compared" "$v.err" || { cat "$v.err"; fail "no 'stopped (SIGTERM)' message from validate"; }
+  grep -q "NOT FINISHED" "$v.out" || { cat "$v.out"; fail "validate's verdict does not say it did not finish"; }
+  python3 - "$v" <<'PY' || fail "validate's --json does not match the frames compared"
+import json, os, sys
+d = sys.argv[1]
+j = json.load(open(d + ".json"))
+assert j["complete"] is False and j["passed"] is False, (j["complete"], j["passed"])
+listed = sorted(os.path.basename(f) for fr in j["frames"] for f in fr["heatmaps"])
+written = sorted(os.listdir(d))
+assert listed == written and 0 < len(j["frames"]) < 61, (listed, written)
+PY
+  echo "SIGTERM during validate: exit 1, $(grep -o '[0-9]* frames* of 61' "$v.err") compared and listed, marked incomplete"
+fi
 
 # A headless play session ended by SIGTERM keeps its trace (lavapipe here; exit 3 without a Vulkan device: skipped).
 # Leak detection off for this one process, as for the window tests (tests/play/CMakeLists.txt): in the sanitized

@@ -2,13 +2,16 @@
 //
 // Strict mode's tolerance is zero: every HDR bit and every display byte must match. Fast mode (native GPU arithmetic)
 // passes within documented bounds: no NaN or infinity, at most 1 % of pixels off by more than one 8-bit level, and a
-// mean error of at most 0.5 levels. Exit status 1 when a frame is out of tolerance.
+// mean error of at most 0.5 levels. Exit status 1 when a frame is out of tolerance, or when Ctrl-C (SIGTERM, SIGHUP)
+// stopped the comparison early: what was compared is reported and written, marked incomplete.
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <optional>
+
+#include <unistd.h>
 
 #include "base/text.h"
 #include "cli.h"
@@ -53,20 +56,32 @@ Exit runValidate(const ValidateArgs& a) {
   auto gpu = makeRenderer("gpu", a.render.device);
   if (!gpu) return report(gpu.error());
 
+  // Ctrl-C, SIGTERM or SIGHUP: the frame in hand is finished, no later one is rendered, and the summary (and --json)
+  // covers the frames compared so far, marked incomplete.
+  InterruptWatch interrupt;
+  const std::size_t total = job->frames.ticks.size();
+  const auto stopRequested = [&](std::size_t done) { return interrupt.stop()->load() && done < total; };
+  bool stoppedByUser = false;
   std::map<std::uint32_t, frame::Frame> reference;
   frame::RenderOptions cpuOptions = job->options;
   cpuOptions.accuracy = frame::Accuracy::Strict;  // the reference is always strict
-  if (auto s = (*cpu)->render(job->trace, job->frames, cpuOptions, [&](const frame::Frame& f) {
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (auto s = (*cpu)->render(job->trace, job->frames, cpuOptions, [&](const frame::Frame& f) -> Status {
         reference.emplace(f.tick, f);
+        if (tty) std::fprintf(stderr, "\rCPU reference: frame %zu/%zu (tick %u)   ", reference.size(), total, f.tick);
+        if (tty && reference.size() == total) std::fprintf(stderr, "\n");
+        if (stopRequested(reference.size())) return checkFailed("stopped");
         return success();
       }); !s) {
-    return report(s.error());
+    if (!interrupt.stop()->load()) return report(s.error());
+    stoppedByUser = true;
   }
 
   const frame::Accuracy mode = job->options.accuracy;
   json frames = json::array();
   int failures = 0;
-  const Status rendered = (*gpu)->render(job->trace, job->frames, job->options, [&](const frame::Frame& f) -> Status {
+  const Status rendered = stoppedByUser ? success() :
+      (*gpu)->render(job->trace, job->frames, job->options, [&](const frame::Frame& f) -> Status {
     const frame::FrameDiff d = frame::compareFrames(reference.at(f.tick), f);
     const bool ok = withinTolerance(d, mode);
     failures += ok ? 0 : 1;
@@ -94,13 +109,16 @@ Exit runValidate(const ValidateArgs& a) {
                       {"cpu_hdr_hash", hex(frame::hashHdr(reference.at(f.tick)))}, {"gpu_hdr_hash", hex(frame::hashHdr(f))},
                       {"cpu_ms", reference.at(f.tick).milliseconds}, {"gpu_ms", f.milliseconds},
                       {"within_tolerance", ok}, {"heatmaps", files}});
+    if (stopRequested(frames.size())) return checkFailed("stopped");
     return success();
   });
-  if (!rendered) return report(rendered.error());
+  if (!rendered && !interrupt.stop()->load()) return report(rendered.error());
+  stoppedByUser = stoppedByUser || !rendered;
 
   const json summary = {{"trace", a.render.trace}, {"mode", frame::accuracyName(mode)}, {"reference", (*cpu)->name()},
                         {"device", (*gpu)->name()}, {"width", job->options.width}, {"height", job->options.height},
-                        {"frames", frames}, {"failures", failures}, {"passed", failures == 0},
+                        {"frames", frames}, {"failures", failures}, {"passed", failures == 0 && !stoppedByUser},
+                        {"complete", !stoppedByUser},
                         {"fast_bounds", {{"max_share_over_one_level", kFastMaxShareOverOneLevel},
                                          {"max_mean_levels", kFastMaxMeanLevels}}}};
   if (!a.jsonPath.empty()) {
@@ -109,10 +127,26 @@ Exit runValidate(const ValidateArgs& a) {
       return report(s.error());
     }
   }
+  const std::string verdict = failures > 0 ?
+      fmt::format("FAIL ({} out of tolerance)", counted(static_cast<std::size_t>(failures), "frame")) :
+      !stoppedByUser ? std::string("PASS") :
+      frames.empty() ? std::string("NOT FINISHED (no frame compared)") :
+                       std::string("NOT FINISHED (every frame compared is within tolerance)");
   fmt::print("{}: {}, {} mode on {}: {}\n", a.render.trace, counted(frames.size(), "frame"), frame::accuracyName(mode),
-             (*gpu)->name(), failures == 0 ? "PASS" : fmt::format("FAIL ({} out of tolerance)", counted(static_cast<std::size_t>(failures), "frame")));
-  if (!a.heatmaps.empty()) fmt::print("heat maps in {}/\n", a.heatmaps);
+             (*gpu)->name(), verdict);
+  if (!a.heatmaps.empty() && !frames.empty()) fmt::print("heat maps in {}/\n", a.heatmaps);
   if (!a.jsonPath.empty()) fmt::print("wrote {}\n", a.jsonPath);
+  if (stoppedByUser && frames.empty()) {
+    if (tty) std::fprintf(stderr, "\n");
+    fmt::print(stderr, "radiance: stopped ({}) while the CPU reference rendered ({} of {}): no frame compared\n",
+               interrupt.reason(), counted(reference.size(), "frame"), total);
+    return Exit::CheckFailed;
+  }
+  if (stoppedByUser) {
+    fmt::print(stderr, "radiance: stopped ({}) after {} of {} compared\n", interrupt.reason(),
+               counted(frames.size(), "frame"), total);
+    return Exit::CheckFailed;
+  }
   return failures == 0 ? Exit::Ok : Exit::CheckFailed;
 }
 
