@@ -214,6 +214,14 @@ TEST(Score, MeanOfTheNonOutliersOfEveryRun) {
   EXPECT_TRUE(s.manyOutliers);  // 1 of 8 > 10 %
 }
 
+TEST(Score, StabilityIsNotClaimedFromOneRun) {
+  std::vector<Sample> samples = run(1, {10, 10, 10});
+  EXPECT_EQ(stabilityText(scoreSamples(samples, 64, 64)), "n/a (one run)");  // nothing to compare it with
+  const std::vector<Sample> second = run(2, {20, 20, 20});
+  samples.insert(samples.end(), second.begin(), second.end());
+  EXPECT_EQ(stabilityText(scoreSamples(samples, 64, 64)), "0.500");
+}
+
 TEST(Score, OutliersAreFoundPerRunInFileOrder) {
   // Interleaved rows. As one series 10 10 10 30 10 10 would flag the 30; per run it is run 2's first sample (an edge).
   std::vector<Sample> samples;

@@ -163,7 +163,7 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
     }
     fmt::print("\n");
   }
-  fmt::print("Stability (worst run / best run): {:.3f}\n", r.scored.stability);
+  fmt::print("Stability (worst run / best run): {}\n", bench::stabilityText(r.scored));
   if (r.scored.fallingRunOverRun) fmt::print("WARNING: performance fell run over run: the device may be throttling\n");
   if (r.scored.manyOutliers) fmt::print("WARNING: more than 10 % of the samples are outliers: consider running again\n");
   if (r.verifications.empty() || r.verified()) {
@@ -294,9 +294,9 @@ Exit runScore(const ScoreArgs& a) {
     fmt::print("{}", bench::resultJson(r));
   } else {
     const bench::Stats& o = r.scored.overall;
-    fmt::print("{}: {} in {}, {}; cleaned average {:.3f} FPS; stability {:.3f}\nscore {:.3f}\n", a.telemetry,
+    fmt::print("{}: {} in {}, {}; cleaned average {:.3f} FPS; stability {}\nscore {:.3f}\n", a.telemetry,
                counted(o.samples, "sample"), counted(r.scored.runs.size(), "run"), counted(o.outliers, "outlier"),
-               o.cleanedAvgFps, r.scored.stability, o.score);
+               o.cleanedAvgFps, bench::stabilityText(r.scored), o.score);
     if (a.html) fmt::print("Report: {}\n", *a.html);
   }
   return Exit::Ok;

@@ -70,7 +70,7 @@ struct Scored {
   std::vector<std::uint8_t> flags;  // per sample, in the order given
   std::vector<Stats> runs;          // in order of first appearance
   Stats overall;
-  double stability = 1.0;           // worst run's average FPS / best run's
+  double stability = 1.0;           // worst run's average FPS / best run's (1 with one run: see stabilityText)
   bool fallingRunOverRun = false;   // every run slower than the one before and the last ≥ 3 % below the first
   bool manyOutliers = false;        // more than 10 % of all samples flagged
 };
@@ -168,6 +168,8 @@ std::string resultBaseName(const BenchResult& r);
 // The verification in one line, as the summary, the JSON and the report give it ("verified (2 strict frames
 // bit-identical to the CPU reference)", "not verified (...)", "NOT verified: differs ... at run 1 tick 800").
 std::string verificationText(const BenchResult& r);
+// The stability as the summary and the report print it: "0.973", or "n/a (one run)" where there is nothing to compare.
+std::string stabilityText(const Scored& s);
 
 // The canonical inputs re-simulated with another debris cap; 0 switches debris off from the first tick.
 replay::Trace traceWithDebris(const replay::Trace& trace, std::uint32_t debris);

@@ -77,6 +77,10 @@ std::string verificationText(const BenchResult& r) {
   return "NOT verified: differs from the CPU reference at " + ticks;
 }
 
+std::string stabilityText(const Scored& s) {
+  return s.runs.size() < 2 ? std::string("n/a (one run)") : fmt::format("{:.3f}", s.stability);
+}
+
 namespace {
 
 json resultObject(const BenchResult& r) {
@@ -309,7 +313,7 @@ std::string reportHtml(const BenchResult& r) {
                       "<div class=\"l\">cleaned avg {} FPS · stability {}</div><div class=\"{}\">{}</div></div>"
                       "<div class=\"cfg\">{}</div></div>\n",
                       r.complete ? "" : " (incomplete)", num(r.scored.overall.score, 0),
-                      num(r.scored.overall.cleanedAvgFps, 2), num(r.scored.stability, 3), r.verified() || r.rescored ? "ok" : "bad",
+                      num(r.scored.overall.cleanedAvgFps, 2), escapeHtml(stabilityText(r.scored)), r.verified() || r.rescored ? "ok" : "bad",
                       escapeHtml(verificationText(r) + referenceText(r)), config);
   page += warningsHtml;
   page += "<h2>Statistics</h2>\n<table><thead><tr><th></th><th>samples</th><th>avg FPS</th><th>median</th><th>min</th>"
