@@ -380,5 +380,27 @@ TEST(Presets, MatchTheSpec) {
   EXPECT_FALSE(checkSettings(s).ok());
 }
 
+TEST(Presets, ChangesToTheWorkloadAreNamed) {
+  auto x = presetSettings("extreme");
+  ASSERT_TRUE(x.ok());
+  Settings s = *x;
+  s.runs = 4;           // the protocol's choices leave it the preset
+  s.verifyFrames = 0;
+  s.accuracy = frame::Accuracy::Strict;
+  EXPECT_TRUE(presetChanges(s).empty());
+  EXPECT_EQ(presetLabel(s), "extreme");
+  s.width = 3840;       // a larger frame is another workload
+  s.height = 2160;
+  s.steps = 96;
+  EXPECT_EQ(presetChanges(s), (std::vector<std::string>{"size", "steps"}));
+  EXPECT_EQ(presetLabel(s), "extreme (changed: size, steps)");
+  s = *x;
+  s.debris = 80;
+  s.frameStep = 1;
+  EXPECT_EQ(presetLabel(s), "extreme (changed: debris, frame step)");
+  s.preset = "re-scored from t.csv";  // names no preset: nothing to compare with
+  EXPECT_TRUE(presetChanges(s).empty());
+}
+
 }  // namespace
 }  // namespace rad::bench

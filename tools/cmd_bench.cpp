@@ -136,7 +136,8 @@ std::string benchTracesDir(const std::string& requested) {
 
 void printBenchSummary(const bench::BenchResult& r, const std::string& reportPath) {
   const bench::Settings& s = r.settings;
-  fmt::print("\nRadiance benchmark — {} preset: {}x{}, {} debris, {} steps, {} run{}, {} mode, effects {}{}\n", s.preset,
+  fmt::print("\nRadiance benchmark — preset {}: {}x{}, {} debris, {} steps, {} run{}, {} mode, effects {}{}\n",
+             bench::presetLabel(s),
              s.width, s.height, s.debris, s.steps, s.runs, s.runs == 1 ? "" : "s", frame::accuracyName(s.accuracy),
              frame::effectsName(s.savings), r.complete ? "" : "  [INCOMPLETE: stopped early]");
   fmt::print("Device: {}\n", r.environment.backend);

@@ -96,6 +96,11 @@ struct Settings {
   std::uint32_t savings = 0;
 };
 Result<Settings> presetSettings(std::string_view name); // any case; "RTX 5090" and "rtx5090" both name the 720p preset
+// What of the workload the command line changed from the preset it names: "size", "debris", "steps", "frame step"
+// (runs, verification and mode are the protocol's choices, not the preset's). A score is the preset's only without any.
+std::vector<std::string> presetChanges(const Settings& s);
+// "extreme", or "extreme (changed: size, debris)": how summaries and reports name the settings.
+std::string presetLabel(const Settings& s);
 Status checkSettings(const Settings& s);
 
 // ---- Protocol ----------------------------------------------------------------------------------------------------

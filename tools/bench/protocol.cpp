@@ -58,6 +58,23 @@ Result<Settings> presetSettings(std::string_view name) {
   return badInput(fmt::format("unknown preset '{}': choose default, rtx5090 (\"RTX 5090\"), extreme or quick", name));
 }
 
+std::vector<std::string> presetChanges(const Settings& s) {
+  std::vector<std::string> changes;
+  auto preset = presetSettings(s.preset);
+  if (!preset) return changes;  // re-scored telemetry names its file, not a preset
+  if (s.width != preset->width || s.height != preset->height) changes.push_back("size");
+  if (s.debris != preset->debris) changes.push_back("debris");
+  if (s.steps != preset->steps) changes.push_back("steps");
+  if (s.frameStep != preset->frameStep) changes.push_back("frame step");
+  return changes;
+}
+
+std::string presetLabel(const Settings& s) {
+  std::string changed;
+  for (const std::string& c : presetChanges(s)) changed += (changed.empty() ? "" : ", ") + c;
+  return changed.empty() ? s.preset : fmt::format("{} (changed: {})", s.preset, changed);
+}
+
 Status checkSettings(const Settings& s) {
   if (s.runs != 1 && s.runs != 4) return badInput(fmt::format("--runs must be 1 or 4, not {}", s.runs));
   if (s.frameStep == 0 || (kTicksPerSample % s.frameStep != 0)) {

@@ -112,7 +112,7 @@ json resultObject(const BenchResult& r) {
       {"started", r.started},
       {"wall_seconds", r.wallSeconds},
       {"workload", workloadName(s)},
-      {"settings", {{"preset", s.preset}, {"width", s.width}, {"height", s.height}, {"debris", s.debris},
+      {"settings", {{"preset", s.preset}, {"preset_changes", presetChanges(s)}, {"width", s.width}, {"height", s.height}, {"debris", s.debris},
                     {"steps", s.steps}, {"frame_step", s.frameStep}, {"runs", s.runs}, {"warmup_ticks", s.warmupTicks},
                     {"mode", frame::accuracyName(s.accuracy)}, {"verify_frames_per_run", s.verifyFrames},
                     {"verify_size", fmt::format("{}x{}", std::min(s.width, s.verifyWidth), std::min(s.height, s.verifyHeight))}}},
@@ -295,7 +295,7 @@ std::string reportHtml(const BenchResult& r) {
   const std::string config = r.rescored ?
       cfg("source", s.preset) + cfg("resolution", fmt::format("{}x{}", s.width, s.height)) +
       cfg("runs", std::to_string(r.scored.runs.size())) + cfg("samples", std::to_string(r.samples.size())) :
-      cfg("preset", s.preset) + cfg("resolution", fmt::format("{}x{}", s.width, s.height)) +
+      cfg("preset", presetLabel(s)) + cfg("resolution", fmt::format("{}x{}", s.width, s.height)) +
       cfg("debris", std::to_string(s.debris)) + cfg("march steps", std::to_string(s.steps)) +
       cfg("frames", s.frameStep == 1 ? "every tick" : fmt::format("every {}th tick", s.frameStep)) +
       cfg("runs", fmt::format("{} measured + warm-up", s.runs)) + cfg("mode", std::string(frame::accuracyName(s.accuracy))) +

@@ -522,7 +522,7 @@ void MissionControl::drawOutcome(const std::function<void(const Command&)>& post
     } else {
       const bench::Settings& s = r.settings;
       ImGui::Text("SCORE %.0f%s", r.scored.overall.score, r.complete ? "" : "  (INCOMPLETE: cancelled)");
-      ImGui::Text("%s preset: %ux%u, %u debris, %u steps, %s, effects %s, %.1f s", s.preset.c_str(), s.width, s.height,
+      ImGui::Text("preset %s: %ux%u, %u debris, %u steps, %s, effects %s, %.1f s", bench::presetLabel(s).c_str(), s.width, s.height,
                   s.debris, s.steps, std::string(frame::accuracyName(s.accuracy)).c_str(),
                   std::string(frame::effectsName(s.savings)).c_str(), r.wallSeconds);
       if (ImGui::BeginTable("runs", 7, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
