@@ -57,16 +57,7 @@ class HeadlessSurfacePresenter final : public SwapchainPresenter {
 
  protected:
   VkExtent2D wantedExtent() const override { return {options_.width, options_.height}; }
-  void platformNewFrame() override {
-    ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = ImVec2(static_cast<float>(extent_.width), static_cast<float>(extent_.height));
-    const auto now = std::chrono::steady_clock::now();
-    io.DeltaTime = std::max(1e-4f, std::chrono::duration<float>(now - last_).count());
-    last_ = now;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  void platformNewFrame() override { newFrameWithoutWindow(); }
 };
 
 }  // namespace

@@ -106,18 +106,11 @@ class RingPresenter final : public VulkanPresenter {
     return VK_SUCCESS;
   }
   VkImageLayout finalLayout() const override { return VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL; }
-  void platformNewFrame() override {
-    ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = ImVec2(static_cast<float>(extent_.width), static_cast<float>(extent_.height));
-    const auto now = std::chrono::steady_clock::now();
-    io.DeltaTime = std::max(1e-4f, std::chrono::duration<float>(now - last_).count());
-    last_ = now;
-  }
+  void platformNewFrame() override { newFrameWithoutWindow(); }
 
  private:
   std::uint32_t next_ = 0;
   std::chrono::steady_clock::time_point nextVblank_{};
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace

@@ -360,6 +360,14 @@ void VulkanPresenter::ensureImGuiContext() {
   ImGui::StyleColorsDark();
 }
 
+void VulkanPresenter::newFrameWithoutWindow() {
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(static_cast<float>(extent_.width), static_cast<float>(extent_.height));
+  const auto now = std::chrono::steady_clock::now();
+  io.DeltaTime = std::max(1e-4f, std::chrono::duration<float>(now - lastNewFrame_).count());
+  lastNewFrame_ = now;
+}
+
 void VulkanPresenter::destroyImGuiContext() {
   if (ImGui::GetCurrentContext() != nullptr) ImGui::DestroyContext();
 }

@@ -64,7 +64,9 @@ class VulkanPresenter : public Presenter {
   virtual VkResult acquire(VkSemaphore acquired, std::uint32_t& index, bool& waitAcquired) = 0;
   virtual VkResult presentTarget(std::uint32_t index, bool signalled) = 0;
   virtual VkImageLayout finalLayout() const = 0;
-  virtual void platformNewFrame() = 0;    // ImGui platform backend (GLFW), or the display size by hand
+  virtual void platformNewFrame() = 0;    // ImGui platform backend (GLFW), or newFrameWithoutWindow
+  // A presenter with no window: ImGui's display is the target's size and its frame time the host clock's.
+  void newFrameWithoutWindow();
   virtual bool wantsTargetResize() const { return false; }  // the window's framebuffer changed size
   virtual bool minimised() const { return false; }
   // Everything the target kind owns (views, swapchain or ring images), before the device goes.
@@ -83,6 +85,7 @@ class VulkanPresenter : public Presenter {
   PresentState state_;
   PresentTimes times_;
   std::string description_;
+  std::chrono::steady_clock::time_point lastNewFrame_ = std::chrono::steady_clock::now();  // newFrameWithoutWindow
   render_gpu::ValidationSink validation_{{0}, "presenter"};
 
   VkInstance instance_ = VK_NULL_HANDLE;
