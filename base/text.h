@@ -25,6 +25,25 @@ inline std::string escapeHtml(std::string_view s) {
   return out;
 }
 
+// Text from a file shown whole on a terminal (a bug report's note, names and build lines): control characters (below
+// 0x20, and DEL) as \xNN, so that a report from elsewhere cannot move the cursor, recolour or retitle the reader's
+// terminal; everything else, UTF-8 included, as it is.
+inline std::string withoutControls(std::string_view s) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c != 0x7f) {
+      out += ch;
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
 // Text from a user's file quoted in a message: bytes outside printable ASCII as \xNN, and at most 40 of them, so that a
 // binary file named as a script gives a readable line rather than raw bytes on the terminal.
 inline std::string printable(std::string_view s) {

@@ -43,7 +43,7 @@ Exit runInfo(const std::string& path, bool asJson) {
   }
   const auto& m = t->meta;
   fmt::print("{}\n", path);
-  fmt::print("  name            {}\n", m.name);
+  fmt::print("  name            {}\n", withoutControls(m.name));  // a trace may come from anywhere
   fmt::print("  versions        container {}, sim semantics {}\n", replay::kContainerVersion, sim::kSimSemanticsVersion);
   fmt::print("  seed            {}\n", m.seed);
   fmt::print("  start           level {}, debris cap {}, autoplay {}\n", m.level, m.debrisCap, m.autoplay ? "on" : "off");
@@ -57,8 +57,9 @@ Exit runInfo(const std::string& path, bool asJson) {
   fmt::print("  render          brightness {}, glow {}, steps {}; {}\n", m.render.brightness, m.render.glow,
              m.render.steps, counted(t->events.size(), "timed change"));
   fmt::print("  final hash      {}\n", t->hashes.empty() ? std::string("(none)") : hex(t->hashes.back().whole));
-  fmt::print("  recorded by     radiance {} ({}, {}), {}\n", m.recordedBy.version, m.recordedBy.compiler,
-             m.recordedBy.buildType, m.recordedBy.machine);
+  fmt::print("  recorded by     radiance {} ({}, {}), {}\n", withoutControls(m.recordedBy.version),
+             withoutControls(m.recordedBy.compiler), withoutControls(m.recordedBy.buildType),
+             withoutControls(m.recordedBy.machine));
   return Exit::Ok;
 }
 

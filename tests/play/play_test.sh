@@ -79,10 +79,31 @@ for c in upper unknown; do
     --record $c.rtrace >$c.log 2>&1 || fail "config $c: $(tail -2 $c.log)"
 done
 grep -q "damaged Mission Control config" upper.log && fail "config names in upper case read as damaged: $(cat upper.log)"
-grep -q "damaged Mission Control config unknown.json (bench.effects)" unknown.log ||
+grep -q "damaged 'bench' of the Mission Control config unknown.json (effects some)" unknown.log ||
   fail "an unknown bench effects in the config: $(cat unknown.log)"
+# A bad part costs that part alone: the bench settings' bad size does not take the saved VSync with it.
+echo '{"vsync": "triple", "bench": {"preset": "custom", "size": "9999x9999"}}' >part.json
+timeout 120 "$radiance" play --headless --presenter ring --size 16x8 --quit-after-ticks 2 --config part.json >part.log 2>&1 ||
+  fail "config part: $(tail -2 part.log)"
+grep -q "damaged 'bench' of the Mission Control config part.json" part.log || fail "a bad bench size: $(cat part.log)"
+grep -q "vsync triple" part.log || fail "a bad bench size cost the saved VSync too: $(cat part.log)"
+# --vsync on the command line is for its run: the saved mode stays, and with none saved the default is written.
+timeout 120 "$radiance" play --headless --presenter ring --size 16x8 --quit-after-ticks 2 --config part.json \
+  --vsync on >part2.log 2>&1 || fail "config --vsync: $(tail -2 part2.log)"
+grep -q "vsync on" part2.log || fail "--vsync on was not used: $(cat part2.log)"
+timeout 120 "$radiance" play --headless --presenter ring --size 16x8 --quit-after-ticks 2 --config fresh.json \
+  --vsync on >fresh.log 2>&1 || fail "fresh config --vsync: $(tail -2 fresh.log)"
+python3 -c 'import json,sys; v=[json.load(open(f))["vsync"] for f in sys.argv[1:]]; assert v==["triple","off"], v' part.json fresh.json ||
+  fail "a --vsync given for one run was saved as the default: $(cat part.json fresh.json)"
+# --debris 0 is no debris: the session equals a recorded one that presses the debris switch at tick 0.
+timeout 120 "$radiance" play --headless --presenter ring --size 16x8 --debris 0 --seed 3 --quit-after-ticks 30 \
+  --no-config --record nodebris.rtrace >nodebris.log 2>&1 || fail "--debris 0: $(tail -2 nodebris.log)"
+echo "0 debris" >nodebris.script
+"$radiance" record --seed 3 --ticks 30 --script nodebris.script -o nodebris_recorded.rtrace >/dev/null
+[ "$("$radiance" trace info nodebris.rtrace | grep 'final hash')" = "$("$radiance" trace info nodebris_recorded.rtrace | grep 'final hash')" ] ||
+  fail "--debris 0 did not play as debris switched off at tick 0"
 cd ..
-echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace), nothing written; a headless watch ends with its trace; config names in any case, unknown ones refused"
+echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace), nothing written; a headless watch ends with its trace; config names in any case, unknown ones refused, a bad part alone ignored, --vsync not saved, --debris 0"
 
 # ---- Xvfb ----------------------------------------------------------------------------------------------------------
 display=""

@@ -44,6 +44,15 @@ s=$(status "$radiance" report info "$out/strict.rreport" --json)
 python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); assert j["format"]=="radiance-report" and len(j["frames"])==3 and j["device"]["uuid"] and j["settings"]["mode"]=="strict" and j["frames"][0]["reference"]["hdr_differing_pixels"]==0, j' "$out/last.out" ||
   fail "info --json is not what the report holds"
 echo "info: text and JSON"
+# A note with terminal escapes (a report from anywhere) is shown with its control characters spelled out.
+s=$(status "$radiance" report create --trace "$trace" --frames 10 --size 16x9 --backend cpu \
+  --note $'red \e[31mRED\e[0m\nline' -o "$out/escapes.rreport")
+[ "$s" = 0 ] || { cat "$out/last.err"; fail "create with escapes in the note exits $s"; }
+s=$(status "$radiance" report info "$out/escapes.rreport")
+[ "$s" = 0 ] || fail "info of a note with escapes exits $s"
+grep -qF 'note      red \x1b[31mRED\x1b[0m\x0aline' "$out/last.out" || { cat "$out/last.out"; fail "the note's escapes are not spelled out"; }
+if LC_ALL=C grep -q $'\e' "$out/last.out"; then fail "report info wrote a raw escape character"; fi
+echo "info: a note's control characters spelled out, none raw"
 
 # ---- 2. made in fast, checked in strict ---------------------------------------------------------------------------
 s=$(status "$radiance" report check "$out/fast.rreport" --mode strict -o "$out/fast-page")

@@ -87,6 +87,7 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
     o.panel = c.panel;
     o.benchChoice = c.bench;
     if (a.vsync.empty() && c.vsync) o.vsync = *c.vsync;
+    if (!a.vsync.empty()) o.savedVsync = c.vsync.value_or(play::SessionOptions{}.vsync);
     // The window as it was left, for a plain `radiance play`; --size or --window say what they mean.
     if (a.window.empty() && a.size.empty() && c.windowWidth && c.windowHeight) {
       o.windowWidth = *c.windowWidth;
@@ -133,7 +134,10 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
   o.start.seed = a.seed ? *a.seed
                         : static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
   o.start.level = a.level;
-  o.start.debrisCap = a.debris;
+  // 0: no debris, as the benchmark's --debris 0 and the panel's "no debris" have it; the game starts with the
+  // default cap and the debris switch pressed at its first tick, which is all a trace can record.
+  o.start.debrisCap = a.debris == 0 ? sim::kDefaultDebrisCap : a.debris;
+  o.debrisOff = a.debris == 0;
   o.start.autoplay = a.autoplay;
   o.recordPath = a.record;
   if (!a.script.empty()) {
@@ -166,7 +170,13 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--size", a->size, "Render resolution: 480p, 720p, 1080p, 2.5k, 4k or WxH (default 480p)");
   cmd->add_option("--window", a->window, "Window (or offscreen target) size, WxH or a preset (default: the render size); "
                                          "the frame is scaled to it, letterboxed");
-  cmd->add_option("--debris", a->debris, "Debris particle cap")->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
+  cmd->add_option("--debris", a->debris, fmt::format("Debris particle cap, {}..{}, or 0: no debris (V switches it on)",
+                                                     sim::kMinDebrisCap, sim::kMaxDebrisCap))
+      ->check([](const std::string& v) {
+        std::uint32_t n = 0;
+        const bool ok = CLI::detail::lexical_cast(v, n) && (n == 0 || (n >= sim::kMinDebrisCap && n <= sim::kMaxDebrisCap));
+        return ok ? std::string() : fmt::format("must be 0 or {}..{}, not {}", sim::kMinDebrisCap, sim::kMaxDebrisCap, v);
+      });
   cmd->add_option("--level", a->level, "Starting level")->check(CLI::Range(0, sim::kLevelCount - 1));
   cmd->add_option("--seed", a->seed, "RNG seed (default: from the clock; the trace keeps it)")->check(cli::seedDigits());
   cmd->add_flag("--autoplay", a->autoplay, "Start with autoplay on");

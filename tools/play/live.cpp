@@ -10,6 +10,7 @@ namespace rad::play {
 LiveSource::LiveSource(Presenter& presenter, const SessionOptions& options, const std::atomic<bool>* interrupted)
     : PlaySource(presenter, options, interrupted) {
   state_ = sim::makeInitialState(options.start);
+  if (options.debrisOff) pressed_.push_back(sim::kToggleDebris);
   if (presenter.window() != nullptr) keyboard_ = std::make_unique<Keyboard>(presenter.window(), liveBindings(), options.hud);
 }
 

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 
 #include <unistd.h>
@@ -78,45 +79,63 @@ std::string defaultConfigPath() {
 McConfig readConfig(const std::string& path) {
   McConfig c;
   if (path.empty() || !std::filesystem::exists(path)) return c;
+  nlohmann::json j;
   try {
     std::ifstream in(path);
-    const nlohmann::json j = nlohmann::json::parse(std::string{std::istreambuf_iterator<char>(in), {}});
-    McConfig r;
-    r.panel = j.value("panel", true);
-    if (j.contains("window")) {
-      const auto w = j.at("window").get<std::vector<std::uint32_t>>();
-      if (w.size() != 2 || w[0] < 64 || w[1] < 36 || w[0] > 16384 || w[1] > 16384) throw std::runtime_error("window");
-      r.windowWidth = w[0];
-      r.windowHeight = w[1];
-    }
-    if (j.contains("vsync")) {
-      auto v = parseVsync(j.at("vsync").get<std::string>());
-      if (!v) throw std::runtime_error("vsync");
-      r.vsync = *v;
-    }
-    if (j.contains("bench")) {
-      const nlohmann::json& b = j.at("bench");
-      r.bench.preset = lowercase(b.value("preset", r.bench.preset));  // a hand-edited "Extreme" picks its button
-      r.bench.size = b.value("size", r.bench.size);
-      r.bench.debris = b.value("debris", r.bench.debris);
-      r.bench.steps = b.value("steps", r.bench.steps);
-      r.bench.frameStep = b.value("frame_step", r.bench.frameStep);
-      const std::string effects = lowercase(b.value("effects", std::string(frame::effectsName(frame::kNoSavings))));
-      const std::vector<std::string> names = frame::effectsNames();
-      if (std::find(names.begin(), names.end(), effects) == names.end()) throw std::runtime_error("bench.effects");
-      r.bench.effectsAll = frame::savingsOf(effects) == frame::kNoSavings;
-      auto v = parseVsync(b.value("vsync", std::string("off")));
-      if (!v) throw std::runtime_error("bench.vsync");
-      r.bench.vsync = *v;
-      r.bench.multi = b.value("runs", 1) == 4;
-      if (!benchSettings(r.bench)) throw std::runtime_error("bench settings");
-    }
-    return r;
+    j = nlohmann::json::parse(std::string{std::istreambuf_iterator<char>(in), {}});
+    if (!j.is_object()) throw std::runtime_error("not a JSON object");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "radiance: play: warning: ignoring the damaged Mission Control config %s (%s); using the "
                  "defaults\n", path.c_str(), e.what());
     return c;
   }
+  // Each part on its own: a bad value costs its part (the defaults there), not the window or the other settings.
+  McConfig r;
+  const auto part = [&](const char* name, const std::function<void()>& read) {
+    try {
+      read();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "radiance: play: warning: ignoring the damaged '%s' of the Mission Control config %s (%s); "
+                   "using its defaults\n", name, path.c_str(), e.what());
+    }
+  };
+  part("panel", [&] { r.panel = j.value("panel", true); });
+  part("window", [&] {
+    if (!j.contains("window")) return;
+    const auto w = j.at("window").get<std::vector<std::uint32_t>>();
+    if (w.size() != 2 || w[0] < 64 || w[1] < 36 || w[0] > 16384 || w[1] > 16384) {
+      throw std::runtime_error("not two sides from 64x36 to 16384x16384");
+    }
+    r.windowWidth = w[0];
+    r.windowHeight = w[1];
+  });
+  part("vsync", [&] {
+    if (!j.contains("vsync")) return;
+    auto v = parseVsync(j.at("vsync").get<std::string>());
+    if (!v) throw std::runtime_error(v.error().message);
+    r.vsync = *v;
+  });
+  part("bench", [&] {
+    if (!j.contains("bench")) return;
+    const nlohmann::json& b = j.at("bench");
+    BenchChoice bench;
+    bench.preset = lowercase(b.value("preset", bench.preset));  // a hand-edited "Extreme" picks its button
+    bench.size = b.value("size", bench.size);
+    bench.debris = b.value("debris", bench.debris);
+    bench.steps = b.value("steps", bench.steps);
+    bench.frameStep = b.value("frame_step", bench.frameStep);
+    const std::string effects = lowercase(b.value("effects", std::string(frame::effectsName(frame::kNoSavings))));
+    const std::vector<std::string> names = frame::effectsNames();
+    if (std::find(names.begin(), names.end(), effects) == names.end()) throw std::runtime_error("effects " + effects);
+    bench.effectsAll = frame::savingsOf(effects) == frame::kNoSavings;
+    auto v = parseVsync(b.value("vsync", std::string("off")));
+    if (!v) throw std::runtime_error(v.error().message);
+    bench.vsync = *v;
+    bench.multi = b.value("runs", 1) == 4;
+    if (auto s = benchSettings(bench); !s) throw std::runtime_error(s.error().message);
+    r.bench = bench;
+  });
+  return r;
 }
 
 Status writeConfig(const std::string& path, const McConfig& c) {

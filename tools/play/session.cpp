@@ -409,13 +409,17 @@ Exit runSession(SessionOptions& o) {
     // --no-hud hides the panel for this run only (scripted screenshots): the saved choice stays the user's.
     cfg.panel = o.hud ? mc.panelShown() : o.panel;
     cfg.vsync = p.state().requested;
+    if (cfg.vsync == o.vsync && o.savedVsync) cfg.vsync = o.savedVsync;  // --vsync alone changes no saved default
     std::uint32_t ww = 0, wh = 0;
     p.nativeSize(ww, wh);
     if (ww >= 64 && wh >= 36) {
       cfg.windowWidth = ww;
       cfg.windowHeight = wh;
     }
+    // A dialog value still being typed (a custom size such as "99x") is not saved: the last good one stays.
     cfg.bench = mc.choice();
+    if (!benchSettings(cfg.bench)) cfg.bench.size = o.benchChoice.size;
+    if (!benchSettings(cfg.bench)) cfg.bench = o.benchChoice;
     if (auto s = writeConfig(o.configPath, cfg); !s) {
       std::fprintf(stderr, "radiance: play: warning: %s\n", s.error().message.c_str());
     }

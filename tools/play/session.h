@@ -29,7 +29,11 @@ struct SessionOptions {
   frame::RenderOptions render;           // size, mode, effects; displayOnly
   std::uint32_t windowWidth = 0, windowHeight = 0;
   sim::StartOptions start;
+  bool debrisOff = false;                // live play: debris switched off at the first tick (--debris 0)
   Vsync vsync = Vsync::Off;
+  // The VSync the config file held: a --vsync on the command line is for its run only, so the file keeps this one
+  // unless V changed the mode during the session. None: no config read (the session's mode is saved).
+  std::optional<Vsync> savedVsync;
   PresenterKind presenter = PresenterKind::Window;
   std::string device;
   bool hud = true;

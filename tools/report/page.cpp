@@ -53,17 +53,18 @@ std::string infoText(const Report& r, std::string_view path, std::uint64_t fileB
   std::uint64_t png = 0;
   for (const FrameRecord& f : r.frames) png += f.png.size();
   std::string out = fmt::format("{}: Radiance bug report (version {}), {} bytes\n", path, kReportVersion, fileBytes);
-  out += fmt::format("  created   {}\n", r.created);
-  if (!r.note.empty()) out += fmt::format("  note      {}\n", r.note);
-  out += fmt::format("  trace     {} (seed {}), {} of {} ticks kept, {}\n", r.traceName, r.trace.meta.seed,
+  // Every text the file brings goes through withoutControls: the report may come from anywhere.
+  out += fmt::format("  created   {}\n", withoutControls(r.created));
+  if (!r.note.empty()) out += fmt::format("  note      {}\n", withoutControls(r.note));
+  out += fmt::format("  trace     {} (seed {}), {} of {} ticks kept, {}\n", withoutControls(r.traceName), r.trace.meta.seed,
                      r.trace.meta.ticks, r.originalTicks, counted(r.trace.keyframes.size(), "keyframe"));
   out += fmt::format("  settings  {}\n", settingsText(r.options));
-  out += fmt::format("  renderer  {} ({})\n", r.renderer, r.backend);
-  out += fmt::format("  device    {}\n", deviceText(r.device));
+  out += fmt::format("  renderer  {} ({})\n", withoutControls(r.renderer), withoutControls(r.backend));
+  out += fmt::format("  device    {}\n", withoutControls(deviceText(r.device)));
   if (r.device) out += fmt::format("  float32   {}\n", floatControls(*r.device));
-  out += fmt::format("  build     radiance {} ({}, {}, {})\n", r.build.version, r.build.compiler, r.build.buildType,
-                     r.build.flags);
-  out += fmt::format("  machine   {}\n", r.build.machine);
+  out += fmt::format("  build     radiance {} ({}, {}, {})\n", withoutControls(r.build.version),
+                     withoutControls(r.build.compiler), withoutControls(r.build.buildType), withoutControls(r.build.flags));
+  out += fmt::format("  machine   {}\n", withoutControls(r.build.machine));
   out += fmt::format("  frames    {} ({} bytes of PNG)\n", r.frames.size(), png);
   for (const FrameRecord& f : r.frames) {
     out += fmt::format("    tick {:>5}: hdr {} display {} rays {} ({} bytes PNG)", f.tick, hex64(f.hdrHash),
