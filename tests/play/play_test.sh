@@ -66,6 +66,14 @@ set +e
 "$radiance" play --trace ok.rtrace --headless --screenshot 121:late.png >log 2>&1; rc=$?
 set -e
 [ $rc -eq 2 ] && grep -q "tick 121 is after the end of ok.rtrace (120 ticks)" log || fail "screenshot past the trace: exit $rc ($(cat log))"
+set +e
+"$radiance" play --headless --screenshot 3:shot.jpg --quit-after-ticks 5 >log 2>&1; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "must name a .png file" log || fail "a screenshot named .jpg: exit $rc ($(cat log))"
+set +e
+"$radiance" play --headless --no-config --config c.json --quit-after-ticks 5 >log 2>&1; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "excludes" log || fail "--no-config with --config: exit $rc ($(cat log))"
 [ "$(ls | sort | tr '\n' ' ')" = "damaged.rtrace log ok.rtrace " ] || fail "bad input wrote files: $(ls)"
 # Watching headless, nobody can press Q: it ends with the trace (120 ticks, 2 s of game time).
 timeout 60 "$radiance" play --trace ok.rtrace --headless --size 16x8 >log 2>&1 || fail "headless watch did not end by itself: $(tail -2 log)"
@@ -103,7 +111,7 @@ echo "0 debris" >nodebris.script
 [ "$("$radiance" trace info nodebris.rtrace | grep 'final hash')" = "$("$radiance" trace info nodebris_recorded.rtrace | grep 'final hash')" ] ||
   fail "--debris 0 did not play as debris switched off at tick 0"
 cd ..
-echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace), nothing written; a headless watch ends with its trace; config names in any case, unknown ones refused, a bad part alone ignored, --vsync not saved, --debris 0"
+echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace, not .png), 2 (--no-config --config), nothing written; a headless watch ends with its trace; config names in any case, unknown ones refused, a bad part alone ignored, --vsync not saved, --debris 0"
 
 # ---- Xvfb ----------------------------------------------------------------------------------------------------------
 display=""

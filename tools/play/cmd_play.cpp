@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdlib>
 
+#include "base/text.h"
 #include "play.h"
 #include "presenter.h"
 #include "session.h"
@@ -110,6 +111,9 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
       }
     }
     if (!ok) return badInput(fmt::format("--screenshot: '{}' is not TICK:FILE.png", spec));
+    if (!lowercase(spec.substr(colon + 1)).ends_with(".png")) {
+      return badInput(fmt::format("--screenshot: '{}' must name a .png file (screenshots are written as PNG)", spec));
+    }
     if (a.quitAfterTicks && tick > *a.quitAfterTicks) {
       return badInput(fmt::format("--screenshot: tick {} is after --quit-after-ticks {}", tick, *a.quitAfterTicks));
     }
@@ -209,9 +213,9 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--report-dir", a->reportDir, "Where F12 (Mission Control's \"Save bug report\") writes its .rreport "
                                                 "files (created when needed)")
       ->capture_default_str();
-  cmd->add_option("--config", a->config, "Mission Control's state file (default "
+  CLI::Option* config = cmd->add_option("--config", a->config, "Mission Control's state file (default "
                                          "$XDG_CONFIG_HOME/radiance/mission_control.json, else ~/.config/radiance/)");
-  cmd->add_flag("--no-config", a->noConfig, "Neither read nor write Mission Control's state file");
+  cmd->add_flag("--no-config", a->noConfig, "Neither read nor write Mission Control's state file")->excludes(config);
   cmd->callback([&run, a] { run = [a] { return runPlay(*a); }; });
 }
 
