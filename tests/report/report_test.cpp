@@ -328,6 +328,20 @@ TEST(Report, ADesyncInTheEmbeddedTraceStopsTheCheckAtItsTick) {
   EXPECT_FALSE(c->reproduced());
 }
 
+// The reporter is told at once: a trace that desyncs here would stop every receiver's check at the same tick.
+TEST(Report, CreateRefusesATraceThatDoesNotReplayAsRecorded) {
+  replay::Trace trace = loadTrace("test_short.rtrace");
+  trace.hashes[19].parts[2] ^= 1;  // the balls' hash after tick 20
+  trace.hashes[19].whole ^= 1;
+  auto cpu = render_cpu::makeCpuRenderer();
+  auto r = report::createReport(smallOptions({10, 30}), trace, *cpu, nullptr);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().exit, Exit::CheckFailed);
+  EXPECT_NE(r.error().message.find("tick 20"), std::string::npos) << r.error().message;
+  // Cut before the desync, the same trace makes a report as before.
+  EXPECT_TRUE(report::createReport(smallOptions({10, 19}), trace, *cpu, nullptr).ok());
+}
+
 // ---- the command line (the local GPU is the default Vulkan device: lavapipe in CI) --------------------------------
 
 struct Outcome {

@@ -155,6 +155,15 @@ Result<Report> createReport(const CreateOptions& o, const replay::Trace& trace, 
   r.traceName = o.traceName;
   r.originalTicks = trace.meta.ticks;
   r.trace = trimTrace(trace, last);
+  // A trace this build does not replay as recorded would stop every check at its desync: refused here, where the
+  // reporter can still act on it (`radiance trace verify` tells where and what).
+  auto verified = replay::verify(r.trace);
+  if (!verified) return verified.error();
+  if (verified->divergence) {
+    return checkFailed(fmt::format("the trace does not replay as recorded ({}): a report of it could not be checked "
+                                   "anywhere; `radiance trace verify` shows the desync",
+                                   replay::describe(*verified->divergence)));
+  }
 
   std::map<std::uint32_t, frame::Frame> reference;
   if (cpuReference) {
