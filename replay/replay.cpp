@@ -291,6 +291,9 @@ DiffReport diff(const Trace& a, const Trace& b) {
     if (x != y) r.metadataDifferences.push_back(fmt::format("{}: {} vs {}", field, x, y));
   };
   if (a.meta.name != b.meta.name) r.namesDiffer = fmt::format("\"{}\" vs \"{}\"", a.meta.name, b.meta.name);
+  if (a.meta.keyframeInterval != b.meta.keyframeInterval) {
+    r.keyframesDiffer = fmt::format("{} vs {}", a.meta.keyframeInterval, b.meta.keyframeInterval);
+  }
   note("seed", a.meta.seed, b.meta.seed);
   note("level", a.meta.level, b.meta.level);
   note("debris_cap", a.meta.debrisCap, b.meta.debrisCap);

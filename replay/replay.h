@@ -159,6 +159,8 @@ struct DiffReport {
   // The name: a label, reported but not a difference (a re-recording of the same game under another name is the same
   // game).
   std::optional<std::string> namesDiffer;
+  // The keyframe interval, likewise: how often the file stores a seek point, not what happens ("600 vs 0").
+  std::optional<std::string> keyframesDiffer;
   std::optional<std::uint32_t> firstInputDifference;  // first tick whose inputs differ
   std::optional<Divergence> divergence;  // first tick whose recorded hashes differ
   // The first timed render-setting change that differs ("tick 900: brightness 2 vs no change"): the states stay

@@ -153,6 +153,11 @@ TEST_F(Cli, DiffExitStatusAndReport) {
   EXPECT_NE(renamed.out.find("names differ: "), std::string::npos) << renamed.out;
   EXPECT_NE(renamed.out.find("\"other\""), std::string::npos) << renamed.out;
   EXPECT_NE(renamed.out.find("identical: 600 ticks"), std::string::npos) << renamed.out;
+  // So is another keyframe interval: where the file can seek, said, not a difference of the game.
+  ASSERT_EQ(radiance("record --seed 5 --ticks 600 --autoplay --keyframe-interval 0 -o " + path("a0.rtrace")).status, 0);
+  const Outcome sparse = radiance("trace diff " + path("a.rtrace") + " " + path("a0.rtrace"));
+  EXPECT_EQ(sparse.status, 0) << sparse.out;
+  EXPECT_NE(sparse.out.find("keyframe intervals differ: 600 vs 0"), std::string::npos) << sparse.out;
   const Outcome d = radiance("trace diff " + path("a.rtrace") + " " + path("b.rtrace"));
   EXPECT_EQ(d.status, 1);
   EXPECT_NE(d.out.find("inputs first differ at tick 300"), std::string::npos) << d.out;

@@ -145,6 +145,9 @@ Exit runDiff(const std::string& pathA, const std::string& pathB) {
   if (!b) return report(b.error());
   const replay::DiffReport d = replay::diff(*a, *b);
   if (d.namesDiffer) fmt::print("names differ: {} (a label: not compared)\n", *d.namesDiffer);
+  if (d.keyframesDiffer) {
+    fmt::print("keyframe intervals differ: {} (where the files can seek, not the game: not compared)\n", *d.keyframesDiffer);
+  }
   for (const std::string& m : d.metadataDifferences) fmt::print("metadata differs: {}\n", m);
   if (d.firstInputDifference) fmt::print("inputs first differ at tick {}\n", *d.firstInputDifference);
   if (d.divergence) fmt::print("state: {}\n", replay::describe(*d.divergence));
