@@ -195,9 +195,12 @@ class Decoder {
 
   Status header() {
     if (bytes_.empty()) return fail("empty file, not a trace");
-    if (bytes_.size() < kHeaderSize) {
+    // A short file is a truncated trace only if it starts as one: a few bytes of text are no trace at all.
+    const std::size_t lead = std::min(bytes_.size(), kMagic.size());
+    if (bytes_.size() < kHeaderSize && std::equal(kMagic.begin(), kMagic.begin() + lead, bytes_.begin())) {
       return fail("truncated: {} bytes is shorter than the {}-byte trace header", bytes_.size(), kHeaderSize);
     }
+    if (bytes_.size() < kMagic.size()) return fail(0, "not a Radiance trace (wrong magic bytes)");
     if (!std::equal(kMagic.begin(), kMagic.end(), bytes_.begin())) {
       if (bytes_[0] == kMagic[0] && bytes_[1] == 'R' && bytes_[2] == 'T' && bytes_[3] == 'R') {
         return fail(0, "damaged magic bytes: the file was probably transferred in text mode (line endings changed)");
@@ -375,7 +378,8 @@ class Decoder {
       const std::uint64_t length = r.varint();
       const std::uint64_t mask = r.varint();
       if (r.failed()) return fail(at, "truncated input run {}", i);
-      if (length == 0 || length > t.meta.ticks - t.inputs.size()) {
+      if (length == 0) return fail(at, "input run {} is 0 ticks long (every run covers at least one tick)", i);
+      if (length > t.meta.ticks - t.inputs.size()) {
         return fail(at, "input run {} of {} ticks overruns the trace's {} ticks", i, length, t.meta.ticks);
       }
       if (mask & ~std::uint64_t{sim::kKnownButtons}) return fail(at, "input run {} has unknown buttons {:#x}", i, mask);

@@ -297,6 +297,8 @@ TEST(Damage, MessagesNameTheProblem) {
   };
   expectError({}, "empty file");
   expectError(std::vector<std::uint8_t>(good.begin(), good.begin() + 20), "shorter than the 48-byte trace header");
+  const std::string text = "just a line of text\n";  // short, but no trace's start: not "truncated"
+  expectError(std::vector<std::uint8_t>(text.begin(), text.end()), "not a Radiance trace (wrong magic bytes)");
   auto wrongMagic = good;
   wrongMagic[1] = 'X';
   expectError(wrongMagic, "wrong magic");

@@ -380,9 +380,13 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
     return fail(chunks[1].offset, fmt::format("the manifest says the embedded trace holds {} ticks, it holds {}",
                                               sizes.traceTicks, r.trace.meta.ticks));
   }
-  if (r.frames.back().tick > r.trace.meta.ticks || r.trace.meta.ticks > r.originalTicks) {
-    return fail(chunks[1].offset, fmt::format("frame tick {} lies past the embedded trace's {} ticks (of {})",
-                                              r.frames.back().tick, r.trace.meta.ticks, r.originalTicks));
+  if (r.trace.meta.ticks > r.originalTicks) {
+    return fail(chunks[1].offset, fmt::format("the embedded trace holds {} ticks, more than the {} of the trace it was "
+                                              "cut from", r.trace.meta.ticks, r.originalTicks));
+  }
+  if (r.frames.back().tick > r.trace.meta.ticks) {
+    return fail(chunks[1].offset, fmt::format("frame tick {} lies past the embedded trace's {} ticks",
+                                              r.frames.back().tick, r.trace.meta.ticks));
   }
   for (std::size_t i = 0; i < r.frames.size(); ++i) {
     const Chunk& c = chunks[i + 2];
