@@ -516,8 +516,9 @@ void MissionControl::drawBenchmark(const BenchProgress& p, const std::function<v
     ImGui::Text("%.1f s of trace left in this phase (about %.0f s at %.1f FPS)", traceLeft,
                 g.fpsSoFar > 0 ? left / g.fpsSoFar : 0.0, g.fpsSoFar);
     if (p.sample) {
-      ImGui::Text("last sample: %.1f FPS, %u bricks, %u balls, %u debris: scores %.0f", p.sample->fps, p.sample->bricks,
-                  p.sample->balls, p.sample->debris, bench::sampleScore(*p.sample, p.width, p.height));
+      ImGui::Text("last sample: %.1f FPS, %s, %s, %u debris: scores %.0f", p.sample->fps,
+                  counted(p.sample->bricks, "brick").c_str(), counted(p.sample->balls, "ball").c_str(), p.sample->debris,
+                  bench::sampleScore(*p.sample, p.width, p.height));
     } else {
       ImGui::TextDisabled("no sample yet (warm-up)");
     }

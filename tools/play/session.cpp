@@ -400,9 +400,10 @@ Exit runSession(SessionOptions& o) {
   const double fps = frames > 1 && steady > 0.0 ? static_cast<double>(frames - 1) / steady : 0.0;
   const std::uint32_t ticks = source->state().game.tick;
   fmt::print(stderr,
-             "radiance: play: {} frames in {:.1f} s, {:.2f} FPS after the first frame; presenting cost per frame: "
-             "upload {:.2f} ms, record+submit {:.2f} ms, waiting for an image {:.2f} ms; validation messages: {}\n",
-             frames, seconds, fps, frames ? uploadMs / static_cast<double>(frames) : 0.0,
+             "radiance: play: {} frames, {:.2f} FPS over the {:.1f} s after the first ({:.1f} s with start-up); presenting "
+             "cost per frame: upload {:.2f} ms, record+submit {:.2f} ms, waiting for an image {:.2f} ms; validation "
+             "messages: {}\n",
+             frames, fps, steady, seconds, frames ? uploadMs / static_cast<double>(frames) : 0.0,
              frames ? recordMs / static_cast<double>(frames) : 0.0, frames ? waitMs / static_cast<double>(frames) : 0.0, p.validationMessages() + (*renderer)->validationMessages());
   if (!o.configPath.empty() && live != nullptr) {
     McConfig cfg;
