@@ -116,9 +116,9 @@ void Hud::drawStatus(const HudInfo& in, int flags) const {
 void Hud::drawKeys(const HudInfo& in, std::span<const Binding> keys, int flags) const {
   const ImVec2 size = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(size.x - 8, 8), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
-  // Nearly opaque: the key map is opened to be read, and it may lie over Mission Control's panel.
+  // Nearly opaque: the key map is opened to be read, and it may lie over Mission Control's panel. (Not focused each
+  // frame to stay in front: that would take the keyboard from the benchmark dialog's text field.)
   ImGui::SetNextWindowBgAlpha(0.96f);
-  ImGui::SetNextWindowFocus();  // and in front of it
   if (ImGui::Begin("Keys", nullptr, flags)) {
     ImGui::TextUnformatted(in.watching ? "Watching a trace" : "Keys");
     ImGui::Separator();
