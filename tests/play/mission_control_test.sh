@@ -89,6 +89,8 @@ rect "Close dialog" >/dev/null
 click custom
 rect "custom size (WxH)" >/dev/null
 remember
+click "custom size (WxH)"
+xdotool type --delay 100 "99x"; sleep 0.5  # a size left half-typed: never saved (the last good one stays)
 click "Close dialog"
 click pause
 click "Save bug report"
@@ -118,8 +120,8 @@ read -r nsteps steptick stepvalue <<<"$steps"
 [ "$(grep -c ' split$' inputs.txt)" -eq 1 ] && [ "$(grep -c ' rgb$' inputs.txt)" -eq 1 ] || fail "a click counted twice"
 grep -q "validation messages: 0" panel.log || fail "validation: $(tail -3 panel.log)"
 config=config/radiance/mission_control.json
-python3 -c 'import json,sys; c=json.load(open(sys.argv[1])); assert c["window"]==[1280,720] and c["bench"]["preset"]=="custom", c' $config ||
-  fail "config not written as expected: $(cat $config)"
+python3 -c 'import json,sys; c=json.load(open(sys.argv[1])); assert c["window"]==[1280,720] and c["bench"]["preset"]=="custom" and c["bench"]["size"]=="480p", c' $config ||
+  fail "config not written as expected (custom, the half-typed size not saved): $(cat $config)"
 echo "  panel: no debris@$debris, steps $stepvalue@$steptick, +1@$split, RGB@$rgb; trace verifies; config written"
 
 # "Save bug report" while paused: the report's last frame is the paused tick, which is the trace's last.
