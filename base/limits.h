@@ -52,6 +52,8 @@ inline constexpr std::uint32_t kMinDebrisCap = 8;
 inline constexpr std::uint32_t kMaxDebrisCap = 8192;
 inline constexpr std::uint32_t kDebrisCapStep = 32;  // N / M in the play window, and the sim's cap buttons
 inline constexpr std::uint32_t kDebrisPresets[] = {0, 80, 320, 640};
+// A debris setting a user may give (bench --debris, play --debris): 0 for none, or a cap.
+constexpr bool isDebrisSetting(std::uint32_t n) { return n == 0 || (n >= kMinDebrisCap && n <= kMaxDebrisCap); }
 
 // ---- Render settings a trace carries -----------------------------------------------------------------------------
 inline constexpr float kDefaultBrightness = 1.0f;

@@ -25,20 +25,25 @@ inline std::string escapeHtml(std::string_view s) {
   return out;
 }
 
+// A byte as \xNN: how the two functions below show what a terminal must not receive raw.
+inline void appendHexEscape(std::string& out, unsigned char c) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  out += "\\x";
+  out += kHex[c >> 4];
+  out += kHex[c & 15];
+}
+
 // Text from a file shown whole on a terminal (a bug report's note, names and build lines): control characters (below
 // 0x20, and DEL) as \xNN, so that a report from elsewhere cannot move the cursor, recolour or retitle the reader's
 // terminal; everything else, UTF-8 included, as it is.
 inline std::string withoutControls(std::string_view s) {
-  static constexpr char kHex[] = "0123456789abcdef";
   std::string out;
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     if (c >= 0x20 && c != 0x7f) {
       out += ch;
     } else {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
+      appendHexEscape(out, c);
     }
   }
   return out;
@@ -48,16 +53,13 @@ inline std::string withoutControls(std::string_view s) {
 // binary file named as a script gives a readable line rather than raw bytes on the terminal.
 inline std::string printable(std::string_view s) {
   static constexpr std::size_t kMax = 40;
-  static constexpr char kHex[] = "0123456789abcdef";
   std::string out;
   for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
     const auto c = static_cast<unsigned char>(s[i]);
     if (c >= 0x20 && c < 0x7f && c != '\\') {
       out += static_cast<char>(c);
     } else {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
+      appendHexEscape(out, c);
     }
   }
   if (s.size() > kMax) out += "...";

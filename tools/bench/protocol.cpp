@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <xxhash.h>
 
+#include "base/limits.h"
 #include "base/text.h"
 #include "bench.h"
 #include "render_with_hooks.h"
@@ -81,7 +82,7 @@ Status checkSettings(const Settings& s) {
     return badInput(fmt::format("frame step {} must divide {} (each 0.1 s sample needs whole frames)", s.frameStep,
                                 kTicksPerSample));
   }
-  if (s.debris > sim::kMaxDebrisCap || (s.debris != 0 && s.debris < sim::kMinDebrisCap)) {
+  if (!limits::isDebrisSetting(s.debris)) {
     return badInput(fmt::format("--debris must be 0 or {}..{}, not {}", sim::kMinDebrisCap, sim::kMaxDebrisCap, s.debris));
   }
   frame::RenderOptions o;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdlib>
 
+#include "base/limits.h"
 #include "base/text.h"
 #include "play.h"
 #include "presenter.h"
@@ -178,7 +179,7 @@ void addPlayCommand(CLI::App& app, Runner& run) {
                                                      sim::kMinDebrisCap, sim::kMaxDebrisCap))
       ->check([](const std::string& v) {
         std::uint32_t n = 0;
-        const bool ok = CLI::detail::lexical_cast(v, n) && (n == 0 || (n >= sim::kMinDebrisCap && n <= sim::kMaxDebrisCap));
+        const bool ok = CLI::detail::lexical_cast(v, n) && limits::isDebrisSetting(n);
         return ok ? std::string() : fmt::format("must be 0 or {}..{}, not {}", sim::kMinDebrisCap, sim::kMaxDebrisCap, v);
       });
   cmd->add_option("--level", a->level, "Starting level")->check(CLI::Range(0, sim::kLevelCount - 1));
