@@ -92,6 +92,17 @@ TEST_F(Cli, BadUsageIsStatusTwo) {
   expectRefused(radiance("render --trace x.rtrace --no-such-option"), 2, "radiance: The following argument was not expected");
 }
 
+// A missing or mistyped command is named, with the commands that would do, at the level where it went wrong.
+TEST_F(Cli, AMissingOrUnknownCommandListsTheCommands) {
+  expectRefused(radiance("trace"), 2, "radiance trace: needs a command: info, verify, dump, diff (radiance trace --help");
+  expectRefused(radiance("trace foo"), 2, "radiance trace: 'foo' is not a trace command; the commands are info, verify, dump, diff");
+  expectRefused(radiance("report"), 2, "radiance report: needs a command: create, check, info");
+  expectRefused(radiance("report chek x.rreport"), 2, "radiance report: 'chek' is not a report command");
+  expectRefused(radiance("frobnicate"), 2, "radiance: 'frobnicate' is not a radiance command; the commands are record, trace, render");
+  // Once the command is found, its own options' errors stay as they were.
+  expectRefused(radiance("trace info"), 2, "radiance: file is required");
+}
+
 TEST_F(Cli, UnreadableFilesAreStatusTwoWithAMessage) {
   expectRefused(radiance("trace verify " + path("missing.rtrace")), 2, "no such file");
   expectRefused(radiance("trace info " + dir_.string()), 2, "is a directory");

@@ -5,6 +5,9 @@
 #include <regex>
 #include <string>
 #include <utility>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "cli.h"
 #include "tools/play/play.h"
@@ -69,6 +72,41 @@ void nameTextOptions(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands({})) nameTextOptions(*sub);
 }
 
+// The commands an app offers, for a message: "info, verify, dump, diff".
+std::string commandNames(const CLI::App& app) {
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+  return names;
+}
+
+// "radiance trace" and "radiance trace foo" name what was missing or wrong and what would do, rather than CLI11's "A
+// subcommand is required". The command that needed one is the deepest that parsed and offers commands of its own.
+std::string commandMessage(const CLI::App& app, const CLI::Error& e) {
+  const CLI::App* at = &app;
+  for (bool deeper = true; deeper;) {
+    deeper = false;
+    for (const CLI::App* sub : at->get_subcommands({})) {
+      if (sub->parsed() && !sub->get_subcommands({}).empty()) {
+        at = sub;
+        deeper = true;
+        break;
+      }
+    }
+  }
+  if (at->get_subcommands({}).empty()) return {};
+  for (const CLI::App* sub : at->get_subcommands({})) {
+    if (sub->parsed()) return {};  // the command was found: the error is about its options
+  }
+  const std::string path = at == &app ? "radiance" : "radiance " + at->get_name();
+  const std::vector<std::string> given = at->remaining();
+  if (given.empty() && e.get_name() != "ExtrasError") {
+    return fmt::format("{}: needs a command: {} ({} --help says what each does)\n", path, commandNames(*at), path);
+  }
+  return fmt::format("{}: '{}' is not a {} command; the commands are {} ({} --help says what each does)\n", path,
+                     given.empty() ? "" : given.front(), at == &app ? "radiance" : at->get_name(), commandNames(*at),
+                     path);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,7 +118,8 @@ int main(int argc, char** argv) {
   app.formatter(std::make_shared<HelpFormatter>());  // before the commands: each subcommand takes its parent's
   app.set_version_flag("--version", std::string("radiance ") + RADIANCE_VERSION);
   // Parse errors read like every other error: one line, "radiance: ...", with where to look.
-  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+  app.failure_message([](const CLI::App* failed, const CLI::Error& e) {
+    if (std::string named = commandMessage(*failed, e); !named.empty()) return named;
     std::string message = e.what();
     if (const auto at = message.find(": At Most 1 required but received"); at != std::string::npos) {
       message = message.substr(0, at) + ": given more than once";
