@@ -149,6 +149,19 @@ TEST_F(Cli, RecordVerifyAndDesync) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("tick 451"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("balls"), std::string::npos) << bad.err;
+
+  // Rendering it still works, but a frame at or after the desync is said to show this build's game, in the output and
+  // in render.json; a frame before it is not.
+  const Outcome late = radiance("render --trace " + path("b.rtrace") + " --frames 460 --size 32x18 --no-exr -o " + path("late"));
+  EXPECT_EQ(late.status, 0) << late.err;
+  EXPECT_NE(late.err.find("does not replay as recorded on this build, first divergence at tick 451"), std::string::npos) << late.err;
+  EXPECT_NE(late.err.find("frames from tick 451 on"), std::string::npos) << late.err;
+  const auto lateJson = nlohmann::json::parse(slurp(path("late") + "/render.json"));
+  EXPECT_NE(lateJson["trace_desync"].get<std::string>().find("tick 451"), std::string::npos) << lateJson["trace_desync"];
+  const Outcome early = radiance("render --trace " + path("b.rtrace") + " --frames 440 --size 32x18 --no-exr -o " + path("early"));
+  EXPECT_EQ(early.status, 0) << early.err;
+  EXPECT_EQ(early.err.find("warning"), std::string::npos) << early.err;
+  EXPECT_TRUE(nlohmann::json::parse(slurp(path("early") + "/render.json"))["trace_desync"].is_null());
 }
 
 TEST_F(Cli, DiffExitStatusAndReport) {

@@ -77,12 +77,14 @@ Result<render_gpu::GpuOptions> gpuOptions(const std::string& device, const std::
 Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   auto trace = replay::readTraceFile(a.trace);
   if (!trace) return trace.error();
+  auto verified = replay::verify(*trace);  // a few ms for a whole canonical trace; before a cap re-simulates it
+  if (!verified) return verified.error();
   if (a.debrisCap != 0) *trace = replay::withDebrisCap(*trace, a.debrisCap);
   auto frames = frame::parseFrames(a.frames, trace->meta.ticks);
   if (!frames) return frames.error();
   auto size = frame::parseSize(a.size);
   if (!size) return size.error();
-  RenderJob job{std::move(*trace), std::move(*frames), {}};
+  RenderJob job{std::move(*trace), std::move(*frames), {}, verified->divergence};
   frame::RenderOptions& o = job.options;
   o.width = size->width;
   o.height = size->height;
@@ -94,6 +96,18 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   o.savings = frame::savingsOf(a.effects);
   if (auto s = frame::checkOptions(o); !s) return s.error();
   return job;
+}
+
+bool framesDesync(const RenderJob& job) {
+  return job.desync && !job.frames.ticks.empty() && job.desync->tick <= job.frames.ticks.back();
+}
+
+void warnIfDesync(const RenderJob& job, const std::string& tracePath) {
+  if (!framesDesync(job)) return;
+  fmt::print(stderr,
+             "warning: {} does not replay as recorded on this build, {}; frames from tick {} on show this build's "
+             "game, not the recorder's (`radiance trace verify` tells more)\n",
+             tracePath, replay::describe(*job.desync), job.desync->tick);
 }
 
 Status checkCpuMode(const std::string& backend, const std::string& mode) {

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "frame/frame.h"
@@ -44,8 +45,14 @@ struct RenderJob {
   replay::Trace trace;
   frame::FrameSet frames;
   frame::RenderOptions options;
+  // Where the trace, as read, stops replaying as recorded on this build. Its frames still render, but they show this
+  // build's game up to the next keyframe and the recorded one after it: not what the recorder saw.
+  std::optional<replay::Divergence> desync;
 };
 Result<RenderJob> prepareRenderJob(const RenderArgs& args);
+// Whether a frame of the job lies at or after the trace's desync; and, when one does, a warning on stderr.
+bool framesDesync(const RenderJob& job);
+void warnIfDesync(const RenderJob& job, const std::string& tracePath);
 
 // "cpu" or "gpu" (with an optional device index, name or UUID, and the render kernel's workgroup shape).
 Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device,
