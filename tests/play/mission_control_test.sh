@@ -9,7 +9,7 @@
 #   3. "Launch Benchmark" -> custom, BENCH_SIZE (24x14 unless given; the slow test runs 96x54), every 6th tick (lavapipe renders a few frames a second), single run -> "Start": the three result files, verified; `radiance score`
 #      re-scores the CSV to the JSON's score; `radiance bench` with the same settings gives the same result in every
 #      field but the times; "Open report" without xdg-open says so; a second benchmark cancelled with Esc keeps its
-#      files, marked incomplete
+#      files, marked incomplete; a third ended with Q keeps its files too and quits play
 set -euo pipefail
 radiance=$(realpath "$1")
 out=$2
@@ -198,23 +198,31 @@ rect "Cancel (Esc)" 60 >/dev/null
 sleep 2
 xdotool key --clearmodifiers Escape
 rect "Close results" 120 >/dev/null
-click quit
-timeout 90 tail --pid=$game -f /dev/null || fail "play did not quit"
+# A third, ended with Q: cancelled (files kept, marked incomplete), then play quits and writes its trace.
+click "Close results"
+click "Launch Benchmark"
+click Start
+rect "Cancel (Esc)" 60 >/dev/null
+sleep 2
+xdotool key --clearmodifiers q
+timeout 90 tail --pid=$game -f /dev/null || fail "Q during a benchmark did not quit play"
 wait $game || { cat bench.log; fail "play exited $?"; }
 game=""
+"$radiance" trace verify bench.rtrace >/dev/null || fail "the trace of the session ended with Q does not verify"
 grep -q "xdg-open is not installed" bench.log || fail "'Open report' without xdg-open: $(grep 'open report' bench.log)"
 grep -q "the same as \`radiance bench --preset default --size $bench_size --debris 80 --steps 72 --frame-step 6 --effects all --runs 1\`" bench.log ||
   fail "the window's benchmark command line: $(grep 'benchmark from the window' bench.log)"
 mapfile -t jsons < <(ls results/benchmark_*.json)
-[ ${#jsons[@]} -eq 2 ] || fail "wanted 2 results (finished, cancelled), found ${#jsons[@]}: $(ls results)"
+[ ${#jsons[@]} -eq 3 ] || fail "wanted 3 results (finished, cancelled with Esc, with Q), found ${#jsons[@]}: $(ls results)"
 for f in "${jsons[@]}"; do for e in csv html; do [ -s "${f%.json}.$e" ] || fail "no ${f%.json}.$e"; done; done
 "$radiance" bench --preset default --size "$bench_size" --debris 80 --steps 72 --frame-step 6 --effects all --runs 1 -o cli >cli.log 2>&1 ||
   { cat cli.log; fail "radiance bench"; }
 cli=$(ls cli/benchmark_*.json)
-python3 - "${jsons[0]}" "${jsons[1]}" "$cli" "$radiance" "$bench_size" <<'PY' || fail "the window's result differs from radiance bench"
+python3 - "${jsons[0]}" "${jsons[1]}" "${jsons[2]}" "$cli" "$radiance" "$bench_size" <<'PY' || fail "the window's result differs from radiance bench"
 import csv, json, subprocess, sys
-win, cancelled, cli, radiance, size = sys.argv[1:]
-w, c, x = (json.load(open(p)) for p in (win, cancelled, cli))
+win, cancelled, quitted, cli, radiance, size = sys.argv[1:]
+w, c, q, x = (json.load(open(p)) for p in (win, cancelled, quitted, cli))
+assert not q["complete"], "the result of the benchmark ended with Q is not marked incomplete"
 assert w["complete"] and w["verification"]["verified"], "window result not complete and verified"
 assert not c["complete"], "the cancelled result is not marked incomplete"
 # Every field but the times (and what is computed from them: FPS, GPU ms, scores, outliers, stability, warnings).
@@ -232,7 +240,7 @@ out = subprocess.run([radiance, "score", "--telemetry", win.replace(".json", ".c
 rescored = json.loads(out)["score"]
 assert abs(rescored - w["score"]) <= 1e-9 * max(1.0, abs(w["score"])), f"re-scored {rescored} != {w['score']}"
 print(f"  window = bench in every field but the times; score {w['score']:.1f} (CLI {x['score']:.1f}), re-scored "
-      f"{rescored:.1f}; {len(w['verification']['frames'])} frames verified; cancelled run kept, incomplete")
+      f"{rescored:.1f}; {len(w['verification']['frames'])} frames verified; cancelled runs (Esc, Q) kept, incomplete")
 PY
 grep -q "validation messages: 0" bench.log || fail "validation: $(tail -3 bench.log)"
 

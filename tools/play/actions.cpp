@@ -86,6 +86,8 @@ constexpr Binding kLive[] = {
 // A benchmark running in the window: the keyboard is this table until it ends.
 constexpr Binding kBench[] = {
     {GLFW_KEY_ESCAPE, 0, "Esc", Action::CancelBenchmark, Kind::Window, 0, kNone, 0, "cancel the benchmark (files kept, marked incomplete)", "Cancel (Esc)", nullptr},
+    // Q quits wherever the window is; here it must first stop the measurement, whose files are kept as Esc keeps them.
+    {GLFW_KEY_Q, 0, "Q", Action::Quit, Kind::Window, 0, kNone, 0, "cancel the benchmark and quit (files kept, marked incomplete; the trace is written)", "Cancel and quit (Q)", nullptr},
 };
 
 constexpr Binding kWatch[] = {

@@ -53,6 +53,7 @@ BenchOutcome runWindowBenchmark(Presenter& presenter, frame::Renderer& renderer,
   view.frameStep = settings->frameStep;
   view.runs = settings->runs;
   std::atomic<bool> stop{false}, done{false};
+  bool quit = false;  // Q: after the files are written, the session ends as if the window were closed
   Result<bench::BenchResult> result = Error{Exit::CheckFailed, "not run"};
   std::thread worker([&] {
     bench::RunHooks hooks{[&](const bench::Progress& p) {
@@ -81,6 +82,7 @@ BenchOutcome runWindowBenchmark(Presenter& presenter, frame::Renderer& renderer,
     }
     for (const Command& c : posted) {
       if (c.action == Action::CancelBenchmark) stop = true;
+      if (c.action == Action::Quit) stop = quit = true;
     }
     posted.clear();
     BenchProgress shown;
@@ -98,6 +100,7 @@ BenchOutcome runWindowBenchmark(Presenter& presenter, frame::Renderer& renderer,
   }
   worker.join();
   if (keyboard != nullptr) keyboard->setTable(liveBindings());
+  if (GLFWwindow* w = presenter.window(); quit && w != nullptr) glfwSetWindowShouldClose(w, GLFW_TRUE);
   presenter.setVsync(before);
   if (!result) {
     out.error = result.error().message;

@@ -523,8 +523,13 @@ void MissionControl::drawBenchmark(const BenchProgress& p, const std::function<v
       ImGui::TextDisabled("no sample yet (warm-up)");
     }
     ImGui::TextDisabled("measured frames are not read back or shown (as in `radiance bench`)");
+    // Every other key (F12 included) waits for the end: said, so that a key that does nothing is not a mystery; the
+    // two that work are the buttons below.
+    ImGui::TextDisabled("the other keys work again when it ends");
     if (p.cancelling) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.2f, 1.0f), "cancelling after this frame...");
     button("Cancel (Esc)", post);
+    ImGui::SameLine();
+    button("Cancel and quit (Q)", post);
   }
   ImGui::End();
 }
