@@ -110,8 +110,14 @@ echo "0 debris" >nodebris.script
 "$radiance" record --seed 3 --ticks 30 --script nodebris.script -o nodebris_recorded.rtrace >/dev/null
 [ "$("$radiance" trace info nodebris.rtrace | grep 'final hash')" = "$("$radiance" trace info nodebris_recorded.rtrace | grep 'final hash')" ] ||
   fail "--debris 0 did not play as debris switched off at tick 0"
+# Watching a trace takes the saved VSync (and window) as the game does, and leaves the file as it was.
+before=$(md5sum <part.json)
+timeout 60 "$radiance" play --trace ok.rtrace --headless --size 16x8 --config part.json >watchcfg.log 2>&1 ||
+  fail "watch with a config: $(tail -2 watchcfg.log)"
+grep -q "vsync triple" watchcfg.log || fail "watching did not take the saved VSync: $(cat watchcfg.log)"
+[ "$(md5sum <part.json)" = "$before" ] || fail "watching a trace rewrote the config: $(cat part.json)"
 cd ..
-echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace, not .png), 2 (--no-config --config), nothing written; a headless watch ends with its trace; config names in any case, unknown ones refused, a bad part alone ignored, --vsync not saved, --debris 0"
+echo "  bad input: exit 2 (vsync), 2 (damaged trace), 3 (no display), 2 (screenshot past the trace, not .png), 2 (--no-config --config), nothing written; a headless watch ends with its trace; config names in any case, unknown ones refused, a bad part alone ignored, --vsync not saved, --debris 0; watching reads the config, never writes it"
 
 # ---- Xvfb ----------------------------------------------------------------------------------------------------------
 display=""

@@ -82,8 +82,9 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
   o.benchTraces = a.traces;
   o.reportDir = a.reportDir;
   // Mission Control's own state: read at start (a damaged file is ignored with a warning), written at the end of a
-  // live session. The command line wins over it.
-  if (!a.noConfig && a.trace.empty()) {
+  // live session. The command line wins over it. Watching a trace takes the window and VSync as they were left too,
+  // so that it opens as the game did, but never writes the file (session.cpp writes for a live game only).
+  if (!a.noConfig) {
     o.configPath = a.config.empty() ? play::defaultConfigPath() : a.config;
     const play::McConfig c = play::readConfig(o.configPath);
     o.panel = c.panel;
