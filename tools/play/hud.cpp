@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // BringWindowToDisplayFront
 
 #include <algorithm>
 #include <vector>
@@ -61,7 +62,7 @@ void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys, 
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                  ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
   if (status) drawStatus(in, flags);
-  if (showKeys) drawKeys(in, keys, flags);
+  if (showKeys) drawKeys(in, keys);
 }
 
 void Hud::drawStatus(const HudInfo& in, int flags) const {
@@ -113,13 +114,21 @@ void Hud::drawStatus(const HudInfo& in, int flags) const {
   ImGui::End();
 }
 
-void Hud::drawKeys(const HudInfo& in, std::span<const Binding> keys, int flags) const {
+void Hud::drawKeys(const HudInfo& in, std::span<const Binding> keys) const {
   const ImVec2 size = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(size.x - 8, 8), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
-  // Nearly opaque: the key map is opened to be read, and it may lie over Mission Control's panel. (Not focused each
-  // frame to stay in front: that would take the keyboard from the benchmark dialog's text field.)
+  // A small window cuts the table: it scrolls then, so it takes the mouse (unlike the status window), which also keeps
+  // the mouse from reaching the panel's controls and graph tooltips hidden under it.
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0.0f, 0.0f), ImVec2(std::max(size.x - 16.0f, 64.0f), std::max(size.y - 16.0f, 64.0f)));
+  // Nearly opaque: the key map is opened to be read, and it may lie over Mission Control's panel.
   ImGui::SetNextWindowBgAlpha(0.96f);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                 ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
+                                 ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
   if (ImGui::Begin("Keys", nullptr, flags)) {
+    // In front of the panel however it was last clicked, without taking the keyboard focus (which would take it from
+    // the benchmark dialog's text field).
+    ImGui::BringWindowToDisplayFront(ImGui::GetCurrentWindow());
     ImGui::TextUnformatted(in.watching ? "Watching a trace" : "Keys");
     ImGui::Separator();
     if (ImGui::BeginTable("keys", 2)) {

@@ -59,7 +59,7 @@ class Hud {
   };
   std::deque<Sample> samples_;  // the last few seconds
   void drawStatus(const HudInfo& info, int flags) const;
-  void drawKeys(const HudInfo& info, std::span<const Binding> keys, int flags) const;
+  void drawKeys(const HudInfo& info, std::span<const Binding> keys) const;
 };
 
 }  // namespace rad::play
