@@ -99,6 +99,7 @@ TEST_F(Cli, AMissingOrUnknownCommandListsTheCommands) {
   expectRefused(radiance("report"), 2, "radiance report: needs a command: create, check, info");
   expectRefused(radiance("report chek x.rreport"), 2, "radiance report: 'chek' is not a report command");
   expectRefused(radiance("frobnicate"), 2, "radiance: 'frobnicate' is not a radiance command; the commands are record, trace, render");
+  expectRefused(radiance("trace --bogus"), 2, "radiance trace: '--bogus' is not an option of radiance trace; the commands are info");
   // Once the command is found, its own options' errors stay as they were.
   expectRefused(radiance("trace info"), 2, "radiance: file is required");
 }

@@ -102,8 +102,11 @@ std::string commandMessage(const CLI::App& app, const CLI::Error& e) {
   if (given.empty() && e.get_name() != "ExtrasError") {
     return fmt::format("{}: needs a command: {} ({} --help says what each does)\n", path, commandNames(*at), path);
   }
-  return fmt::format("{}: '{}' is not a {} command; the commands are {} ({} --help says what each does)\n", path,
-                     given.empty() ? "" : given.front(), at == &app ? "radiance" : at->get_name(), commandNames(*at),
+  const std::string word = given.empty() ? "" : given.front();
+  const std::string what = word.rfind('-', 0) == 0 ? fmt::format("'{}' is not an option of {}", word, path)
+                                                    : fmt::format("'{}' is not a {} command", word,
+                                                                  at == &app ? "radiance" : at->get_name());
+  return fmt::format("{}: {}; the commands are {} ({} --help says what each does)\n", path, what, commandNames(*at),
                      path);
 }
 
