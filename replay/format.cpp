@@ -166,6 +166,22 @@ std::vector<std::uint8_t> encodeTrace(const Trace& t) {
 
 namespace {
 
+// A keyframe's state, or what is wrong with its bytes ("keyframe at tick 600 does not decompress").
+Result<sim::State> keyframeState(const Keyframe& k) {
+  const unsigned long long declared = ZSTD_getFrameContentSize(k.compressed.data(), k.compressed.size());
+  if (declared != k.rawSize) return badInput(fmt::format("keyframe at tick {} is damaged (bad compressed frame)", k.tick));
+  std::vector<std::uint8_t> raw(k.rawSize);
+  const std::size_t got = ZSTD_decompress(raw.data(), raw.size(), k.compressed.data(), k.compressed.size());
+  if (ZSTD_isError(got) || got != k.rawSize) {
+    return badInput(fmt::format("keyframe at tick {} does not decompress", k.tick));
+  }
+  auto state = sim::deserializeState(raw);
+  if (!state || state->game.tick != k.tick) {
+    return badInput(fmt::format("keyframe at tick {} holds an invalid state", k.tick));
+  }
+  return std::move(*state);
+}
+
 class Decoder {
  public:
   Decoder(std::span<const std::uint8_t> bytes, std::string_view name) : bytes_(bytes), name_(name) {}
@@ -439,6 +455,16 @@ class Decoder {
       if (k.rawSize > kMaxStateBytes) return fail(c.payloadOffset(), "keyframe claims {} bytes of state", k.rawSize);
       const auto rest = r.take(r.remaining());
       k.compressed.assign(rest.begin(), rest.end());
+      // Decoded here, where the file's name and the offset are known, so that every command (info and diff too, which
+      // never seek) refuses a damaged keyframe alike.
+      auto state = keyframeState(k);
+      if (!state) return fail(c.payloadOffset(), "{}", state.error().message);
+      // A keyframe is a copy of the state its tick's hash was taken of; one that is not would make a seek (dump, render)
+      // show a state the trace never had.
+      if (sim::hashState(*state).whole != t.hashes[k.tick - 1].whole) {
+        return fail(c.payloadOffset(), "keyframe at tick {} is not the state whose hash is recorded for that tick",
+                    k.tick);
+      }
       t.keyframes.push_back(std::move(k));
     }
     const std::uint32_t expected = t.meta.keyframeInterval == 0 ? 0 : t.meta.ticks / t.meta.keyframeInterval;
@@ -464,20 +490,9 @@ Result<Trace> decodeTrace(std::span<const std::uint8_t> bytes, std::string_view 
 }
 
 Result<sim::State> decodeKeyframe(const Keyframe& k, std::string_view name) {
-  const unsigned long long declared = ZSTD_getFrameContentSize(k.compressed.data(), k.compressed.size());
-  if (declared != k.rawSize) {
-    return badInput(fmt::format("{}: keyframe at tick {} is damaged (bad compressed frame)", name, k.tick));
-  }
-  std::vector<std::uint8_t> raw(k.rawSize);
-  const std::size_t got = ZSTD_decompress(raw.data(), raw.size(), k.compressed.data(), k.compressed.size());
-  if (ZSTD_isError(got) || got != k.rawSize) {
-    return badInput(fmt::format("{}: keyframe at tick {} does not decompress", name, k.tick));
-  }
-  auto state = sim::deserializeState(raw);
-  if (!state || state->game.tick != k.tick) {
-    return badInput(fmt::format("{}: keyframe at tick {} holds an invalid state", name, k.tick));
-  }
-  return std::move(*state);
+  auto state = keyframeState(k);
+  if (!state) return badInput(fmt::format("{}: {}", name, state.error().message));
+  return state;
 }
 
 std::string metadataJson(const Metadata& m) { return metadataObject(m).dump(); }

@@ -163,6 +163,22 @@ TEST_F(Cli, RecordVerifyAndDesync) {
   EXPECT_EQ(early.status, 0) << early.err;
   EXPECT_EQ(early.err.find("warning"), std::string::npos) << early.err;
   EXPECT_TRUE(nlohmann::json::parse(slurp(path("early") + "/render.json"))["trace_desync"].is_null());
+  // A dump after the desync prints this build's state and says it is not the recorded one (exit 1); before it, 0.
+  const Outcome dumpLate = radiance("trace dump " + path("b.rtrace") + " --tick 460");
+  EXPECT_EQ(dumpLate.status, 1) << dumpLate.err;
+  EXPECT_NE(dumpLate.err.find("the state at tick 460 is not the recorded one"), std::string::npos) << dumpLate.err;
+  EXPECT_EQ(radiance("trace dump " + path("b.rtrace") + " --tick 440").status, 0);
+
+  // A keyframe that does not decompress (valid checksums) is a damaged file for every command, info included.
+  auto k = replay::readTraceFile(path("a.rtrace"));
+  ASSERT_TRUE(k.ok());
+  ASSERT_FALSE(k->keyframes.empty());
+  k->keyframes[0].rawSize += 1;
+  ASSERT_TRUE(replay::writeTraceFile(path("k.rtrace"), *k).ok());
+  for (const char* command : {"trace info ", "trace verify ", "trace diff "}) {
+    const std::string args = std::string(command) + path("k.rtrace") + (std::string(command) == "trace diff " ? " " + path("a.rtrace") : "");
+    expectRefused(radiance(args), 2, path("k.rtrace") + ": keyframe at tick 600 is damaged (bad compressed frame) (at byte");
+  }
 }
 
 TEST_F(Cli, DiffExitStatusAndReport) {

@@ -133,6 +133,18 @@ Exit runDump(const std::string& path, std::int64_t tick) {
   auto state = replay::stateAt(*t, static_cast<std::uint32_t>(tick));
   if (!state) return report(state.error());
   fmt::print("{}\n", stateJson(*state).dump(1));
+  // The state printed is this build's simulation from the nearest keyframe: where that is not the recorded state, the
+  // dump is no record of the game, and says so.
+  if (tick > 0) {
+    const std::uint64_t recorded = t->hashes[static_cast<std::size_t>(tick - 1)].whole;
+    if (const std::uint64_t got = sim::hashState(*state).whole; got != recorded) {
+      fmt::print(stderr,
+                 "radiance: {}: the state at tick {} is not the recorded one (hash {}, recorded {}): the trace does not "
+                 "replay as recorded on this build (`radiance trace verify` says where it parts)\n",
+                 path, tick, hex(got), hex(recorded));
+      return Exit::CheckFailed;
+    }
+  }
   return Exit::Ok;
 }
 
