@@ -163,6 +163,10 @@ TEST_F(Cli, RecordVerifyAndDesync) {
   EXPECT_EQ(early.status, 0) << early.err;
   EXPECT_EQ(early.err.find("warning"), std::string::npos) << early.err;
   EXPECT_TRUE(nlohmann::json::parse(slurp(path("early") + "/render.json"))["trace_desync"].is_null());
+  const Outcome sweep = radiance("accuracy --trace " + path("b.rtrace") + " --frames 460 --size 16x9 --knobs effects "
+                                 "--backend cpu --repeats 1 --max-repeats 1 --time-limit 0 -o " + path("sweep"));
+  EXPECT_EQ(sweep.status, 0) << sweep.err;
+  EXPECT_NE(sweep.err.find("does not replay as recorded on this build, first divergence at tick 451"), std::string::npos) << sweep.err;
   // A dump after the desync prints this build's state and says it is not the recorded one (exit 1); before it, 0.
   const Outcome dumpLate = radiance("trace dump " + path("b.rtrace") + " --tick 460");
   EXPECT_EQ(dumpLate.status, 1) << dumpLate.err;

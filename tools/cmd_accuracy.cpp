@@ -97,10 +97,10 @@ Exit runAccuracy(const AccuracyArgs& a) {
   if (tracePath == "traces/bench_2.rtrace" && !std::filesystem::exists(tracePath)) {
     tracePath = std::string(RADIANCE_SOURCE_TRACES) + "/bench_2.rtrace";
   }
-  auto trace = replay::readTraceFile(tracePath);
-  if (!trace) return report(trace.error());
-  if (a.debris != 0) *trace = replay::withDebrisCap(*trace, a.debris);
-  auto frames = frame::parseFrames(a.frames, trace->meta.ticks);
+  auto read = readTraceToRender(tracePath, a.debris);
+  if (!read) return report(read.error());
+  const replay::Trace& trace = read->trace;
+  auto frames = frame::parseFrames(a.frames, trace.meta.ticks);
   if (!frames) return report(frames.error());
   auto size = frame::parseSize(a.size);
   if (!size) return report(size.error());
@@ -114,6 +114,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
   for (const char* file : {"/accuracy.json", "/accuracy.html"}) {  // a folder in the way fails now, not after the sweep
     if (auto s = checkNotAFolder(a.output + file); !s) return report(s.error());
   }
+  warnIfDesync(read->desync, *frames, tracePath);
 
   bench::AccuracyConfig config;
   config.width = size->width;
@@ -133,7 +134,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
                           std::fprintf(stderr, "accuracy: %s\n", p.phase.c_str());
                         },
                         interrupt.stop()};
-  auto result = bench::runAccuracySweep(config, *trace, **renderer, **reference, hooks);
+  auto result = bench::runAccuracySweep(config, trace, **renderer, **reference, hooks);
   if (!result) return report(result.error());
 
   std::vector<std::string> encoded;

@@ -74,17 +74,37 @@ Result<render_gpu::GpuOptions> gpuOptions(const std::string& device, const std::
   return options;
 }
 
-Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
-  auto trace = replay::readTraceFile(a.trace);
+Result<TraceToRender> readTraceToRender(const std::string& path, std::uint32_t debrisCap) {
+  auto trace = replay::readTraceFile(path);
   if (!trace) return trace.error();
   auto verified = replay::verify(*trace);  // a few ms for a whole canonical trace; before a cap re-simulates it
   if (!verified) return verified.error();
-  if (a.debrisCap != 0) *trace = replay::withDebrisCap(*trace, a.debrisCap);
-  auto frames = frame::parseFrames(a.frames, trace->meta.ticks);
+  if (debrisCap != 0) *trace = replay::withDebrisCap(*trace, debrisCap);
+  return TraceToRender{std::move(*trace), verified->divergence};
+}
+
+std::optional<replay::Divergence> desyncShown(const std::optional<replay::Divergence>& desync, const frame::FrameSet& frames) {
+  if (!desync || frames.ticks.empty() || desync->tick > frames.ticks.back()) return std::nullopt;
+  return desync;
+}
+
+void warnIfDesync(const std::optional<replay::Divergence>& desync, const frame::FrameSet& frames, const std::string& tracePath) {
+  const auto shown = desyncShown(desync, frames);
+  if (!shown) return;
+  fmt::print(stderr,
+             "warning: {} does not replay as recorded on this build, {}; frames from tick {} on show this build's "
+             "game, not the recorder's (`radiance trace verify` tells more)\n",
+             tracePath, replay::describe(*shown), shown->tick);
+}
+
+Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
+  auto read = readTraceToRender(a.trace, a.debrisCap);
+  if (!read) return read.error();
+  auto frames = frame::parseFrames(a.frames, read->trace.meta.ticks);
   if (!frames) return frames.error();
   auto size = frame::parseSize(a.size);
   if (!size) return size.error();
-  RenderJob job{std::move(*trace), std::move(*frames), {}, verified->divergence};
+  RenderJob job{std::move(read->trace), std::move(*frames), {}, read->desync};
   frame::RenderOptions& o = job.options;
   o.width = size->width;
   o.height = size->height;
@@ -96,18 +116,6 @@ Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
   o.savings = frame::savingsOf(a.effects);
   if (auto s = frame::checkOptions(o); !s) return s.error();
   return job;
-}
-
-bool framesDesync(const RenderJob& job) {
-  return job.desync && !job.frames.ticks.empty() && job.desync->tick <= job.frames.ticks.back();
-}
-
-void warnIfDesync(const RenderJob& job, const std::string& tracePath) {
-  if (!framesDesync(job)) return;
-  fmt::print(stderr,
-             "warning: {} does not replay as recorded on this build, {}; frames from tick {} on show this build's "
-             "game, not the recorder's (`radiance trace verify` tells more)\n",
-             tracePath, replay::describe(*job.desync), job.desync->tick);
 }
 
 Status checkCpuMode(const std::string& backend, const std::string& mode) {

@@ -41,18 +41,25 @@ void addBackendOptions(CLI::App* cmd, RenderArgs& args);  // --backend, --device
 void addThreadsOption(CLI::App* cmd, unsigned& threads, const std::string& what);
 void addWorkgroupOption(CLI::App* cmd, std::string& workgroup);
 
+// A trace to render: as read (with --debris-cap's re-simulation), and where it stops replaying as recorded on this
+// build. Its frames still render, but they show this build's game up to the next keyframe and the recorded one after
+// it: not what the recorder saw.
+struct TraceToRender {
+  replay::Trace trace;
+  std::optional<replay::Divergence> desync;
+};
+Result<TraceToRender> readTraceToRender(const std::string& path, std::uint32_t debrisCap);
+// The desync when a frame lies at or after it, else nothing; warnIfDesync says so on stderr.
+std::optional<replay::Divergence> desyncShown(const std::optional<replay::Divergence>& desync, const frame::FrameSet& frames);
+void warnIfDesync(const std::optional<replay::Divergence>& desync, const frame::FrameSet& frames, const std::string& tracePath);
+
 struct RenderJob {
   replay::Trace trace;
   frame::FrameSet frames;
   frame::RenderOptions options;
-  // Where the trace, as read, stops replaying as recorded on this build. Its frames still render, but they show this
-  // build's game up to the next keyframe and the recorded one after it: not what the recorder saw.
   std::optional<replay::Divergence> desync;
 };
 Result<RenderJob> prepareRenderJob(const RenderArgs& args);
-// Whether a frame of the job lies at or after the trace's desync; and, when one does, a warning on stderr.
-bool framesDesync(const RenderJob& job);
-void warnIfDesync(const RenderJob& job, const std::string& tracePath);
 
 // "cpu" or "gpu" (with an optional device index, name or UUID, and the render kernel's workgroup shape).
 Result<std::unique_ptr<frame::Renderer>> makeRenderer(const std::string& backend, const std::string& device,
