@@ -284,6 +284,14 @@ TEST(TelemetryCsv, ReadsTheSpecColumnsInAnyOrder) {
   EXPECT_EQ((*s)[0].run, 1u);  // no run column: one run
 }
 
+TEST(TelemetryCsv, TakesTheLargestCountsAGameHolds) {
+  auto s = parseTelemetryCsv("time_s,fps,bricks,debris,balls\n0.1,10,80,8192,12\n0.2,10,0,0,0\n");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ((*s)[0].bricks, 80u);
+  EXPECT_EQ((*s)[0].balls, 12u);
+  EXPECT_EQ((*s)[0].debris, 8192u);
+}
+
 TEST(TelemetryCsv, RoundTripsToTheSameScore) {
   std::vector<Sample> samples = run(1, {10.123456789, 11.5, 35.25, 9.75, 10.0625});
   const std::vector<Sample> two = run(2, {1.0 / 3.0, 0.7, 0.2});
@@ -316,6 +324,9 @@ TEST(TelemetryCsv, RefusesMalformedFiles) {
       "time_s,fps,bricks,debris,balls\n0.1,1e308,80,0,1\n0.2,1e308,80,0,1\n",  // finite, but the score would not be
       "time_s,fps,bricks,debris,balls\n0.2,10,80,0,1\n0.1,10,80,0,1\n",        // time going back within a run
       "run,time_s,fps,bricks,debris,balls\n1,0.2,10,80,0,1\n1,0.1,10,80,0,1\n",
+      "time_s,fps,bricks,debris,balls\n0.1,10,1000000000,0,1\n",  // more bricks than the 80 slots
+      "time_s,fps,bricks,debris,balls\n0.1,10,80,0,13\n",         // more balls than the 12 a game holds
+      "time_s,fps,bricks,debris,balls\n0.1,10,80,8193,1\n",       // more debris than the largest cap
   };
   for (const char* text : bad) {
     auto s = parseTelemetryCsv(text);

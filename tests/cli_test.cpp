@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -451,6 +452,14 @@ TEST_F(Cli, ScorePrintsTheSpecJson) {
   const Outcome g = radiance("score --telemetry " + path("g.csv") + " --size 64x64 --json");
   ASSERT_EQ(g.status, 0) << g.err;
   EXPECT_EQ(nlohmann::json::parse(g.out).at("overall").at("gpu_ms_p50").get<double>(), 12.5);
+  // Only what the file tells: the size given, the runs counted; nothing of how it was measured (debris, steps, mode
+  // and the workload are not in a telemetry CSV).
+  EXPECT_EQ(j.at("settings"), nlohmann::json({{"preset", "re-scored from " + path("t.csv")}, {"width", 64}, {"height", 64}, {"runs", 1}}));
+  EXPECT_TRUE(j.at("workload").is_null());
+  // A benchmark preset's name gives its size: quick is 96x54, so 64x64's score times sqrt(96*54)/64.
+  const Outcome quick = radiance("score --telemetry " + path("t.csv") + " --size quick --json");
+  ASSERT_EQ(quick.status, 0) << quick.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(quick.out).at("score").get<double>(), 10.0 * std::sqrt(96.0 * 54.0) / 64.0);
 }
 
 TEST_F(Cli, ScoreRefusesMalformedTelemetryWithStatusTwo) {

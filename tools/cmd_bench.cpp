@@ -269,8 +269,19 @@ Result<std::string> readText(const std::string& path) {
   return std::string{std::istreambuf_iterator<char>(in), {}};
 }
 
+// A size, or a benchmark preset's (quick: 96x54): the telemetry of `bench --preset quick` re-scores with its name.
+Result<frame::Size> telemetrySize(const std::string& text) {
+  auto size = frame::parseSize(text);
+  if (size) return size;
+  auto preset = bench::presetSettings(text);
+  if (!preset) {
+    return badInput(fmt::format("{}, or a benchmark preset (quick, default, rtx5090, extreme)", size.error().message));
+  }
+  return frame::Size{preset->width, preset->height};
+}
+
 Exit runScore(const ScoreArgs& a) {
-  auto size = frame::parseSize(a.size);
+  auto size = telemetrySize(a.size);
   if (!size) return report(size.error());
   if (a.html) {
     if (auto s = checkOutputFile(*a.html); !s) return report(s.error());
@@ -346,7 +357,7 @@ void addBenchCommands(CLI::App& app, Runner& run) {
   CLI::App* sc = app.add_subcommand("score", "Score and outliers of a telemetry CSV, by the benchmark's own rules");
   sc->add_option("--telemetry", score->telemetry, "CSV with a header naming at least time_s,fps,bricks,debris,balls "
                                                   "(optional: run, gpu_ms)")->required();
-  sc->add_option("--size", score->size, "The resolution the telemetry was measured at: WxH or a preset")->required();
+  sc->add_option("--size", score->size, "The resolution the telemetry was measured at: WxH, a size preset (480p..4k) or a benchmark preset (quick, default, rtx5090, extreme)")->required();
   sc->add_flag("--json", score->json, "Print JSON: score, samples, cleaned_avg_fps, outliers (0-based rows), statistics");
   sc->add_option("--html", score->html, "Also write an HTML report of the re-scored telemetry here");
   sc->callback([&run, score] { run = [score] { return runScore(*score); }; });

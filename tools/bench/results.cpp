@@ -26,6 +26,9 @@ std::string workloadName(const Settings& s) {
 }
 
 // `passes`: the per-pass medians, which only measured samples carry (a re-scored CSV has no pass times).
+// A frame never takes 0 ms: all zero means the samples carried no times (a telemetry CSV without gpu_ms).
+bool hasGpuTimes(const Stats& s) { return s.gpuMsP99 > 0.0; }
+
 json statsJson(const Stats& s, bool passes) {
   json j = {{"run", s.run}, {"samples", s.samples}, {"outliers", s.outliers}, {"score", s.score},
             {"avg_fps", s.avgFps}, {"median_fps", s.medianFps}, {"min_fps", s.minFps}, {"max_fps", s.maxFps},
@@ -33,8 +36,7 @@ json statsJson(const Stats& s, bool passes) {
             {"cleaned_max_fps", s.cleanedMaxFps}, {"low_1pct_fps", s.low1Fps}, {"low_0_1pct_fps", s.low01Fps},
             {"gpu_ms_p50", s.gpuMsP50}, {"gpu_ms_p95", s.gpuMsP95}, {"gpu_ms_p99", s.gpuMsP99}};
   if (passes) j["pass_ms_p50"] = frame::byPassName(s.passMsP50);
-  // A frame never takes 0 ms: all zero means the samples carried no times (a telemetry CSV without gpu_ms).
-  if (s.gpuMsP99 <= 0.0) {
+  if (!hasGpuTimes(s)) {
     for (const char* key : {"gpu_ms_p50", "gpu_ms_p95", "gpu_ms_p99"}) j[key] = nullptr;
   }
   return j;
@@ -111,11 +113,16 @@ json resultObject(const BenchResult& r) {
       {"complete", r.complete},
       {"started", r.started},
       {"wall_seconds", r.wallSeconds},
-      {"workload", workloadName(s)},
-      {"settings", {{"preset", s.preset}, {"preset_changes", presetChanges(s)}, {"width", s.width}, {"height", s.height}, {"debris", s.debris},
-                    {"steps", s.steps}, {"frame_step", s.frameStep}, {"runs", s.runs}, {"warmup_ticks", s.warmupTicks},
-                    {"mode", frame::accuracyName(s.accuracy)}, {"verify_frames_per_run", s.verifyFrames},
-                    {"verify_size", fmt::format("{}x{}", std::min(s.width, s.verifyWidth), std::min(s.height, s.verifyHeight))}}},
+      // Re-scored telemetry knows its size (given) and its runs (counted), nothing else of how it was measured: the
+      // rest is null rather than a default that would read as a fact.
+      {"workload", r.rescored ? json(nullptr) : json(workloadName(s))},
+      {"settings", r.rescored ? json{{"preset", s.preset}, {"width", s.width}, {"height", s.height}, {"runs", s.runs}}
+                              : json{{"preset", s.preset}, {"preset_changes", presetChanges(s)}, {"width", s.width},
+                                     {"height", s.height}, {"debris", s.debris}, {"steps", s.steps},
+                                     {"frame_step", s.frameStep}, {"runs", s.runs}, {"warmup_ticks", s.warmupTicks},
+                                     {"mode", frame::accuracyName(s.accuracy)}, {"verify_frames_per_run", s.verifyFrames},
+                                     {"verify_size", fmt::format("{}x{}", std::min(s.width, s.verifyWidth),
+                                                                 std::min(s.height, s.verifyHeight))}}},
       {"environment", {{"backend", r.environment.backend}, {"device", r.environment.device},
                        {"driver", r.environment.driver}, {"vulkan", r.environment.vulkanVersion},
                        {"build", r.environment.build}, {"machine", r.environment.machine}}},
@@ -136,13 +143,16 @@ json resultObject(const BenchResult& r) {
 
 std::string num(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "–"; }
 
+// No times at all (a telemetry CSV without gpu_ms): a dash, as the JSON's null, not 0.00.
+std::string gpuMs(const Stats& s, double ms) { return hasGpuTimes(s) ? num(ms, 2) : "–"; }
+
 std::string statsRow(const Stats& s, const std::string& label) {
   return fmt::format("<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
                      "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} / {} / {}</td><td><b>{}</b></td></tr>\n",
                      escapeHtml(label), s.samples, num(s.avgFps, 2), num(s.medianFps, 2), num(s.minFps, 2),
                      num(s.maxFps, 2), num(s.cleanedMinFps, 2), num(s.cleanedMaxFps, 2), s.outliers, num(s.low1Fps, 2),
-                     num(s.low01Fps, 2), num(s.cleanedAvgFps, 2), num(s.gpuMsP50, 2), num(s.gpuMsP95, 2),
-                     num(s.gpuMsP99, 2), num(s.score, 0));
+                     num(s.low01Fps, 2), num(s.cleanedAvgFps, 2), gpuMs(s, s.gpuMsP50), gpuMs(s, s.gpuMsP95),
+                     gpuMs(s, s.gpuMsP99), num(s.score, 0));
 }
 
 constexpr const char* kStyle = R"(
@@ -305,7 +315,8 @@ std::string reportHtml(const BenchResult& r) {
 
   std::string page;
   page += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
-  page += fmt::format("<title>Radiance benchmark {} — score {}</title>\n", escapeHtml(r.started), num(r.scored.overall.score, 0));
+  page += fmt::format("<title>Radiance benchmark{}{} — score {}</title>\n", r.started.empty() ? "" : " ",
+                      escapeHtml(r.started), num(r.scored.overall.score, 0));
   page += fmt::format("<style>{}</style>\n</head><body>\n<main>\n", kStyle);
   page += "<h1>RADIANCE · benchmark report</h1>\n";
   page += html::kErrorBox;

@@ -117,6 +117,15 @@ Result<std::vector<Sample>> parseTelemetryCsv(std::string_view text) {
       return badInput(fmt::format("telemetry CSV line {}: fps {} is beyond any frame rate (at most {:g})", lineNumber,
                                   fields[static_cast<std::size_t>(columns->fps)], limits::kMaxTelemetryFps));
     }
+    // The scene counts feed the score's factors: a count no game can reach would score anything at all.
+    for (auto [value, name, most] : {std::tuple{bricks, "bricks", sim::kBrickSlots * 1.0},
+                                     std::tuple{balls, "balls", sim::kMaxBalls * 1.0},
+                                     std::tuple{debris, "debris", limits::kMaxDebrisCap * 1.0}}) {
+      if (value > most) {
+        return badInput(fmt::format("telemetry CSV line {}: {} {} is more than a game holds (at most {:g})", lineNumber,
+                                    name, value, most));
+      }
+    }
     // Samples are in the order measured: within a run, trace time only moves on.
     if (!samples.empty() && samples.back().run == static_cast<std::uint32_t>(run) && s.timeS < samples.back().timeS) {
       return badInput(fmt::format("telemetry CSV line {}: time_s {} goes back (the run's previous sample is at {})",
