@@ -98,7 +98,7 @@ TEST(AccuracySummary, VerdictsInWordsFromTheNumbers) {
   // The default is the only invisible epsilon; the cheaper 0.01 overlaps it in time: no ranking, said so.
   EXPECT_EQ(knob(s, "epsilon").verdict,
             "hit epsilon: epsilon 0.001 is the cheapest invisible setting (none measured is more accurate), and it is the "
-            "default; cheaper settings are not measurably faster (epsilon 0.01 takes 190 ms, within the spread)");
+            "default; no setting measured is faster beyond the noise (epsilon 0.01 took 190 ms, within the spread)");
   EXPECT_EQ(knob(s, "mode").verdict,
             "mode: strict takes 4.6x the time of fast (900 ms against 197 ms); mean error 0.01 against 0.1 levels");
   EXPECT_EQ(knob(s, "debris").verdict,
@@ -115,10 +115,11 @@ TEST(AccuracySummary, TimesWithinTheSpreadAreNotRanked) {
     if (p.label == "steps 48") p.ms = spreadOf({160, 180, 240});  // IQR 170..210 overlaps the default's 197..199
   }
   // 48 steps is invisible too but its time cannot be told from the default's: the verdict keeps the default (a
-  // draw of the noise must not move users off it) and names 48 as just as fast.
+  // draw of the noise must not move users off it) and names 48 as just as fast. What a cheaper setting would save
+  // is told of one measurably faster (16 steps, the least cheaper of those), not of 48, faster only by its median.
   EXPECT_EQ(knob(summarizeAccuracy(r), "steps").verdict,
             "ray steps: 72 steps is within 0.08 levels of 1024 steps and invisible (99 % of pixels within one level), and "
-            "it is the default; cheaper settings are not measurably faster (48 steps takes 180 ms, within the spread); "
+            "it is the default; 16 steps would save 34 % but its error shows (4 % of pixels off by more than one level); "
             "48 steps is as fast within the spread");
   // Nor to a dearer setting: 1024 steps a hair faster than the default on a median, inside its spread.
   for (AccuracyPoint& p : r.points) {
@@ -156,6 +157,10 @@ TEST(AccuracySummary, OneRoundTellsNothingApartAndSaysSo) {
   // The headline's cheapest setting is ranked by medians: the page says that one round makes it a guess, and a
   // sweep of measured spreads (the synthetic one) carries no such line.
   EXPECT_NE(accuracyHtml(r, {}).find("Some settings were timed in fewer than 3 rounds"), std::string::npos);
+  // Nor are settings "as fast" from one draw: they were not told apart.
+  EXPECT_EQ(accuracyHtml(r, {}).find(" as fast "), std::string::npos);
+  EXPECT_NE(accuracyHtml(r, {}).find("could not be told apart from it in time (with too few rounds to tell apart)"),
+            std::string::npos);
   EXPECT_EQ(accuracyHtml(test::syntheticSweep(), {}).find("fewer than 3 rounds"), std::string::npos);
 }
 

@@ -111,6 +111,14 @@ Exit runCheck(const CheckArgs& a) {
              rep->options.height,
              frame::accuracyName(c.mode));
   fmt::print("  reporter:  {}\n  local GPU: {}\n  reference: {}\n", rep->renderer, c.localRenderer, c.referenceRenderer);
+  // Fast frames against the strict reference always differ: then the check measures how far they are, and its
+  // "reporter differs" blames nobody.
+  const bool fastCheckedStrict = rep->options.accuracy == frame::Accuracy::Fast && c.mode == frame::Accuracy::Strict;
+  if (fastCheckedStrict) {
+    fmt::print("  note: the report's frames are fast (native arithmetic), which never equals the strict reference: "
+               "this shows how far they are, and 'reporter differs' is expected (without --mode, the check compares "
+               "them with this GPU in fast mode)\n");
+  }
   std::size_t differing = 0;
   for (const report::FrameCheck& f : c.frames) {
     const bool ok = report::reproduces(f.verdict);
@@ -145,7 +153,8 @@ Exit runCheck(const CheckArgs& a) {
     fmt::print("{}: REPRODUCED exactly ({} frame{})\n", a.file, c.frames.size(), c.frames.size() == 1 ? "" : "s");
     return Exit::Ok;
   }
-  fmt::print("{}: DIFFERS ({} of {} frames)\n", a.file, differing, c.frames.size());
+  fmt::print("{}: DIFFERS ({} of {} frames){}\n", a.file, differing, c.frames.size(),
+             fastCheckedStrict ? "; fast frames checked in strict mode, as expected" : "");
   return Exit::CheckFailed;
 }
 

@@ -60,7 +60,8 @@ s=$(status "$radiance" report check "$out/fast.rreport" --mode strict -o "$out/f
 for t in 10 30 50; do
   grep -q "tick    $t: reporter differs from the reference" "$out/last.out" || { cat "$out/last.out"; fail "tick $t not named"; }
 done
-grep -q 'DIFFERS (3 of 3 frames)' "$out/last.out" || fail "the summary does not count three frames"
+grep -q 'DIFFERS (3 of 3 frames); fast frames checked in strict mode, as expected' "$out/last.out" || fail "the summary does not count three frames"
+grep -q "note: the report's frames are fast" "$out/last.out" || fail "no note that fast frames never equal the strict reference"
 echo "fast report checked strict: exit 1, ticks 10, 30, 50 named"
 
 # The other way round compares nothing: fast frames never equal strict ones bit for bit.

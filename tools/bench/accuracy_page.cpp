@@ -148,27 +148,30 @@ const AccuracyPoint* mostAccurate(const AccuracyReport& r, const KnobSummary& k)
   return best;
 }
 
-// The setting of the knob just cheaper (median) than `p`, if any.
-const AccuracyPoint* nextCheaper(const AccuracyReport& r, const KnobSummary& k, const AccuracyPoint& p) {
-  const AccuracyPoint* out = nullptr;
+// What giving up the chosen setting for a cheaper one would buy, and what it would cost in error. The setting named is
+// the least cheaper of those measurably faster; one faster only by the noise of its median is no cheaper setting.
+std::string cheaperNote(const AccuracyReport& r, const KnobSummary& k, const AccuracyPoint& chosen) {
+  const AccuracyPoint* cheaper = nullptr;
+  const AccuracyPoint* byNoise = nullptr;
   for (std::size_t i : k.order) {
     const AccuracyPoint& q = r.points[i];
-    if (q.ms.median < p.ms.median && (!out || q.ms.median > out->ms.median)) out = &q;
+    if (&q == &chosen || q.ms.median >= chosen.ms.median) continue;
+    if (indistinguishable(q.ms, chosen.ms)) {
+      if (!byNoise || q.ms.median < byNoise->ms.median) byNoise = &q;
+    } else if (!cheaper || q.ms.median > cheaper->ms.median) {
+      cheaper = &q;
+    }
   }
-  return out;
-}
-
-// What giving up the chosen setting for the next cheaper one would buy, and what it would cost in error.
-std::string cheaperNote(const AccuracyReport& r, const KnobSummary& k, const AccuracyPoint& chosen) {
-  const AccuracyPoint* cheaper = nextCheaper(r, k, chosen);
-  if (!cheaper) return "; nothing measured is cheaper";
-  if (indistinguishable(cheaper->ms, chosen.ms)) {
-    return fmt::format("; cheaper settings are not measurably faster ({} takes {}, {})", settingWords(*cheaper),
-                       msText(cheaper->ms.median), sameTimeWords(cheaper->ms, chosen.ms));
+  if (cheaper) {
+    return fmt::format("; {} would save {:.0f} % but its error shows ({} of pixels off by more than one level)",
+                       settingWords(*cheaper), 100.0 * (1.0 - cheaper->ms.median / chosen.ms.median),
+                       percentText(cheaper->error.shareOverOneLevel));
   }
-  return fmt::format("; {} would save {:.0f} % but its error shows ({} of pixels off by more than one level)",
-                     settingWords(*cheaper), 100.0 * (1.0 - cheaper->ms.median / chosen.ms.median),
-                     percentText(cheaper->error.shareOverOneLevel));
+  if (byNoise) {
+    return fmt::format("; no setting measured is faster beyond the noise ({} took {}, {})", settingWords(*byNoise),
+                       msText(byNoise->ms.median), sameTimeWords(byNoise->ms, chosen.ms));
+  }
+  return "; nothing measured is cheaper";
 }
 
 // "a", "a and b", "a, b and c".
@@ -206,7 +209,10 @@ std::string asFastNote(const std::vector<const AccuracyPoint*>& others, const Ac
     names.push_back(settingWords(*p));
     ties.emplace_back(&p->ms, &chosen.ms);
   }
-  return fmt::format("; {} {} as fast {}", inWords(names), names.size() == 1 ? "is" : "are", tieWords(ties));
+  const std::string_view why = tieWords(ties);
+  // "As fast" only where spreads were measured; from single draws, the times were merely not told apart.
+  if (why == "within the spread") return fmt::format("; {} {} as fast {}", inWords(names), names.size() == 1 ? "is" : "are", why);
+  return fmt::format("; {} could not be told apart from it in time ({})", inWords(names), why);
 }
 
 // Steps, shadow steps, epsilon: the cheapest setting whose error cannot be seen, against the most accurate and the
