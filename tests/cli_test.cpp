@@ -238,6 +238,8 @@ TEST_F(Cli, DumpPrintsFloatsThatReadBackBitExact) {
 TEST_F(Cli, FailedWriteLeavesNothingBehind) {
   expectRefused(radiance("record --seed 1 --ticks 10 -o " + path("no/such/dir/x.rtrace")), 2, "does not exist");
   EXPECT_FALSE(fs::exists(dir_ / "no"));
+  write("plain", "a file where a folder would be");
+  expectRefused(radiance("record --seed 1 --ticks 10 -o " + path("plain/deeper/x.rtrace")), 2, path("plain") + " is not a folder");
   fs::create_directories(dir_ / "w");
   const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 4; exec " + test::radianceBinary() +
                           " record --seed 1 --ticks 3000 --autoplay -o " + path("w/x.rtrace") + "\" 2>" + path("err");

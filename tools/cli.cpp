@@ -111,6 +111,14 @@ Status checkOutputFile(const std::string& path) {
   std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (parent.empty()) parent = ".";
   if (!std::filesystem::is_directory(parent, ec)) {
+    // A file where a folder of the path should be is not a missing folder: named as what it is.
+    for (std::filesystem::path p = parent; !p.empty(); p = p.parent_path()) {
+      if (std::filesystem::exists(p, ec)) {
+        if (!std::filesystem::is_directory(p, ec)) return badInput(fmt::format("{}: {} is not a folder", path, p.string()));
+        break;
+      }
+      if (p == p.root_path()) break;
+    }
     return badInput(fmt::format("{}: folder {} does not exist", path, parent.string()));
   }
   return takesFiles(parent, path);
