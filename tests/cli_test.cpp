@@ -533,6 +533,12 @@ TEST_F(Cli, BenchVerifiesEveryFrameWhenAskedForMoreThanItRenders) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("Verification: verified (400 strict frames bit-identical to the CPU reference)"),
             std::string::npos) << r.out;
+  // The JSON records the frames verified, not the number asked for.
+  std::string json;
+  for (const auto& entry : fs::directory_iterator(path("v"))) {
+    if (entry.path().extension() == ".json") json = slurp(entry.path());
+  }
+  EXPECT_EQ(nlohmann::json::parse(json)["settings"]["verify_frames_per_run"], 400);
 }
 
 TEST_F(Cli, AFailedRunRemovesOnlyTheEmptyFoldersItMade) {

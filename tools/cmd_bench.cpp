@@ -46,8 +46,9 @@ struct BenchArgs {
 // A count given on the command line replaces the preset's; a negative one is refused (checkSettings bounds the rest).
 Status overrideCount(const std::optional<std::int64_t>& given, const char* option, std::uint32_t& value) {
   if (!given) return success();
-  if (*given < 0 || *given > std::int64_t{UINT32_MAX}) {
-    return badInput(fmt::format("{} must be a whole number from 0 to {}, not {}", option, UINT32_MAX, *given));
+  if (*given < 0) return badInput(fmt::format("{} must be a whole number, 0 or more, not {}", option, *given));
+  if (*given > std::int64_t{UINT32_MAX}) {
+    return badInput(fmt::format("{} must be a whole number below 2^32, not {}", option, *given));
   }
   value = static_cast<std::uint32_t>(*given);
   return success();

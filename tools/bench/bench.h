@@ -25,6 +25,7 @@ namespace rad::bench {
 // ---- Telemetry ---------------------------------------------------------------------------------------------------
 
 inline constexpr std::uint32_t kTicksPerSample = 6;  // 0.1 s of trace time at 60 ticks per second
+inline constexpr std::uint32_t kRunTicks = 2400;     // a measured run's canonical trace: 40 s (its golden hash fixes it)
 
 struct Sample {
   std::uint32_t run = 1;      // measured run, 1-based

@@ -301,6 +301,8 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
   if (auto s = checkSettings(settings); !s) return s.error();
   BenchResult result;
   result.settings = settings;
+  // More strict frames than a run renders means all of them: the result records how many that is.
+  result.settings.verifyFrames = std::min(settings.verifyFrames, kRunTicks / settings.frameStep);
   result.environment.backend = renderer.name();
   result.environment.gpuClock = renderer.timesOnGpu();
   result.started = localTime("%Y-%m-%d %H:%M:%S");
