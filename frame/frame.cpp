@@ -92,6 +92,9 @@ Result<FrameSet> parseFrames(std::string_view spec, std::uint32_t lastTick) {
     const std::size_t colon = spec.find(':', start);
     const std::string_view field = spec.substr(start, colon == std::string_view::npos ? std::string_view::npos : colon - start);
     if (!parseU32(field, parts[n])) {
+      // Digits alone that do not fit are a number too large, not a malformed range.
+      const bool digits = !field.empty() && field.find_first_not_of("0123456789") == std::string_view::npos;
+      if (digits) return badInput(fmt::format("bad frame range '{}': {} is too large", spec, field));
       return badInput(fmt::format("bad frame range '{}': expected A, A:B or A:B:STEP with whole numbers", spec));
     }
     ++n;

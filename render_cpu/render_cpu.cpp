@@ -180,7 +180,9 @@ int threadCount(const frame::RenderOptions& options) {
 class CpuRenderer final : public frame::Renderer {
  public:
   // The thread count of the latest render (every core until one ran), so that result files name what ran.
-  std::string name() const override { return fmt::format("cpu reference (oneTBB, {} threads)", threads_); }
+  std::string name() const override {
+    return fmt::format("cpu reference (oneTBB, {} thread{})", threads_, threads_ == 1 ? "" : "s");
+  }
   bool timesOnGpu() const override { return false; }
 
   Status renderFrames(frame::FrameSource& frames, const frame::RenderOptions& options,

@@ -290,7 +290,16 @@ DiffReport diff(const Trace& a, const Trace& b) {
   auto note = [&](const char* field, const auto& x, const auto& y) {
     if (x != y) r.metadataDifferences.push_back(fmt::format("{}: {} vs {}", field, x, y));
   };
-  if (a.meta.name != b.meta.name) r.namesDiffer = fmt::format("\"{}\" vs \"{}\"", a.meta.name, b.meta.name);
+  // Quoted with their own quotes and backslashes escaped, so that a name holding " reads unambiguously.
+  const auto quoted = [](const std::string& name) {
+    std::string out = "\"";
+    for (char c : name) {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+    return out + "\"";
+  };
+  if (a.meta.name != b.meta.name) r.namesDiffer = fmt::format("{} vs {}", quoted(a.meta.name), quoted(b.meta.name));
   if (a.meta.keyframeInterval != b.meta.keyframeInterval) {
     r.keyframesDiffer = fmt::format("{} vs {}", a.meta.keyframeInterval, b.meta.keyframeInterval);
   }

@@ -323,7 +323,8 @@ TEST_F(Cli, RenderJsonNamesTheThreadCountThatRan) {
                                std::string(threads) + " -o " + path("t"));
     ASSERT_EQ(r.status, 0) << r.err;
     const auto j = nlohmann::json::parse(slurp(dir_ / "t" / "render.json"));
-    EXPECT_EQ(j.at("backend").get<std::string>(), fmt::format("cpu reference (oneTBB, {} threads)", threads));
+    EXPECT_EQ(j.at("backend").get<std::string>(),
+              fmt::format("cpu reference (oneTBB, {} thread{})", threads, std::string(threads) == "1" ? "" : "s"));
   }
 }
 

@@ -544,6 +544,9 @@ TEST(Frames, ParsesRangesAndRefusesNonsense) {
   for (const char* bad : {"", "a", "5:3", "1:2:0", "1:200", "1:2:3:4", "-1"}) {
     EXPECT_FALSE(frame::parseFrames(bad, 100).ok()) << bad;
   }
+  auto huge = frame::parseFrames("0:10:4294967296", 100);
+  ASSERT_FALSE(huge.ok());
+  EXPECT_NE(huge.error().message.find("4294967296 is too large"), std::string::npos) << huge.error().message;
   EXPECT_EQ(frame::parseSize("480p")->width, 854u);
   EXPECT_EQ(frame::parseSize("4k")->height, 2160u);
   EXPECT_EQ(frame::parseSize("3x7")->height, 7u);

@@ -218,6 +218,16 @@ TEST(Diff, FindsFirstDivergentTickAndPart) {
 }
 
 // Tick 0 is the state before any tick: two seeds part there (the RNG), before the first recorded hash.
+TEST(Diff, NamesAreALabelQuotedUnambiguously) {
+  Trace a = test::loadTrace("test_short.rtrace");
+  Trace b = a;
+  a.meta.name = "my \"odd\" name";
+  b.meta.name = "back\\slash";
+  const DiffReport d = diff(a, b);
+  EXPECT_TRUE(d.identical());
+  EXPECT_EQ(d.namesDiffer.value_or(""), R"("my \"odd\" name" vs "back\\slash")");
+}
+
 TEST(Diff, TwoSeedsPartAtTickZero) {
   const Trace a = test::loadTrace("bench_3.rtrace");
   Metadata other = a.meta;
@@ -259,6 +269,10 @@ TEST(Script, ParsesActionsDurationsAndSettings) {
   ASSERT_EQ(s->events.size(), 2u);
   EXPECT_EQ(s->events[0].setting, RenderSetting::Glow);  // ordered by tick
   EXPECT_EQ(s->events[1].value, 96.0f);
+  // A byte-order mark before the first line (as some editors save text) is not part of its tick.
+  auto bom = parseScript("\xEF\xBB\xBF" "5 left 3\n", "t", 20);
+  ASSERT_TRUE(bom.ok()) << bom.error().message;
+  EXPECT_EQ(bom->inputs[5].buttons, sim::kLeft);
 }
 
 TEST(Script, ErrorsNameTheLine) {

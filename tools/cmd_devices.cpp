@@ -40,9 +40,8 @@ Exit runDevices(bool asJson) {
     fmt::print("    rounding RTE: {}{}\n", d.roundingModeRteFloat32 ? "yes" : "no",
                d.roundingModeRteFloat32 ? "" : " (strict mode refused on this device)");
     if (d.floatControlsKnown) {
-      fmt::print("    float32: denorm preserve {}, denorm flush {}, RTE {}, signed-zero/inf/nan preserve {}\n",
-                 d.denormPreserveFloat32, d.denormFlushToZeroFloat32, d.roundingModeRteFloat32,
-                 d.signedZeroInfNanPreserveFloat32);
+      fmt::print("    float32: denorm preserve {}, denorm flush {}, signed-zero/inf/nan preserve {}\n",
+                 d.denormPreserveFloat32, d.denormFlushToZeroFloat32, d.signedZeroInfNanPreserveFloat32);
     }
   }
   return Exit::Ok;

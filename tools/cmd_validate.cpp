@@ -91,9 +91,10 @@ Exit runValidate(const ValidateArgs& a) {
                f.tick, d.hdrDifferingPixels, d.pixels, d.hdrMaxAbs, d.hdrMaxUlp, d.nonFinite, d.displayMaxLevels,
                d.displayMeanLevels, d.displayOverOneLevel, ok ? (d.identical() ? "bit-exact" : "within bounds") : "FAIL");
     if (!d.identical()) {
-      fmt::print("            primary rays: {} differ in steps, {} in material, {} in depth; first differing pixel ({}, {})\n",
-                 d.stepsDiffering, d.materialDiffering, d.depthDiffering, d.firstDifferingPixel % f.width,
-                 d.firstDifferingPixel / f.width);
+      fmt::print("            first differing pixel (HDR) ({}, {}); primary rays: {} differ in steps, {} in material, {} in "
+                 "depth\n",
+                 d.firstDifferingPixel % f.width, d.firstDifferingPixel / f.width, d.stepsDiffering, d.materialDiffering,
+                 d.depthDiffering);
     }
     json files = json::array();
     if (!a.heatmaps.empty()) {

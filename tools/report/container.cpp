@@ -324,7 +324,8 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
     if (b.size() >= kMagic.size() && !std::equal(kMagic.begin(), kMagic.end(), b.begin())) {
       return fail(0, "not a Radiance bug report (wrong magic bytes)");
     }
-    return badInput(fmt::format("{}: truncated: {} bytes is shorter than the {}-byte report header", name, b.size(), kHeaderSize));
+    return badInput(fmt::format("{}: truncated: {} byte{} {} shorter than the {}-byte report header", name, b.size(),
+                                b.size() == 1 ? "" : "s", b.size() == 1 ? "is" : "are", kHeaderSize));
   }
   if (!std::equal(kMagic.begin(), kMagic.end(), b.begin())) {
     if (b[0] == kMagic[0] && b[1] == 'R' && b[2] == 'R' && b[3] == 'P') {

@@ -59,7 +59,10 @@ std::string infoText(const Report& r, std::string_view path, std::uint64_t fileB
   out += fmt::format("  trace     {} (seed {}), {} of {} ticks kept, {}\n", withoutControls(r.traceName), r.trace.meta.seed,
                      r.trace.meta.ticks, r.originalTicks, counted(r.trace.keyframes.size(), "keyframe"));
   out += fmt::format("  settings  {}\n", settingsText(r.options));
-  out += fmt::format("  renderer  {} ({})\n", withoutControls(r.renderer), withoutControls(r.backend));
+  // The renderer's name starts with its back end ("gpu: llvmpipe ...", "cpu reference ..."): named once.
+  const bool named = r.renderer.rfind(r.backend, 0) == 0;
+  out += fmt::format("  renderer  {}{}\n", withoutControls(r.renderer),
+                     named ? std::string() : fmt::format(" ({})", withoutControls(r.backend)));
   out += fmt::format("  device    {}\n", withoutControls(deviceText(r.device)));
   if (r.device) out += fmt::format("  float32   {}\n", floatControls(*r.device));
   out += fmt::format("  build     radiance {} ({}, {}, {})\n", withoutControls(r.build.version),
