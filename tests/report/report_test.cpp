@@ -381,7 +381,24 @@ TEST_F(ReportCli, AlteredRecordedHashesAreToldApartFrameByFrame) {
   ASSERT_EQ(good.status, 0) << good.out << good.err;
   EXPECT_NE(good.out.find("REPRODUCED exactly (3 frames)"), std::string::npos) << good.out;
 
+  // The HDR hash alone, or a tile's alone, is a file that contradicts itself: refused as damaged.
+  report::Report hashOnly = r;
+  hashOnly.frames[1].hdrHash ^= 0x10;
+  ASSERT_TRUE(report::writeReportFile(path("hash_only.rreport"), hashOnly).ok());
+  const Outcome inconsistent = radiance("report check " + path("hash_only.rreport"));
+  EXPECT_EQ(inconsistent.status, 2) << inconsistent.out << inconsistent.err;
+  EXPECT_NE(inconsistent.err.find("frame at tick 30 has an HDR hash and tile hashes that disagree"), std::string::npos)
+      << inconsistent.err;
+  report::Report tileOnly = r;
+  tileOnly.frames[2].hdrTiles[0] ^= 0x10;
+  ASSERT_TRUE(report::writeReportFile(path("tile_only.rreport"), tileOnly).ok());
+  const Outcome tile = radiance("report check " + path("tile_only.rreport"));
+  EXPECT_EQ(tile.status, 2) << tile.out << tile.err;
+  EXPECT_NE(tile.err.find("frame at tick 50 has an HDR hash and tile hashes that disagree"), std::string::npos) << tile.err;
+
+  // Both, as a reporter whose HDR really differed in one tile would have written them.
   r.frames[1].hdrHash ^= 0x10;  // tick 30
+  r.frames[1].hdrTiles[3] ^= 0x10;
   ASSERT_TRUE(report::writeReportFile(path("altered.rreport"), r).ok());
   const Outcome bad = radiance("report check " + path("altered.rreport"));
   EXPECT_EQ(bad.status, 1) << bad.out << bad.err;
@@ -389,6 +406,7 @@ TEST_F(ReportCli, AlteredRecordedHashesAreToldApartFrameByFrame) {
   EXPECT_NE(bad.out.find("tick    30: reporter differs from the reference"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("tick    50: all agree"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("DIFFERS (1 of 3 frames)"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("HDR differs in 1 of "), std::string::npos) << bad.out;
 }
 
 }  // namespace

@@ -299,6 +299,14 @@ Result<CheckResult> checkReport(const Report& report, frame::Renderer& gpu, std:
             }
           }
         }
+        // The tiles are hashes of the same HDR image that hdr_hash covers: all equal to the reference's exactly when
+        // the whole is. A file where they disagree was damaged or edited behind valid checksums, and its verdict
+        // would contradict itself ("HDR differs in 0 of 6 tiles").
+        if ((rec.hdrHash == ch) != (c.reporterVsReferenceTiles == 0 && rec.hdrTiles.size() == refTiles.size())) {
+          return badInput(fmt::format("the report's frame at tick {} has an HDR hash and tile hashes that disagree "
+                                      "(a damaged or edited report)",
+                                      f.tick));
+        }
         c.reporterVsLocalPixels = displayDiff(c.reporterImage, f.display).pixels;
         c.local = frame::compareFrames(ref, f);
         c.localHeat = frame::ulpHeatmap(c.local.ulpMap);
