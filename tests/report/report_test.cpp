@@ -116,6 +116,9 @@ TEST(Report, RoundTripsFieldForField) {
   EXPECT_EQ(d->build, r.build);
   EXPECT_EQ(d->options.steps, 48u);
   EXPECT_EQ(std::bit_cast<std::uint32_t>(d->options.hitEpsilon), std::bit_cast<std::uint32_t>(0.0007f));
+  // Written as typed: the float's shortest decimal, not its double expansion (0.0007000000146217644).
+  const std::string text(bytes.begin(), bytes.end());
+  EXPECT_NE(text.find("\"hit_epsilon\":0.0007,"), std::string::npos);
   ASSERT_EQ(d->frames.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(d->frames[i].tick, r.frames[i].tick);

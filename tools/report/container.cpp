@@ -21,6 +21,11 @@
 namespace rad::report {
 namespace {
 
+// A float as the double nearest its shortest decimal ("0.001", not 0.0010000000474974513): JSON shows what was typed,
+// and the double read back rounds to the same float bits (a 9-digit decimal survives the double's 53 bits).
+double shortestFloat(float v) { return std::stod(fmt::format("{}", v)); }
+
+
 using nlohmann::json;
 using replay::appendChunk;
 using replay::Chunk;
@@ -274,7 +279,7 @@ json manifestObject(const Report& r) {
       {"device", r.device ? deviceObject(*r.device) : json(nullptr)},
       {"settings",
        {{"width", o.width}, {"height", o.height}, {"steps", o.steps ? json(*o.steps) : json(nullptr)},
-        {"shadow_steps", o.shadowSteps}, {"hit_epsilon", o.hitEpsilon}, {"mode", frame::accuracyName(o.accuracy)},
+        {"shadow_steps", o.shadowSteps}, {"hit_epsilon", shortestFloat(o.hitEpsilon)}, {"mode", frame::accuracyName(o.accuracy)},
         {"savings", o.savings}}},
       {"trace", {{"name", r.traceName}, {"original_ticks", r.originalTicks}, {"ticks", r.trace.meta.ticks}}},
       {"frames", frames},
