@@ -238,6 +238,15 @@ TEST(Report, ForeignFilesNewerVersionsAndNonsenseBehindValidChecksums) {
   fuzz::repairChecksums(b, {40, 24, 32});
   EXPECT_NE(message(b).find("the manifest says the embedded trace holds 4 ticks, it holds 5"), std::string::npos)
       << message(b);
+  // Another trace of as many ticks in the trace chunk's place (here: the manifest's final hash edited instead, which
+  // reads the same): the frames were not rendered from it, and the file says so rather than blaming a device.
+  b = report::encodeReport(good);
+  const std::string withHash(b.begin(), b.end());
+  const std::size_t h = withHash.find("\"final_hash\":\"0x");
+  ASSERT_NE(h, std::string::npos);
+  b[h + 16] = b[h + 16] == '0' ? '1' : '0';
+  fuzz::repairChecksums(b, {40, 24, 32});
+  EXPECT_NE(message(b).find("is not the trace the frames were rendered from"), std::string::npos) << message(b);
 }
 
 TEST(Report, ClassifiesEveryFrameAndNamesTheOnesThatDiffer) {

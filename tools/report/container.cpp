@@ -14,6 +14,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 #include "internal.h"
 #include "replay/chunks.h"
@@ -145,6 +146,7 @@ Result<Device> readDevice(const Fields& f, const json& o) {
 struct ChunkSizes {
   std::vector<std::uint64_t> pngBytes;  // per frame
   std::uint32_t traceTicks = 0;         // the embedded trace's
+  std::optional<std::uint64_t> traceFinalHash;  // its last tick's state hash (reports before it was written: none)
 };
 
 Status readManifest(std::string_view text, std::string_view name, Report& r, ChunkSizes& sizes) {
@@ -207,6 +209,11 @@ Status readManifest(std::string_view text, std::string_view name, Report& r, Chu
   REPORT_TRY(f.string(*t, "name", r.traceName));
   REPORT_TRY(f.unsignedInt(*t, "original_ticks", 0, replay::kMaxTicks, r.originalTicks));
   REPORT_TRY(f.unsignedInt(*t, "ticks", 0, replay::kMaxTicks, sizes.traceTicks));
+  if (f.find(*t, "final_hash")) {
+    std::uint64_t h = 0;
+    REPORT_TRY(f.hash(*t, "final_hash", h));
+    sizes.traceFinalHash = h;
+  }
 
   const json* frames = f.find(j, "frames");
   if (!frames || !frames->is_array()) return f.missing("frames", "an array");
@@ -251,6 +258,9 @@ Status readManifest(std::string_view text, std::string_view name, Report& r, Chu
 
 std::string hex64(std::uint64_t v) { return fmt::format("{:#018x}", v); }
 
+// The whole-state hash after the trace's last tick (0 for a trace of no ticks).
+std::uint64_t finalHash(const replay::Trace& t) { return t.hashes.empty() ? 0 : t.hashes.back().whole; }
+
 json manifestObject(const Report& r) {
   json frames = json::array();
   for (const FrameRecord& f : r.frames) {
@@ -281,7 +291,8 @@ json manifestObject(const Report& r) {
        {{"width", o.width}, {"height", o.height}, {"steps", o.steps ? json(*o.steps) : json(nullptr)},
         {"shadow_steps", o.shadowSteps}, {"hit_epsilon", shortestFloat(o.hitEpsilon)}, {"mode", frame::accuracyName(o.accuracy)},
         {"savings", o.savings}}},
-      {"trace", {{"name", r.traceName}, {"original_ticks", r.originalTicks}, {"ticks", r.trace.meta.ticks}}},
+      {"trace", {{"name", r.traceName}, {"original_ticks", r.originalTicks}, {"ticks", r.trace.meta.ticks},
+                 {"final_hash", hex64(finalHash(r.trace))}}},
       {"frames", frames},
   };
 }
@@ -385,6 +396,13 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
   if (sizes.traceTicks != r.trace.meta.ticks) {
     return fail(chunks[1].offset, fmt::format("the manifest says the embedded trace holds {} ticks, it holds {}",
                                               sizes.traceTicks, r.trace.meta.ticks));
+  }
+  // Ticks alike, another trace could still sit in its place (the frames' hashes would then blame the reporter's
+  // device): the manifest's final hash names the one the frames were rendered from.
+  if (sizes.traceFinalHash && *sizes.traceFinalHash != finalHash(r.trace)) {
+    return fail(chunks[1].offset, fmt::format("the embedded trace ends in state {}, the manifest's trace in {}: it is "
+                                              "not the trace the frames were rendered from",
+                                              hex64(finalHash(r.trace)), hex64(*sizes.traceFinalHash)));
   }
   if (r.trace.meta.ticks > r.originalTicks) {
     return fail(chunks[1].offset, fmt::format("the embedded trace holds {} ticks, more than the {} of the trace it was "
