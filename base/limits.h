@@ -43,6 +43,20 @@ inline constexpr std::uint32_t kMaxHeight = 2160;
 // Beyond the largest machines' core counts more threads only oversubscribe: a bigger number is a typo.
 inline constexpr std::uint32_t kMaxCpuThreads = 1024;
 
+// ---- Validation (`radiance validate`) -----------------------------------------------------------------------------
+// Strict frames must equal the CPU reference bit for bit; fast frames pass within this tolerance.
+inline constexpr double kFastMaxShareOverOneLevel = 0.01;  // of the pixels, more than one display level off
+inline constexpr double kFastMaxMeanLevels = 0.5;          // mean display error, in 8-bit levels
+
+// ---- The benchmark's protocol (`radiance bench`) -----------------------------------------------------------------
+inline constexpr std::uint32_t kBenchWarmupTicks = 60;     // the warm-up renders the first second of bench_warmup
+inline constexpr std::uint32_t kBenchVerifyFrames = 2;     // strict frames per run checked against the CPU reference
+inline constexpr std::uint32_t kBenchVerifyWidth = 256;    // at most this size (the run's own if smaller)
+inline constexpr std::uint32_t kBenchVerifyHeight = 144;
+
+// ---- The play window --------------------------------------------------------------------------------------------
+inline constexpr std::uint32_t kMaxCatchUpTicks = 4;  // ticks one presented frame may step; a longer stall is dropped
+
 // ---- Telemetry (`radiance score`) ----------------------------------------------------------------------------------
 inline constexpr double kMaxTelemetryFps = 1.0e9;  // far above any frame rate; keeps every score sum finite
 

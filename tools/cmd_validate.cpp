@@ -23,9 +23,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kFastMaxShareOverOneLevel = 0.01;
-constexpr double kFastMaxMeanLevels = 0.5;
-
 struct ValidateArgs {
   RenderArgs render;
   std::string jsonPath;
@@ -35,7 +32,7 @@ struct ValidateArgs {
 bool withinTolerance(const frame::FrameDiff& d, frame::Accuracy mode) {
   if (mode == frame::Accuracy::Strict) return d.identical();
   const double share = d.pixels ? static_cast<double>(d.displayOverOneLevel) / static_cast<double>(d.pixels) : 0.0;
-  return d.nonFinite == 0 && share <= kFastMaxShareOverOneLevel && d.displayMeanLevels <= kFastMaxMeanLevels;
+  return d.nonFinite == 0 && share <= limits::kFastMaxShareOverOneLevel && d.displayMeanLevels <= limits::kFastMaxMeanLevels;
 }
 
 Exit runValidate(const ValidateArgs& a) {
@@ -121,8 +118,8 @@ Exit runValidate(const ValidateArgs& a) {
                         {"device", (*gpu)->name()}, {"width", job->options.width}, {"height", job->options.height},
                         {"frames", frames}, {"failures", failures}, {"passed", failures == 0 && !stoppedByUser},
                         {"complete", !stoppedByUser},
-                        {"fast_bounds", {{"max_share_over_one_level", kFastMaxShareOverOneLevel},
-                                         {"max_mean_levels", kFastMaxMeanLevels}}}};
+                        {"fast_bounds", {{"max_share_over_one_level", limits::kFastMaxShareOverOneLevel},
+                                         {"max_mean_levels", limits::kFastMaxMeanLevels}}}};
   if (!a.jsonPath.empty()) {
     const std::string text = summary.dump(2) + "\n";
     if (auto s = writeTextFile(a.jsonPath, text); !s) {

@@ -88,9 +88,9 @@ struct Settings {
   std::uint32_t steps = limits::kDefaultRaySteps;
   std::uint32_t frameStep = 1;        // render every k-th tick (k divides 6 or is 6)
   std::uint32_t runs = 1;             // 1 (single) or 4 (multi)
-  std::uint32_t warmupTicks = 60;     // the warm-up renders the first second of bench_warmup
-  std::uint32_t verifyFrames = 2;     // strict frames per run checked against the CPU reference
-  std::uint32_t verifyWidth = 256, verifyHeight = 144;  // at most this size (the run's own if smaller)
+  std::uint32_t warmupTicks = limits::kBenchWarmupTicks;
+  std::uint32_t verifyFrames = limits::kBenchVerifyFrames;  // strict frames per run checked against the CPU reference
+  std::uint32_t verifyWidth = limits::kBenchVerifyWidth, verifyHeight = limits::kBenchVerifyHeight;
   frame::Accuracy accuracy = frame::Accuracy::Fast;
   // The workload scored: 0 = the full reference workload (every effect evaluated, comparable with every other
   // score); shade::SAVE_ALL (`--effects needed`) = the engine with its savings.

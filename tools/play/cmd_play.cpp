@@ -186,7 +186,7 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--level", a->level, "Starting level")->check(CLI::Range(0, sim::kLevelCount - 1));
   cmd->add_option("--seed", a->seed, "RNG seed (default: from the clock; the trace keeps it)")->check(cli::seedDigits());
   cmd->add_flag("--autoplay", a->autoplay, "Start with autoplay on");
-  cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE, default), on (FIFO) or triple (MAILBOX); F2 cycles")
+  cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE), on (FIFO) or triple (MAILBOX); default: as F2 or the panel last left it, else off")
       ->transform(oneOf({"off", "on", "triple"}));
   cmd->add_option("--mode", a->mode, "fast (default) or strict (bit-identical to the CPU reference)")
       ->transform(oneOf(frame::accuracyNames()));

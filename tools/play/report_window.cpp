@@ -7,7 +7,7 @@
 // not let the game go on; it would only keep the window repainting. Each report frame costs about what a game frame
 // at the same size costs (plus reading back the HDR image and the primary-ray diagnostics), so presenting the
 // progress view after every frame keeps the window as responsive as the game itself was, and nothing else competes
-// for lavapipe's CPU threads meanwhile. The game clock drops the time the save took (kMaxCatchUpTicks), as for any
+// for lavapipe's CPU threads meanwhile. The game clock drops the time the save took (limits::kMaxCatchUpTicks), as for any
 // stall: the game does not jump ahead.
 #include "base/text.h"
 #include "report_window.h"

@@ -110,7 +110,7 @@ std::uint32_t PlaySource::ticksDue(double rate) {
   accumulator_ += dt * rate;
   auto n = static_cast<std::uint32_t>(accumulator_);
   accumulator_ -= n;
-  if (n > kMaxCatchUpTicks) n = kMaxCatchUpTicks;  // a stall's remaining time is dropped
+  if (n > limits::kMaxCatchUpTicks) n = limits::kMaxCatchUpTicks;  // a stall's remaining time is dropped
   return n;
 }
 

@@ -2,7 +2,7 @@
 // renders (the live game, or a trace being watched), and the loop that hands frames from the renderer to the
 // presenter and, at the end, writes the session's trace.
 //
-// The sim steps on a 60 ticks/s wall-clock accumulator (at most kMaxCatchUpTicks per frame, the rest of a long
+// The sim steps on a 60 ticks/s wall-clock accumulator (at most limits::kMaxCatchUpTicks per frame, the rest of a long
 // stall is dropped: time, never determinism); every rendered frame shows the latest state; a tick that a
 // screenshot or --quit-after-ticks names is always rendered (stepping stops there for that frame).
 #pragma once
@@ -22,8 +22,6 @@
 #include "presenter.h"
 
 namespace rad::play {
-
-inline constexpr std::uint32_t kMaxCatchUpTicks = 4;
 
 struct SessionOptions {
   frame::RenderOptions render;           // size, mode, effects; displayOnly
@@ -90,7 +88,7 @@ class PlaySource : public frame::FrameSource {
   // Commands; window and Mission Control actions are handled here, the rest returned.
   bool poll(std::vector<Command>& rest);
   void mcHandle(const Command& c);
-  // Ticks due on the clock at `rate` ticks per second of wall time (0 while paused), at most kMaxCatchUpTicks.
+  // Ticks due on the clock at `rate` ticks per second of wall time (0 while paused), at most limits::kMaxCatchUpTicks.
   std::uint32_t ticksDue(double rate);
   // `n` ticks from the current tick, cut so that a screenshot tick or the quit tick is rendered.
   std::uint32_t limitTicks(std::uint32_t n) const;
