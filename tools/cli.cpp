@@ -50,6 +50,16 @@ std::filesystem::path folderPath(const std::string& dir) {
   return p;
 }
 
+// The nearest of `p` and its parents that exists (empty if none does): where a file standing in a folder's place shows.
+std::filesystem::path nearestExisting(std::filesystem::path p) {
+  std::error_code ec;
+  for (; !p.empty(); p = p.parent_path()) {
+    if (std::filesystem::exists(p, ec)) return p;
+    if (p == p.root_path()) break;
+  }
+  return {};
+}
+
 // Whether a file can be made in `dir`: the only test that sees read-only mounts, permissions and quotas alike.
 Status takesFiles(const std::filesystem::path& dir, const std::string& shown) {
   const std::filesystem::path probe = dir / fmt::format(".radiance-probe-{}", ::getpid());
@@ -66,20 +76,18 @@ Result<OutputDirectory> makeOutputDirectory(const std::string& dir) {
   std::error_code ec;
   // The outermost folder of the path that does not exist yet: what creating it makes, and all that is removed again.
   // Above it, the nearest that exists: where a file standing in the way shows.
-  std::filesystem::path firstMissing, nearestExisting;
-  for (std::filesystem::path p = folderPath(dir); !p.empty(); p = p.parent_path()) {
-    if (std::filesystem::exists(p, ec)) {
-      nearestExisting = p;
-      break;
-    }
+  const std::filesystem::path folder = folderPath(dir);
+  const std::filesystem::path existing = nearestExisting(folder);
+  std::filesystem::path firstMissing;
+  for (std::filesystem::path p = folder; p != existing && !p.empty(); p = p.parent_path()) {
     firstMissing = p;
     if (p == p.root_path()) break;
   }
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
     std::error_code ignored;
-    const bool blocked = !nearestExisting.empty() && !std::filesystem::is_directory(nearestExisting, ignored);
-    const std::string why = blocked ? fmt::format("{} is not a folder", nearestExisting.string())
+    const bool blocked = !existing.empty() && !std::filesystem::is_directory(existing, ignored);
+    const std::string why = blocked ? fmt::format("{} is not a folder", existing.string())
                                     : (ec ? ec.message() : "not a folder");
     return badInput(fmt::format("{}: cannot create output directory ({})", dir, why));
   }
@@ -112,12 +120,9 @@ Status checkOutputFile(const std::string& path) {
   if (parent.empty()) parent = ".";
   if (!std::filesystem::is_directory(parent, ec)) {
     // A file where a folder of the path should be is not a missing folder: named as what it is.
-    for (std::filesystem::path p = parent; !p.empty(); p = p.parent_path()) {
-      if (std::filesystem::exists(p, ec)) {
-        if (!std::filesystem::is_directory(p, ec)) return badInput(fmt::format("{}: {} is not a folder", path, p.string()));
-        break;
-      }
-      if (p == p.root_path()) break;
+    const std::filesystem::path existing = nearestExisting(parent);
+    if (!existing.empty() && !std::filesystem::is_directory(existing, ec)) {
+      return badInput(fmt::format("{}: {} is not a folder", path, existing.string()));
     }
     return badInput(fmt::format("{}: folder {} does not exist", path, parent.string()));
   }
