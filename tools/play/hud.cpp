@@ -114,12 +114,18 @@ void Hud::drawStatus(const HudInfo& in, int flags) const {
   ImGui::End();
 }
 
+void fitNextWindowToDisplay() {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0.0f, 0.0f), ImVec2(std::max(display.x - 16.0f, 64.0f),
+                                                                 std::max(display.y - 16.0f, 64.0f)));
+}
+
 void Hud::drawKeys(const HudInfo& in, std::span<const Binding> keys) const {
   const ImVec2 size = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(size.x - 8, 8), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
   // A small window cuts the table: it scrolls then, so it takes the mouse (unlike the status window), which also keeps
   // the mouse from reaching the panel's controls and graph tooltips hidden under it.
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0.0f, 0.0f), ImVec2(std::max(size.x - 16.0f, 64.0f), std::max(size.y - 16.0f, 64.0f)));
+  fitNextWindowToDisplay();
   // Nearly opaque: the key map is opened to be read, and it may lie over Mission Control's panel.
   ImGui::SetNextWindowBgAlpha(0.96f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |

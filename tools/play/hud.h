@@ -38,6 +38,10 @@ struct HudInfo {
   bool noticeOk = false;
 };
 
+// Before ImGui::Begin: the window sized to its contents but never past the display's edges (8 px margins), so that in
+// a small window it scrolls instead of running off screen. Mission Control's panels and the key map use it.
+void fitNextWindowToDisplay();
+
 class Hud {
  public:
   // One presented frame: its GPU time (timestamps).

@@ -218,13 +218,6 @@ bool MissionControl::button(const char* control, const std::function<void(const 
 
 namespace {
 void sameLine() { ImGui::SameLine(); }
-// A panel sized to its contents but never past the window's edges (8 px margins): in a small window it scrolls
-// instead of starting off screen.
-void fitNextWindowToDisplay() {
-  const ImVec2 display = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowSizeConstraints(ImVec2(0.0f, 0.0f), ImVec2(std::max(display.x - 16.0f, 64.0f),
-                                                                 std::max(display.y - 16.0f, 64.0f)));
-}
 constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
                                          ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoCollapse;
 }  // namespace
