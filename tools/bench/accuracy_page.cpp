@@ -205,14 +205,14 @@ std::string asFastNote(const std::vector<const AccuracyPoint*>& others, const Ac
   if (others.empty()) return "";
   std::vector<std::string> names;
   std::vector<std::pair<const TimeSpread*, const TimeSpread*>> ties;
+  bool measured = true;  // every tie's spread: "as fast" only then; from single draws the times were not told apart
   for (const AccuracyPoint* p : others) {
     names.push_back(settingWords(*p));
     ties.emplace_back(&p->ms, &chosen.ms);
+    measured = measured && spreadsMeasured(p->ms, chosen.ms);
   }
-  const std::string_view why = tieWords(ties);
-  // "As fast" only where spreads were measured; from single draws, the times were merely not told apart.
-  if (why == "within the spread") return fmt::format("; {} {} as fast {}", inWords(names), names.size() == 1 ? "is" : "are", why);
-  return fmt::format("; {} could not be told apart from it in time ({})", inWords(names), why);
+  if (measured) return fmt::format("; {} {} as fast {}", inWords(names), names.size() == 1 ? "is" : "are", tieWords(ties));
+  return fmt::format("; {} could not be told apart from it in time ({})", inWords(names), tieWords(ties));
 }
 
 // Steps, shadow steps, epsilon: the cheapest setting whose error cannot be seen, against the most accurate and the
