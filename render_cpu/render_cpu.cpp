@@ -20,6 +20,7 @@
 #include <xmmintrin.h>
 #endif
 
+#include "base/text.h"
 #include "cpu_kernel.h"
 
 namespace rad::render_cpu {
@@ -181,7 +182,7 @@ class CpuRenderer final : public frame::Renderer {
  public:
   // The thread count of the latest render (every core until one ran), so that result files name what ran.
   std::string name() const override {
-    return fmt::format("cpu reference (oneTBB, {} thread{})", threads_, threads_ == 1 ? "" : "s");
+    return fmt::format("cpu reference (oneTBB, {})", counted(threads_, "thread"));
   }
   bool timesOnGpu() const override { return false; }
 

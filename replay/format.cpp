@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 
+#include "base/text.h"
 #include "bytes.h"
 #include "chunks.h"
 #include "replay.h"
@@ -214,8 +215,7 @@ class Decoder {
     // A short file is a truncated trace only if it starts as one: a few bytes of text are no trace at all.
     const std::size_t lead = std::min(bytes_.size(), kMagic.size());
     if (bytes_.size() < kHeaderSize && std::equal(kMagic.begin(), kMagic.begin() + lead, bytes_.begin())) {
-      return fail("truncated: {} byte{} {} shorter than the {}-byte trace header", bytes_.size(),
-                  bytes_.size() == 1 ? "" : "s", bytes_.size() == 1 ? "is" : "are", kHeaderSize);
+      return fail("truncated: {}, shorter than the {}-byte trace header", counted(bytes_.size(), "byte"), kHeaderSize);
     }
     if (bytes_.size() < kMagic.size()) return fail(0, "not a Radiance trace (wrong magic bytes)");
     if (!std::equal(kMagic.begin(), kMagic.end(), bytes_.begin())) {

@@ -16,6 +16,7 @@
 #include <iterator>
 #include <optional>
 
+#include "base/text.h"
 #include "internal.h"
 #include "replay/chunks.h"
 
@@ -340,8 +341,8 @@ Result<Report> decodeReport(std::span<const std::uint8_t> b, std::string_view na
     if (b.size() >= kMagic.size() && !std::equal(kMagic.begin(), kMagic.end(), b.begin())) {
       return fail(0, "not a Radiance bug report (wrong magic bytes)");
     }
-    return badInput(fmt::format("{}: truncated: {} byte{} {} shorter than the {}-byte report header", name, b.size(),
-                                b.size() == 1 ? "" : "s", b.size() == 1 ? "is" : "are", kHeaderSize));
+    return badInput(fmt::format("{}: truncated: {}, shorter than the {}-byte report header", name,
+                                counted(b.size(), "byte"), kHeaderSize));
   }
   if (!std::equal(kMagic.begin(), kMagic.end(), b.begin())) {
     if (b[0] == kMagic[0] && b[1] == 'R' && b[2] == 'R' && b[3] == 'P') {
