@@ -185,23 +185,20 @@ TEST(Desync, DamagedKeyframeIsCaught) {
   EXPECT_EQ(r->divergence->what, "keyframe");
   EXPECT_EQ(r->divergence->tick, t.keyframes[1].tick);
   EXPECT_EQ(r->divergence->parts, std::vector<sim::Part>{sim::Part::Paddle});
-  // Written to a file (valid checksums), it is a damaged file for every command, not a state a seek would show.
-  auto read = decodeTrace(encodeTrace(t), "k.rtrace");
-  ASSERT_FALSE(read.ok());
-  EXPECT_NE(read.error().message.find(fmt::format("k.rtrace: keyframe at tick {} is not the state whose hash is recorded",
-                                                  t.keyframes[1].tick)),
-            std::string::npos)
-      << read.error().message;
-  EXPECT_NE(read.error().message.find("(at byte "), std::string::npos) << read.error().message;
-  // A keyframe whose compressed bytes do not decompress likewise, named by the file and the offset.
+  // Written to a file (valid checksums), it is a damaged file for every command, not a state a seek would show; the
+  // message names the file and the offset.
+  const auto refusedWith = [](const Trace& written, const std::string& text) {
+    auto read = decodeTrace(encodeTrace(written), "k.rtrace");
+    ASSERT_FALSE(read.ok());
+    EXPECT_NE(read.error().message.find(text), std::string::npos) << read.error().message;
+    EXPECT_NE(read.error().message.find("(at byte "), std::string::npos) << read.error().message;
+  };
+  refusedWith(t, fmt::format("k.rtrace: keyframe at tick {} is not the state whose hash is recorded", t.keyframes[1].tick));
+  // A keyframe whose compressed bytes do not decompress likewise.
   Trace broken = test::loadTrace("test_manual.rtrace");
   broken.keyframes[0].rawSize += 1;
-  auto unreadable = decodeTrace(encodeTrace(broken), "b.rtrace");
-  ASSERT_FALSE(unreadable.ok());
-  EXPECT_NE(unreadable.error().message.find(fmt::format("b.rtrace: keyframe at tick {} is damaged (bad compressed frame) (at byte",
-                                                        broken.keyframes[0].tick)),
-            std::string::npos)
-      << unreadable.error().message;
+  refusedWith(broken, fmt::format("k.rtrace: keyframe at tick {} is damaged (bad compressed frame) (at byte",
+                                  broken.keyframes[0].tick));
 }
 
 TEST(Diff, FindsFirstDivergentTickAndPart) {
