@@ -216,11 +216,11 @@ std::string describe(const Divergence& d) {
   return fmt::format("first divergence at tick {} ({}): {}", d.tick, d.what, parts);
 }
 
-Result<VerifyReport> verify(const Trace& t) {
+Result<VerifyReport> verify(const Trace& t, std::uint32_t lastTick) {
   VerifyReport report;
   sim::State state = sim::makeInitialState(startOptions(t.meta));
   std::size_t nextKeyframe = 0;
-  for (std::uint32_t i = 0; i < t.meta.ticks; ++i) {
+  for (std::uint32_t i = 0; i < std::min(t.meta.ticks, lastTick); ++i) {
     sim::step(state, t.inputs[i]);
     const sim::StateHash h = sim::hashState(state);
     report.ticksChecked = i + 1;

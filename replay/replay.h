@@ -146,8 +146,9 @@ struct VerifyReport {
   std::optional<Divergence> divergence;
   std::uint64_t finalHash = 0;
 };
-// Re-simulates from tick 0, compares the hash of every tick and the bytes of every keyframe.
-Result<VerifyReport> verify(const Trace& trace);
+// Re-simulates from tick 0, compares the hash of every tick and the bytes of every keyframe, up to `lastTick` (the
+// whole trace unless given: a command that renders up to a tick need not simulate the hours after it).
+Result<VerifyReport> verify(const Trace& trace, std::uint32_t lastTick = kMaxTicks);
 
 // The state after `tick` ticks, starting from the nearest keyframe at or before it.
 Result<sim::State> stateAt(const Trace& trace, std::uint32_t tick);

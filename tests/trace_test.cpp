@@ -170,6 +170,12 @@ TEST(Desync, MutatedInputIsFoundAtItsTickAndPart) {
   EXPECT_EQ(r->divergence->tick, 701u);
   EXPECT_NE(std::find(r->divergence->parts.begin(), r->divergence->parts.end(), sim::Part::Balls),
             r->divergence->parts.end());
+  // Verified only up to a tick before it, the trace replays as recorded that far, and no tick after it is simulated.
+  auto upTo = verify(t, 700);
+  ASSERT_TRUE(upTo.ok());
+  EXPECT_FALSE(upTo->divergence.has_value());
+  EXPECT_EQ(upTo->ticksChecked, 700u);
+  EXPECT_EQ(verify(t, 701)->divergence.value_or(Divergence{}).tick, 701u);
 }
 
 TEST(Desync, DamagedKeyframeIsCaught) {

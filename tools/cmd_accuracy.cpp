@@ -97,11 +97,10 @@ Exit runAccuracy(const AccuracyArgs& a) {
   if (tracePath == "traces/bench_2.rtrace" && !std::filesystem::exists(tracePath)) {
     tracePath = std::string(RADIANCE_SOURCE_TRACES) + "/bench_2.rtrace";
   }
-  auto read = readTraceToRender(tracePath, a.debris);
+  auto read = readTraceToRender(tracePath, a.frames, a.debris);
   if (!read) return report(read.error());
   const replay::Trace& trace = read->trace;
-  auto frames = frame::parseFrames(a.frames, trace.meta.ticks);
-  if (!frames) return report(frames.error());
+  const frame::FrameSet& frames = read->frames;
   auto size = frame::parseSize(a.size);
   if (!size) return report(size.error());
   if (auto s = bench::checkTimingPlan(a.timing); !s) return report(s.error());
@@ -114,12 +113,12 @@ Exit runAccuracy(const AccuracyArgs& a) {
   for (const char* file : {"/accuracy.json", "/accuracy.html"}) {  // a folder in the way fails now, not after the sweep
     if (auto s = checkNotAFolder(a.output + file); !s) return report(s.error());
   }
-  warnIfDesync(read->desync, *frames, tracePath);
+  warnIfDesync(read->desync, tracePath);
 
   bench::AccuracyConfig config;
   config.width = size->width;
   config.height = size->height;
-  config.ticks = frames->ticks;
+  config.ticks = frames.ticks;
   config.timing = a.timing;
   config.knobs = *knobs;
   // The CPU renders strict only; a GPU's everyday mode is fast.

@@ -192,7 +192,7 @@ Exit runRender(const RenderCommandArgs& a) {
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
   if (auto s = checkOutputPaths(a.output, job->frames.ticks, a); !s) return report(s.error());
-  warnIfDesync(job->desync, job->frames, a.render.trace);
+  warnIfDesync(job->desync, a.render.trace);
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t total = job->frames.ticks.size();
@@ -240,12 +240,11 @@ Exit runRender(const RenderCommandArgs& a) {
   const bool failed = !rendered && !stoppedByUser;
 
   const auto& o = job->options;
-  const auto shownDesync = desyncShown(job->desync, job->frames);
   const json summary = {
       {"trace", a.render.trace},
       {"trace_name", job->trace.meta.name},
       {"final_hash", job->trace.hashes.empty() ? std::string() : hex(job->trace.hashes.back().whole)},
-      {"trace_desync", shownDesync ? json(replay::describe(*shownDesync)) : json(nullptr)},
+      {"trace_desync", job->desync ? json(replay::describe(*job->desync)) : json(nullptr)},
       {"backend", (*renderer)->name()},
       {"mode", frame::accuracyName(o.accuracy)},
       {"width", o.width},

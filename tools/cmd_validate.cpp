@@ -38,7 +38,7 @@ bool withinTolerance(const frame::FrameDiff& d, frame::Accuracy mode) {
 Exit runValidate(const ValidateArgs& a) {
   auto job = prepareRenderJob(a.render);
   if (!job) return report(job.error());
-  warnIfDesync(job->desync, job->frames, a.render.trace);  // the renderers still compare: both show the same (this build's) game
+  warnIfDesync(job->desync, a.render.trace);  // the renderers still compare: both show the same (this build's) game
   job->options.diagnostics = true;  // depth, material and steps tell a march divergence from a shading one
   std::optional<OutputDirectory> heatmapsDir;  // removed again if the run fails before writing into it
   if (!a.heatmaps.empty()) {

@@ -74,37 +74,32 @@ Result<render_gpu::GpuOptions> gpuOptions(const std::string& device, const std::
   return options;
 }
 
-Result<TraceToRender> readTraceToRender(const std::string& path, std::uint32_t debrisCap) {
+Result<TraceToRender> readTraceToRender(const std::string& path, const std::string& frames, std::uint32_t debrisCap) {
   auto trace = replay::readTraceFile(path);
   if (!trace) return trace.error();
-  auto verified = replay::verify(*trace);  // a few ms for a whole canonical trace; before a cap re-simulates it
+  auto set = frame::parseFrames(frames, trace->meta.ticks);
+  if (!set) return set.error();
+  // Up to the last frame, and before a cap re-simulates the trace: milliseconds for a canonical trace.
+  auto verified = replay::verify(*trace, set->ticks.empty() ? 0 : set->ticks.back());
   if (!verified) return verified.error();
   if (debrisCap != 0) *trace = replay::withDebrisCap(*trace, debrisCap);
-  return TraceToRender{std::move(*trace), verified->divergence};
+  return TraceToRender{std::move(*trace), std::move(*set), verified->divergence};
 }
 
-std::optional<replay::Divergence> desyncShown(const std::optional<replay::Divergence>& desync, const frame::FrameSet& frames) {
-  if (!desync || frames.ticks.empty() || desync->tick > frames.ticks.back()) return std::nullopt;
-  return desync;
-}
-
-void warnIfDesync(const std::optional<replay::Divergence>& desync, const frame::FrameSet& frames, const std::string& tracePath) {
-  const auto shown = desyncShown(desync, frames);
-  if (!shown) return;
+void warnIfDesync(const std::optional<replay::Divergence>& desync, const std::string& tracePath) {
+  if (!desync) return;
   fmt::print(stderr,
              "warning: {} does not replay as recorded on this build, {}; frames from tick {} on show this build's "
              "game, not the recorder's (`radiance trace verify` tells more)\n",
-             tracePath, replay::describe(*shown), shown->tick);
+             tracePath, replay::describe(*desync), desync->tick);
 }
 
 Result<RenderJob> prepareRenderJob(const RenderArgs& a) {
-  auto read = readTraceToRender(a.trace, a.debrisCap);
+  auto read = readTraceToRender(a.trace, a.frames, a.debrisCap);
   if (!read) return read.error();
-  auto frames = frame::parseFrames(a.frames, read->trace.meta.ticks);
-  if (!frames) return frames.error();
   auto size = frame::parseSize(a.size);
   if (!size) return size.error();
-  RenderJob job{std::move(read->trace), std::move(*frames), {}, read->desync};
+  RenderJob job{std::move(read->trace), std::move(read->frames), {}, read->desync};
   frame::RenderOptions& o = job.options;
   o.width = size->width;
   o.height = size->height;

@@ -41,23 +41,23 @@ void addBackendOptions(CLI::App* cmd, RenderArgs& args);  // --backend, --device
 void addThreadsOption(CLI::App* cmd, unsigned& threads, const std::string& what);
 void addWorkgroupOption(CLI::App* cmd, std::string& workgroup);
 
-// A trace to render: as read (with --debris-cap's re-simulation), and where it stops replaying as recorded on this
-// build. Its frames still render, but they show this build's game up to the next keyframe and the recorded one after
-// it: not what the recorder saw.
+// A trace to render and its frames (`--frames`): the trace as read (with --debris-cap's re-simulation), and where,
+// at or before the last frame, it stops replaying as recorded on this build (verified up to that frame alone). The
+// frames still render, but from there on they show this build's game: not what the recorder saw.
 struct TraceToRender {
   replay::Trace trace;
+  frame::FrameSet frames;
   std::optional<replay::Divergence> desync;
 };
-Result<TraceToRender> readTraceToRender(const std::string& path, std::uint32_t debrisCap);
-// The desync when a frame lies at or after it, else nothing; warnIfDesync says so on stderr.
-std::optional<replay::Divergence> desyncShown(const std::optional<replay::Divergence>& desync, const frame::FrameSet& frames);
-void warnIfDesync(const std::optional<replay::Divergence>& desync, const frame::FrameSet& frames, const std::string& tracePath);
+Result<TraceToRender> readTraceToRender(const std::string& path, const std::string& frames, std::uint32_t debrisCap);
+// A warning on stderr when a frame lies at or after a desync; nothing otherwise.
+void warnIfDesync(const std::optional<replay::Divergence>& desync, const std::string& tracePath);
 
 struct RenderJob {
   replay::Trace trace;
   frame::FrameSet frames;
   frame::RenderOptions options;
-  std::optional<replay::Divergence> desync;
+  std::optional<replay::Divergence> desync;  // at or before the last frame
 };
 Result<RenderJob> prepareRenderJob(const RenderArgs& args);
 
