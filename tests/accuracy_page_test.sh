@@ -74,9 +74,19 @@ check_page() {
   [ "$(stat -c %s "$out/$name.png")" -gt 20000 ] || fail "$name: the screenshot is blank"
   echo "$name: $charts charts with a size, $pictures pictures, fits $width px, no script error; screenshot $out/$name.png"
 }
-# The sweep's page: the summary, error and time for steps, time for debris and effects; the reference, the knee and
-# the next cheaper setting with their differences.
-check_page "$out/sweep/accuracy.html" sweep 5 5 1280
+# The sweep's page: the summary, error and time for steps, time for debris and effects; the reference, then the knee
+# and the next cheaper setting, each with its difference, where the sweep has them. Which settings those are rests on
+# measured times (under load the knee can be the cheapest point of the frontier, leaving no next cheaper), so the
+# count comes from the sweep's JSON: 1 + 2 per one it names.
+named() { tr -d ' \n' <"$json" | grep -o "\"$1\":[0-9][0-9]*" >/dev/null && echo 2 || echo 0; }
+sweep_pictures=$((1 + $(named knee) + $(named next_cheaper)))
+check_page "$out/sweep/accuracy.html" sweep 5 "$sweep_pictures" 1280
+case $sweep_pictures in
+  5) heading='The reference, the knee, and the next cheaper setting' ;;
+  3) heading='The reference and the knee (no cheaper setting on the frontier)' ;;
+  *) heading='The reference (' ;;
+esac
+grep -qF "<h2>$heading" "$out/sweep.dom" || fail "sweep: the pictures' heading should be '$heading'"
 for width in 1280 420; do check_page "$out/fixture.html" "fixture_$width" 9 5 "$width"; done
 
 # What the charts drew, from the made-up sweep whose answers are known (tests/accuracy_fixture.h).

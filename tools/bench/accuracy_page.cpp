@@ -697,6 +697,13 @@ std::string picturesHtml(const AccuracyReport& r, std::span<const std::string> p
   return out.empty() ? out : "<div class=\"pictures\">\n" + out + "</div>\n";
 }
 
+// Says which pictures follow: the knee and the next cheaper setting are shown only where the frontier has them.
+std::string picturesTitle(const AccuracySummary& s) {
+  if (s.knee && s.nextCheaper) return "The reference, the knee, and the next cheaper setting";
+  if (s.knee) return "The reference and the knee (no cheaper setting on the frontier)";
+  return "The reference";
+}
+
 bool everySpreadMeasured(const AccuracyReport& r) {
   return std::all_of(r.points.begin(), r.points.end(),
                      [](const AccuracyPoint& p) { return spreadsMeasured(p.ms, p.ms); });
@@ -776,7 +783,7 @@ std::string accuracyHtml(const AccuracyReport& r, std::span<const std::string> p
             "<div class=\"chart\"><canvas data-chart=\"summary\"></canvas></div>\n";
   }
   const std::string pictures = picturesHtml(r, pngBase64);
-  if (!pictures.empty()) page += "<h2>The reference, the knee, and the next cheaper setting (click for full size)</h2>\n" + pictures;
+  if (!pictures.empty()) page += fmt::format("<h2>{} (click for full size)</h2>\n", picturesTitle(s)) + pictures;
   page += knobSections(r, s);
   page += "<h2>Every setting</h2>\n" + settingsTable(r, s) + "</main>\n<div id=\"zoom\" hidden><img alt=\"full size\"></div>\n";
   page += "<script id=\"accuracy-data\" type=\"application/json\">" + html::scriptJson(reportObject(r).dump()) + "</script>\n";
