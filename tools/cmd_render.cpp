@@ -133,7 +133,8 @@ Status writeFrameFiles(const std::string& dir, const frame::Frame& f, const Rend
 
 constexpr const char* kStageTimesNote =
     "stage ms: differences between renders of the frame with the render kernel truncated after each stage (the "
-    "fastest of --profile-repeats renders each; the last stage's kernel is the whole one), not in-kernel timestamps. "
+    "fastest of --profile-repeats renders each; the last stage's kernel is the whole one), not in-kernel timestamps, "
+    "so a small stage can come out negative (the timer noise of two renders; more --profile-repeats narrow it). "
     "Counts are exact; objects = bricks + debris + balls tested";
 
 std::uint64_t objectsTested(const frame::StageWork& w) {
