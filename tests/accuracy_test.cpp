@@ -178,6 +178,54 @@ TEST(AccuracySummary, InvisibleSettingsAsFastAsTheChosenOneAreNamed) {
   EXPECT_NE(page.find("; 1024 steps is as fast within the spread.</li>"), std::string::npos);
 }
 
+TEST(AccuracySummary, TheKneeIsTheDefaultWhereADearerSettingTiesIt) {
+  AccuracyReport r = test::syntheticSweep();
+  for (AccuracyPoint& p : r.points) {
+    if (p.label == "steps 48") p.error.displayP99Levels = 5;   // out of the running: its error shows
+    if (p.label == "steps 1024") p.ms = spreadOf({185, 190, 200});  // a hair under the defaults' 195-198, inside their spread
+  }
+  AccuracySummary s = summarizeAccuracy(r);
+  // 1024 steps now beats every default on the medians and is the frontier's first invisible setting; but its time
+  // cannot be told from theirs, so the knee is the defaults' fastest median (epsilon 0.001, 195 ms), as the knob's
+  // verdict keeps 72 steps; the next cheaper is the frontier's dearest visible setting under it.
+  EXPECT_EQ(labelsOf(r, s.frontier), (std::vector<std::string>{"steps 8", "steps 32", "steps 48", "steps 1024", "strict"}));
+  ASSERT_TRUE(s.knee.has_value());
+  EXPECT_EQ(r.points[*s.knee].label, "epsilon 0.001");
+  ASSERT_TRUE(s.nextCheaper.has_value());
+  EXPECT_EQ(r.points[*s.nextCheaper].label, "steps 48");
+  EXPECT_EQ(knob(s, "steps").verdict.rfind("ray steps: 72 steps is within", 0), 0u) << knob(s, "steps").verdict;
+  const std::string page = accuracyHtml(r, {});
+  EXPECT_NE(page.find("The cheapest setting measured whose error you cannot see: epsilon 0.001 (the default)</b>"),
+            std::string::npos);
+  EXPECT_NE(page.find("1024 steps"), std::string::npos);
+  // Measurably faster, 1024 steps is the knee again: a dearer setting that is truly cheaper is named.
+  for (AccuracyPoint& p : r.points) {
+    if (p.label == "steps 1024") p.ms = spreadOf({170, 175, 180});
+  }
+  s = summarizeAccuracy(r);
+  ASSERT_TRUE(s.knee.has_value());
+  EXPECT_EQ(r.points[*s.knee].label, "steps 1024");
+  // From one round nothing is told apart: the knee is the defaults', never a draw of the noise.
+  for (AccuracyPoint& p : r.points) p.ms = spreadOf({p.ms.median});
+  s = summarizeAccuracy(r);
+  ASSERT_TRUE(s.knee.has_value());
+  EXPECT_TRUE(r.points[*s.knee].isDefault) << r.points[*s.knee].label;
+}
+
+TEST(AccuracySummary, AKnobStoppedPartWayHasNoVerdict) {
+  AccuracyReport r = test::syntheticSweep();
+  r.complete = false;
+  for (KnobTiming& t : r.timings) {
+    if (t.knob == "steps") t = {"steps", 1, "stopped"};  // Ctrl-C during the steps' first round
+  }
+  const AccuracySummary s = summarizeAccuracy(r);
+  EXPECT_EQ(knob(s, "steps").verdict,
+            "ray steps: stopped early, with 6 settings timed; no verdict from part of a knob (the table has what was "
+            "measured)");
+  EXPECT_EQ(knob(s, "epsilon").verdict.rfind("hit epsilon: epsilon 0.001 is the cheapest invisible", 0), 0u)
+      << knob(s, "epsilon").verdict;
+}
+
 TEST(AccuracySummary, EffectsThatChangeTheImageAreNamed) {
   AccuracyReport r = test::syntheticSweep();
   r.points[r.points.size() - 2].error.psnr = 48.0;  // effects needed differing from effects all would be a bug

@@ -75,6 +75,32 @@ std::optional<std::size_t> cheapestInvisible(const std::vector<AccuracyPoint>& p
   return best;
 }
 
+// The cheapest frontier setting whose error cannot be seen; but, as in each knob's verdict, an invisible default
+// whose time cannot be told from that one's where there is one (the fastest such by its median): which of two tied
+// settings is on the frontier is a draw of the noise, and the headline must not name a dearer setting, or another
+// one than its knob's verdict does, on it.
+std::optional<std::size_t> frontierKnee(const std::vector<AccuracyPoint>& points, const std::vector<std::size_t>& frontier) {
+  const auto first = std::find_if(frontier.begin(), frontier.end(), [&](std::size_t i) { return invisible(points[i].error); });
+  if (first == frontier.end()) return std::nullopt;
+  std::optional<std::size_t> byDefault;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const AccuracyPoint& p = points[i];
+    if (!p.isDefault || !againstReference(p) || !invisible(p.error) || !indistinguishable(p.ms, points[*first].ms)) continue;
+    if (!byDefault || p.ms.median < points[*byDefault].ms.median) byDefault = i;
+  }
+  return byDefault ? byDefault : *first;
+}
+
+// The frontier setting just cheaper than the knee whose error shows.
+std::optional<std::size_t> nextCheaperThan(const std::vector<AccuracyPoint>& points, const std::vector<std::size_t>& frontier,
+                                           std::size_t knee) {
+  std::optional<std::size_t> out;
+  for (std::size_t i : frontier) {
+    if (points[i].ms.median < points[knee].ms.median && !invisible(points[i].error)) out = i;
+  }
+  return out;
+}
+
 std::string knobVerdict(const AccuracyReport& r, const KnobSummary& k);
 
 }  // namespace
@@ -82,12 +108,8 @@ std::string knobVerdict(const AccuracyReport& r, const KnobSummary& k);
 AccuracySummary summarizeAccuracy(const AccuracyReport& r) {
   AccuracySummary s;
   s.frontier = paretoFrontier(r.points);
-  const auto knee = std::find_if(s.frontier.begin(), s.frontier.end(),
-                                 [&](std::size_t i) { return invisible(r.points[i].error); });
-  if (knee != s.frontier.end()) {
-    s.knee = *knee;
-    if (knee != s.frontier.begin()) s.nextCheaper = *(knee - 1);
-  }
+  s.knee = frontierKnee(r.points, s.frontier);
+  if (s.knee) s.nextCheaper = nextCheaperThan(r.points, s.frontier, *s.knee);
   for (const std::string& knob : r.config.knobs) {
     KnobSummary k;
     k.knob = knob;
@@ -319,8 +341,18 @@ std::string effectsVerdict(const AccuracyReport& r, const KnobSummary& k) {
                      full->ms.median / all->ms.median, images);
 }
 
+// A knob whose timing was stopped (Ctrl-C) has some of its settings, in fewer rounds than asked: no verdict.
+bool stoppedEarly(const AccuracyReport& r, const std::string& knob) {
+  return std::any_of(r.timings.begin(), r.timings.end(),
+                     [&](const KnobTiming& t) { return t.knob == knob && t.stoppedBy == "stopped"; });
+}
+
 std::string knobVerdict(const AccuracyReport& r, const KnobSummary& k) {
   if (k.order.empty()) return knobName(k.knob) + ": nothing measured (stopped early)";
+  if (stoppedEarly(r, k.knob)) {
+    return fmt::format("{}: stopped early, with {} timed; no verdict from part of a knob (the table has what was "
+                       "measured)", knobName(k.knob), counted(k.order.size(), "setting"));
+  }
   if (k.knob == "mode") return modeVerdict(r, k);
   if (k.knob == "debris") return debrisVerdict(r, k);
   if (k.knob == "effects") return effectsVerdict(r, k);
@@ -715,9 +747,9 @@ std::string answer(const AccuracyReport& r, const AccuracySummary& s) {
     const AccuracyPoint& k = r.points[*s.knee];
     std::vector<std::size_t> every(r.points.size());
     std::iota(every.begin(), every.end(), std::size_t{0});
-    out += fmt::format("<li><b>The cheapest setting measured whose error you cannot see: {}</b> ({} a frame, mean error "
+    out += fmt::format("<li><b>The cheapest setting measured whose error you cannot see: {}{}</b> ({} a frame, mean error "
                        "{} levels, {} of pixels off by more than one level){}{}.</li>\n",
-                       escapeHtml(k.label), msText(k.ms.median), levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
+                       escapeHtml(k.label), k.isDefault ? " (the default)" : "", msText(k.ms.median), levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
                        s.nextCheaper ? fmt::format("; the next cheaper on the frontier, {}, shows", escapeHtml(r.points[*s.nextCheaper].label))
                                      : std::string(),
                        escapeHtml(asFastNote(asFastAndInvisible(r, every, k), k)));
