@@ -89,6 +89,17 @@ done
 grep -q "damaged Mission Control config" upper.log && fail "config names in upper case read as damaged: $(cat upper.log)"
 grep -q "damaged 'bench' of the Mission Control config unknown.json (effects some)" unknown.log ||
   fail "an unknown bench effects in the config: $(cat unknown.log)"
+# A damaged file is never lost to the defaults the session saves: it is kept beside them as .damaged (whole or in
+# part damaged), and the message is the parser's, not its exception's name.
+printf 'not json{' >whole.json
+timeout 120 "$radiance" play --headless --presenter ring --size 16x8 --quit-after-ticks 2 --config whole.json >whole.log 2>&1 ||
+  fail "config whole: $(tail -2 whole.log)"
+grep -q "damaged Mission Control config whole.json (parse error at line 1" whole.log || fail "a damaged config: $(cat whole.log)"
+grep -q "json.exception" whole.log unknown.log && fail "the warning names the parser's exception: $(cat whole.log unknown.log)"
+grep -q "kept as whole.json.damaged" whole.log || fail "a damaged config is not said to be kept: $(cat whole.log)"
+[ "$(cat whole.json.damaged)" = 'not json{' ] || fail "the damaged config was not kept as it was"
+[ "$(cat unknown.json.damaged)" = '{"bench": {"effects": "some"}}' ] || fail "a config damaged in part was not kept as it was"
+python3 -c 'import json; json.load(open("whole.json"))["bench"]' || fail "no fresh config was written: $(cat whole.json)"
 # A bad part costs that part alone: the bench settings' bad size does not take the saved VSync with it.
 echo '{"vsync": "triple", "bench": {"preset": "custom", "size": "9999x9999"}}' >part.json
 timeout 120 "$radiance" play --headless --presenter ring --size 16x8 --quit-after-ticks 2 --config part.json >part.log 2>&1 ||

@@ -88,6 +88,7 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
     o.configPath = a.config.empty() ? play::defaultConfigPath() : a.config;
     const play::McConfig c = play::readConfig(o.configPath);
     o.panel = c.panel;
+    o.configDamaged = c.damaged;
     o.benchChoice = c.bench;
     if (a.vsync.empty() && c.vsync) o.vsync = *c.vsync;
     if (!a.vsync.empty()) o.savedVsync = c.vsync.value_or(play::SessionOptions{}.vsync);

@@ -76,6 +76,20 @@ std::string defaultConfigPath() {
   return dir + "/radiance/mission_control.json";
 }
 
+namespace {
+
+// nlohmann's messages start with their own id ("[json.exception.parse_error.101] parse error at line 1, ..."): the
+// user is told the rest.
+std::string whyDamaged(const std::exception& e) {
+  const std::string what = e.what();
+  const std::size_t end = what.find("] ");
+  return what.starts_with("[json.exception.") && end != std::string::npos ? what.substr(end + 2) : what;
+}
+
+constexpr const char* kKeptAside = "it will be kept as %s.damaged when this session saves its settings";
+
+}  // namespace
+
 McConfig readConfig(const std::string& path) {
   McConfig c;
   if (path.empty() || !std::filesystem::exists(path)) return c;
@@ -86,7 +100,10 @@ McConfig readConfig(const std::string& path) {
     if (!j.is_object()) throw std::runtime_error("not a JSON object");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "radiance: play: warning: ignoring the damaged Mission Control config %s (%s); using the "
-                 "defaults\n", path.c_str(), e.what());
+                 "defaults; ", path.c_str(), whyDamaged(e).c_str());
+    std::fprintf(stderr, kKeptAside, path.c_str());
+    std::fprintf(stderr, "\n");
+    c.damaged = true;
     return c;
   }
   // Each part on its own: a bad value costs its part (the defaults there), not the window or the other settings.
@@ -96,7 +113,10 @@ McConfig readConfig(const std::string& path) {
       read();
     } catch (const std::exception& e) {
       std::fprintf(stderr, "radiance: play: warning: ignoring the damaged '%s' of the Mission Control config %s (%s); "
-                   "using its defaults\n", name, path.c_str(), e.what());
+                   "using its defaults; ", name, path.c_str(), whyDamaged(e).c_str());
+      std::fprintf(stderr, kKeptAside, path.c_str());
+      std::fprintf(stderr, "\n");
+      r.damaged = true;
     }
   };
   part("panel", [&] { r.panel = j.value("panel", true); });
@@ -150,6 +170,14 @@ Status writeConfig(const std::string& path, const McConfig& c) {
                 {"vsync", std::string(vsyncName(c.bench.vsync))}, {"runs", c.bench.multi ? 4 : 1}};
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  if (c.damaged && std::filesystem::exists(path, ec)) {
+    const std::string aside = path + ".damaged";
+    std::filesystem::rename(path, aside, ec);
+    if (ec) return environmentError(fmt::format("the damaged Mission Control config {} could not be kept as {} ({}); "
+                                                "it was left as it is and the settings were not saved", path, aside,
+                                                ec.message()));
+    std::fprintf(stderr, "radiance: play: the damaged Mission Control config is kept as %s\n", aside.c_str());
+  }
   return cli::writeTextFile(path, j.dump(2) + "\n");
 }
 

@@ -61,8 +61,11 @@ struct McConfig {
   std::optional<std::uint32_t> windowWidth, windowHeight;
   std::optional<Vsync> vsync;
   BenchChoice bench;
+  // Read from a file that was damaged, whole or in part: writing keeps that file as PATH.damaged, so that what the
+  // user wrote by hand is never lost to the defaults.
+  bool damaged = false;
 };
-// A damaged file: the defaults, and a warning on stderr.
+// A damaged file: the defaults (for the part, or the whole), and a warning on stderr.
 McConfig readConfig(const std::string& path);
 Status writeConfig(const std::string& path, const McConfig& c);
 

@@ -407,6 +407,7 @@ Exit runSession(SessionOptions& o) {
              frames ? recordMs / static_cast<double>(frames) : 0.0, frames ? waitMs / static_cast<double>(frames) : 0.0, p.validationMessages() + (*renderer)->validationMessages());
   if (!o.configPath.empty() && live != nullptr) {
     McConfig cfg;
+    cfg.damaged = o.configDamaged;
     // --no-hud hides the panel for this run only (scripted screenshots): the saved choice stays the user's.
     cfg.panel = o.hud ? mc.panelShown() : o.panel;
     cfg.vsync = p.state().requested;

@@ -45,6 +45,7 @@ struct SessionOptions {
   bool panel = true;                     // shown at start (Tab toggles; --no-hud hides it with the HUD)
   std::string uiLayoutPath;              // --ui-layout: control rectangles as JSON, rewritten when they change
   std::string configPath;                // Mission Control's own state (empty: none kept)
+  bool configDamaged = false;            // read damaged: the file is kept as .damaged when the state is written
   std::string benchOutput;               // where the window's benchmark writes its three files
   std::string benchTraces = "traces";
   BenchChoice benchChoice;               // the dialog's last settings (from the config file)
