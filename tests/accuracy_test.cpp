@@ -162,6 +162,12 @@ TEST(AccuracySummary, OneRoundTellsNothingApartAndSaysSo) {
   EXPECT_NE(accuracyHtml(r, {}).find("could not be told apart from it in time (with too few rounds to tell apart)"),
             std::string::npos);
   EXPECT_EQ(accuracyHtml(test::syntheticSweep(), {}).find("fewer than 3 rounds"), std::string::npos);
+  // The table compares with the default by the medians' ratio, marked, never as "within spread", and shows no IQR.
+  const std::string page = accuracyHtml(r, {});
+  EXPECT_EQ(page.find("within spread"), std::string::npos);
+  EXPECT_NE(page.find("<td>51 % (too few rounds to compare)</td>"), std::string::npos);  // steps 8: 100 against 198 ms
+  EXPECT_EQ(page.find("<td>0.0 %</td>"), std::string::npos);
+  EXPECT_NE(accuracyHtml(test::syntheticSweep(), {}).find("&asymp; (within spread)"), std::string::npos);
 }
 
 TEST(AccuracySummary, InvisibleSettingsAsFastAsTheChosenOneAreNamed) {

@@ -657,11 +657,15 @@ std::string knobTitle(const std::string& knob) {
   return knobName(knob) + ": error and time by setting";
 }
 
-// "72 %" of the default's median, "≈" where the two cannot be told apart, "default" for the default itself.
+// "72 %" of the default's median, "≈" where the two cannot be told apart (within the spread, or from too few rounds
+// to tell: then the ratio of the medians, marked as unmeasured), "default" for the default itself.
 std::string againstDefault(const AccuracyReport& r, const KnobSummary& k, const AccuracyPoint& p) {
   if (!k.defaultPoint) return "";
   const AccuracyPoint& def = r.points[*k.defaultPoint];
   if (&p == &def) return "default";
+  if (!spreadsMeasured(p.ms, def.ms)) {
+    return fmt::format("{:.0f} % (too few rounds to compare)", 100.0 * p.ms.median / def.ms.median);
+  }
   if (indistinguishable(p.ms, def.ms)) return "&asymp; (within spread)";
   return fmt::format("{:.0f} %", 100.0 * p.ms.median / def.ms.median);
 }
@@ -671,8 +675,11 @@ std::string msCell(double ms) { return ms >= 100.0 ? fmt::format("{:.0f}", ms) :
 
 std::string tableRow(const AccuracyReport& r, const KnobSummary& k, const AccuracyPoint& p) {
   const TimeSpread& t = p.ms;
-  const std::string times = fmt::format("<td>{}</td><td>{}&ndash;{}</td><td>{:.1f} %</td><td>{}</td>", msCell(t.median),
-                                        msCell(t.min), msCell(t.max), 100.0 * t.spread(), againstDefault(r, k, p));
+  // One or two rounds have no spread to speak of: their IQR is shown as not measured, not as 0 %.
+  const std::string spread = t.ms.size() < limits::kAccuracySpreadRounds ? std::string("&ndash;")
+                                                                          : fmt::format("{:.1f} %", 100.0 * t.spread());
+  const std::string times = fmt::format("<td>{}</td><td>{}&ndash;{}</td><td>{}</td><td>{}</td>", msCell(t.median),
+                                        msCell(t.min), msCell(t.max), spread, againstDefault(r, k, p));
   const std::string name = fmt::format("<th>{}{}</th>", escapeHtml(p.label), p.isDefault ? " <span class=\"tag\">default</span>" : "");
   if (p.costOnly) return fmt::format("<tr>{}{}<td colspan=\"7\" class=\"note\">cost only (a different scene)</td></tr>\n", name, times);
   const ImageError& e = p.error;
@@ -693,7 +700,7 @@ std::string settingsTable(const AccuracyReport& r, const AccuracySummary& s) {
   }
   return "<div class=\"scroll\"><table><thead><tr><th>setting</th><th>ms/frame (median)</th><th>min&ndash;max</th>"
          "<th>IQR / median</th><th>against the default</th><th>HDR mean |e|</th><th>display mean</th>"
-         "<th>P99</th><th>max</th><th>&gt; 1 level</th><th>PSNR (dB)</th><th>to the eye</th></tr></thead><tbody>\n" +
+         "<th>P99</th><th>max</th><th>&gt; 1 level</th><th>PSNR, display (dB)</th><th>to the eye</th></tr></thead><tbody>\n" +
          rows + "</tbody></table></div>\n";
 }
 
