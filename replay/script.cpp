@@ -71,8 +71,8 @@ Result<Script> parseScript(std::string_view text, std::string_view name, std::ui
   Script script;
   script.inputs.assign(ticks, sim::Input{});
   std::size_t lineNo = 0;
-  // A UTF-8 byte-order mark, which some editors write at the start of a text file, is no part of the first line.
-  std::size_t pos = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
+  text = withoutByteOrderMark(text);
+  std::size_t pos = 0;
   while (pos <= text.size()) {
     const std::size_t eol = std::min(text.find('\n', pos), text.size());
     std::string_view line = text.substr(pos, eol - pos);

@@ -284,6 +284,16 @@ TEST(TelemetryCsv, ReadsTheSpecColumnsInAnyOrder) {
   EXPECT_EQ((*s)[0].run, 1u);  // no run column: one run
 }
 
+TEST(TelemetryCsv, SkipsAByteOrderMark) {
+  // As a spreadsheet's "CSV UTF-8" writes it: the mark is no part of the first column's name.
+  auto s = parseTelemetryCsv("\xEF\xBB\xBFtime_s,fps,bricks,debris,balls\n0.1,10,80,0,1\n");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  ASSERT_EQ(s->size(), 1u);
+  EXPECT_DOUBLE_EQ((*s)[0].timeS, 0.1);
+  // Only at the very start: one before a later column's name still leaves that column missing.
+  EXPECT_FALSE(parseTelemetryCsv("time_s,fps,bricks,debris,\xEF\xBB\xBF" "balls\n0.1,10,80,0,1\n").ok());
+}
+
 TEST(TelemetryCsv, TakesTheLargestCountsAGameHolds) {
   auto s = parseTelemetryCsv("time_s,fps,bricks,debris,balls\n0.1,10,80,8192,12\n0.2,10,0,0,0\n");
   ASSERT_TRUE(s.ok()) << s.error().message;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "bench.h"
+#include "base/text.h"
 
 namespace rad::bench {
 namespace {
@@ -73,6 +74,7 @@ Result<std::vector<Sample>> parseTelemetryCsv(std::string_view text) {
   std::vector<Sample> samples;
   std::optional<Columns> columns;
   std::size_t lineNumber = 0;
+  text = withoutByteOrderMark(text);  // as a spreadsheet saving "CSV UTF-8" writes it
   while (!text.empty()) {
     const std::size_t newline = text.find('\n');
     const std::string_view line = trim(text.substr(0, newline));
