@@ -74,6 +74,11 @@ set +e
 "$radiance" play --headless --no-config --config c.json --quit-after-ticks 5 >log 2>&1; rc=$?
 set -e
 [ $rc -eq 2 ] && grep -q "excludes" log || fail "--no-config with --config: exit $rc ($(cat log))"
+set +e
+"$radiance" play --headless --no-config --size 16x8 --quit-after-ticks 5 --ui-layout nowhere/ui.json >log 2>&1; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q -- "--ui-layout: nowhere/ui.json: folder nowhere does not exist" log ||
+  fail "an unwritable --ui-layout: exit $rc ($(cat log))"
 [ "$(ls | sort | tr '\n' ' ')" = "damaged.rtrace log ok.rtrace " ] || fail "bad input wrote files: $(ls)"
 # Watching headless, nobody can press Q: it ends with the trace (120 ticks, 2 s of game time).
 timeout 60 "$radiance" play --trace ok.rtrace --headless --size 16x8 >log 2>&1 || fail "headless watch did not end by itself: $(tail -2 log)"

@@ -198,6 +198,11 @@ Exit runSession(SessionOptions& o) {
   for (const auto& [tick, path] : o.screenshots) {
     if (auto s = cli::checkOutputFile(path); !s) return cli::report(s.error());
   }
+  if (!o.uiLayoutPath.empty()) {
+    if (auto s = cli::checkOutputFile(o.uiLayoutPath); !s) {
+      return cli::report(badInput(fmt::format("--ui-layout: {}", s.error().message)));
+    }
+  }
 
   cli::InterruptWatch interrupt;
   auto renderer = render_gpu::makeGpuRenderer(render_gpu::GpuOptions{o.device, {}});
