@@ -82,7 +82,11 @@ echo "Ctrl-C delivered twice: exit 1, incomplete result; a second Ctrl-C: exit $
 "$radiance" score --telemetry "$out/known.csv" --size 854x480 --json --html "$out/known.html" >"$out/known.json"
 outliers=$(tr -d ' \n' <"$out/known.json" | grep -o '"outliers":\[[0-9,]*\]')
 [ "$outliers" = '"outliers":[12,32,33,34,85]' ] || fail "known outliers: expected rows 12, 32-34 and 85, got $outliers"
-echo "known telemetry: outliers $outliers"
+# Re-scored telemetry carries no verification: the page says so in a neutral colour, neither verified's nor failed's.
+grep -q '<div class="unverified">re-scored telemetry: verification is not part of the file' "$out/known.html" ||
+  fail "the re-scored page does not mark its verification as absent: $(grep -o 'class="[a-z]*">re-scored[^<]*' "$out/known.html")"
+grep -q '<div class="ok">verified' "$html" || fail "the benchmark's page does not mark its verification as passed"
+echo "known telemetry: outliers $outliers; verification absent, marked neutrally"
 
 # ---- 3. the reports in Chromium ----------------------------------------------------------------------------------
 check_report() {

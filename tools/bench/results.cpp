@@ -166,7 +166,7 @@ h2{font-size:16px;margin:28px 0 8px;color:#b9c2ff}
 .score .l{color:#9aa3d6;text-transform:uppercase;font-size:12px;letter-spacing:.12em}
 .cfg{flex:1;display:grid;grid-template-columns:repeat(auto-fill,minmax(260px,1fr));gap:4px 18px;align-content:start}
 .cfg div span{color:#8088b8}
-.ok{color:#6cff9e}.bad{color:#ff6b6b}
+.ok{color:#6cff9e}.bad{color:#ff6b6b}.unverified{color:#c9cbe0}
 .warn{background:#3a2a10;border:1px solid #a8781e;color:#ffd48a;border-radius:6px;padding:8px 12px;margin:10px 0}
 table{border-collapse:collapse;width:100%;font-variant-numeric:tabular-nums}
 th,td{padding:5px 8px;border-bottom:1px solid #23284a;text-align:right}
@@ -324,7 +324,7 @@ std::string reportHtml(const BenchResult& r) {
                       "<div class=\"l\">cleaned avg {} FPS · stability {}</div><div class=\"{}\">{}</div></div>"
                       "<div class=\"cfg\">{}</div></div>\n",
                       r.complete ? "" : " (incomplete)", num(r.scored.overall.score, 0),
-                      num(r.scored.overall.cleanedAvgFps, 2), escapeHtml(stabilityText(r.scored)), r.verified() || r.rescored ? "ok" : "bad",
+                      num(r.scored.overall.cleanedAvgFps, 2), escapeHtml(stabilityText(r.scored)), r.rescored ? "unverified" : r.verified() ? "ok" : "bad",
                       escapeHtml(verificationText(r) + referenceText(r)), config);
   page += warningsHtml;
   page += "<h2>Statistics</h2>\n<table><thead><tr><th></th><th>samples</th><th>avg FPS</th><th>median</th><th>min</th>"
