@@ -99,7 +99,7 @@ TEST(Report, TrimmedTraceVerifiesAndKeepsOnlyWhatPrecedesTheLastFrame) {
 TEST(Report, RoundTripsFieldForField) {
   report::CreateOptions o = smallOptions({10, 30});
   o.backend = "gpu";  // a device block belongs to a GPU's report (the frames are still the CPU's)
-  o.device = report::Device{"dev", "cpu", "drv", "info", "1.3", "0x1", "00ff", 1, 2, true, false, true, true, false};
+  o.device = report::Device{"dev", "cpu", "drv", "info", "1.3", "0x1", "000102030405060708090a0b0c0d0eff", 1, 2, true, false, true, true, false};
   o.options.steps = 48;
   o.options.hitEpsilon = 0.0007f;
   const report::Report r = makeReport(o, /*withReference=*/true);
@@ -203,6 +203,15 @@ TEST(Report, ForeignFilesNewerVersionsAndNonsenseBehindValidChecksums) {
   report::Report r = good;
   r.options.width = 0;
   refused(r, "'width' = 0");
+  r = good;  // a device's UUID is what `radiance devices` prints: 32 lower-case hex digits, and nothing else
+  r.backend = "gpu";  // a device block belongs to a GPU's report
+  r.device = report::Device{};
+  r.device->uuid = "0123456789abcdef0123456789abcdef";
+  EXPECT_TRUE(report::decodeReport(report::encodeReport(r), "uuid").ok());
+  for (const char* uuid : {"xyz", "", "0123456789ABCDEF0123456789ABCDEF", "0123456789abcdef0123456789abcde"}) {
+    r.device->uuid = uuid;
+    refused(r, "manifest field 'uuid' is not a device UUID (32 hex digits)");
+  }
   r = good;
   r.frames[0].tick = 900;
   refused(r, "past the embedded trace");
@@ -224,7 +233,7 @@ TEST(Report, ForeignFilesNewerVersionsAndNonsenseBehindValidChecksums) {
   refused(r, "frame at tick 5: the image does not match its display_hash");
   // A device block exactly where a GPU rendered the frames.
   r = good;
-  r.device = report::Device{"dev", "cpu", "drv", "info", "1.3", "0x1", "00ff", 1, 2, true, false, true, true, false};
+  r.device = report::Device{"dev", "cpu", "drv", "info", "1.3", "0x1", "000102030405060708090a0b0c0d0eff", 1, 2, true, false, true, true, false};
   refused(r, "back end 'cpu' with a GPU device");
   r.device.reset();
   r.backend = "gpu";

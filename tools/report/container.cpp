@@ -105,12 +105,22 @@ class Fields {
   Status hash(const json& o, const char* key, std::uint64_t& out) const {
     std::string s;
     if (auto st = string(o, key, s); !st) return st;
-    if (s.size() != 18 || s[0] != '0' || s[1] != 'x' ||
-        !std::all_of(s.begin() + 2, s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); })) {
+    if (s.size() != 18 || !s.starts_with("0x") || !lowerHex(std::string_view(s).substr(2))) {
       return badInput(fmt::format("{}: manifest field '{}' is not a 64-bit hash (0x + 16 hex digits)", name_, key));
     }
     out = std::stoull(s.substr(2), nullptr, 16);
     return success();
+  }
+  // A device's UUID as `radiance devices` prints it: 32 lower-case hex digits.
+  Status uuid(const json& o, const char* key, std::string& out) const {
+    if (auto st = string(o, key, out); !st) return st;
+    if (out.size() != 32 || !lowerHex(out)) {
+      return badInput(fmt::format("{}: manifest field '{}' is not a device UUID (32 hex digits)", name_, key));
+    }
+    return success();
+  }
+  static bool lowerHex(std::string_view s) {
+    return std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
   }
   Error missing(const char* key, const char* what) const {
     return badInput(fmt::format("{}: manifest field '{}' missing or not {}", name_, key, what));
@@ -131,7 +141,7 @@ Result<Device> readDevice(const Fields& f, const json& o) {
   REPORT_TRY(f.string(o, "driver_info", d.driverInfo));
   REPORT_TRY(f.string(o, "driver_version", d.driverVersion));
   REPORT_TRY(f.string(o, "vulkan", d.vulkan));
-  REPORT_TRY(f.string(o, "uuid", d.uuid));
+  REPORT_TRY(f.uuid(o, "uuid", d.uuid));
   REPORT_TRY(f.unsignedInt(o, "vendor_id", 0, UINT32_MAX, d.vendorId));
   REPORT_TRY(f.unsignedInt(o, "device_id", 0, UINT32_MAX, d.deviceId));
   REPORT_TRY(f.boolean(o, "float_controls_known", d.floatControlsKnown));
