@@ -186,6 +186,24 @@ TEST_F(Cli, RecordVerifyAndDesync) {
   }
 }
 
+TEST_F(Cli, TraceInfoListsTheRenderChanges) {
+  write("changes.script", "10 steps 100\n20 brightness 2\n30 glow 0.5\n");
+  ASSERT_EQ(radiance("record --seed 2 --ticks 60 --script " + path("changes.script") + " -o " + path("c.rtrace")).status, 0);
+  const Outcome info = radiance("trace info " + path("c.rtrace"));
+  EXPECT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("3 timed changes\n    from tick 10      steps 100\n    from tick 20      brightness 2\n"
+                          "    from tick 30      glow 0.5\n"), std::string::npos) << info.out;
+  // A long list stops after twelve and says how many more --json has.
+  std::string many;
+  for (int i = 0; i < 15; ++i) many += fmt::format("{} steps {}\n", 1 + i, 40 + i);
+  write("many.script", many);
+  ASSERT_EQ(radiance("record --seed 2 --ticks 60 --script " + path("many.script") + " -o " + path("m.rtrace")).status, 0);
+  const Outcome longer = radiance("trace info " + path("m.rtrace"));
+  EXPECT_NE(longer.out.find("    from tick 12      steps 51\n    and 3 more (--json lists them all)\n"), std::string::npos)
+      << longer.out;
+  EXPECT_EQ(longer.out.find("steps 52"), std::string::npos) << longer.out;
+}
+
 TEST_F(Cli, DiffExitStatusAndReport) {
   ASSERT_EQ(radiance("record --seed 5 --ticks 600 --autoplay -o " + path("a.rtrace")).status, 0);
   ASSERT_EQ(radiance("record --seed 5 --ticks 600 --autoplay -o " + path("same.rtrace")).status, 0);

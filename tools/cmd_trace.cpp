@@ -34,6 +34,18 @@ json traceInfoJson(const std::string& path, const replay::Trace& t) {
   return info;
 }
 
+// The first of a trace's timed render changes, one line each; --json lists them all.
+constexpr std::size_t kRenderEventsListed = 12;
+
+void printRenderEvents(const std::vector<replay::RenderEvent>& events) {
+  for (std::size_t i = 0; i < events.size() && i < kRenderEventsListed; ++i) {
+    fmt::print("    from tick {:<8}{} {}\n", events[i].tick, replay::renderSettingName(events[i].setting), events[i].value);
+  }
+  if (events.size() > kRenderEventsListed) {
+    fmt::print("    and {} more (--json lists them all)\n", events.size() - kRenderEventsListed);
+  }
+}
+
 Exit runInfo(const std::string& path, bool asJson) {
   auto t = replay::readTraceFile(path);
   if (!t) return report(t.error());
@@ -56,6 +68,7 @@ Exit runInfo(const std::string& path, bool asJson) {
   }
   fmt::print("  render          brightness {}, glow {}, steps {}; {}\n", m.render.brightness, m.render.glow,
              m.render.steps, counted(t->events.size(), "timed change"));
+  printRenderEvents(t->events);
   fmt::print("  final hash      {}\n", t->hashes.empty() ? std::string("(none)") : hex(t->hashes.back().whole));
   fmt::print("  recorded by     radiance {} ({}, {}), {}\n", withoutControls(m.recordedBy.version),
              withoutControls(m.recordedBy.compiler), withoutControls(m.recordedBy.buildType),
