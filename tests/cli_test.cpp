@@ -83,7 +83,8 @@ TEST_F(Cli, BadUsageIsStatusTwo) {
   EXPECT_EQ(radiance("").status, 2);
   EXPECT_EQ(radiance("frobnicate").status, 2);
   EXPECT_EQ(radiance("record --seed 1 --ticks 0 -o x.rtrace").status, 2);
-  EXPECT_EQ(radiance("record --seed 1 --ticks 10 --level 6 -o x.rtrace").status, 2);
+  EXPECT_EQ(radiance("record --seed 1 --ticks 10 --level 7 -o x.rtrace").status, 2);  // levels 1..6, as the game shows them
+  EXPECT_EQ(radiance("record --seed 1 --ticks 10 --level 0 -o x.rtrace").status, 2);
   EXPECT_EQ(radiance("record --seed 1 --ticks 10 --debris-cap 9000 -o x.rtrace").status, 2);
   EXPECT_EQ(radiance("trace").status, 2);
   // The parser's own errors are one line in the house style, a repeated option named as such.
@@ -188,9 +189,12 @@ TEST_F(Cli, RecordVerifyAndDesync) {
 
 TEST_F(Cli, TraceInfoListsTheRenderChanges) {
   write("changes.script", "10 steps 100\n20 brightness 2\n30 glow 0.5\n");
-  ASSERT_EQ(radiance("record --seed 2 --ticks 60 --script " + path("changes.script") + " -o " + path("c.rtrace")).status, 0);
+  ASSERT_EQ(radiance("record --seed 2 --ticks 60 --level 3 --script " + path("changes.script") + " -o " + path("c.rtrace")).status, 0);
   const Outcome info = radiance("trace info " + path("c.rtrace"));
   EXPECT_EQ(info.status, 0) << info.err;
+  // Levels are numbered as the game's HUD and Mission Control show them; the file's field counts from 0.
+  EXPECT_NE(info.out.find("start           level 3,"), std::string::npos) << info.out;
+  EXPECT_EQ(nlohmann::json::parse(radiance("trace info --json " + path("c.rtrace")).out)["level"], 2);
   EXPECT_NE(info.out.find("3 timed changes\n    from tick 10      steps 100\n    from tick 20      brightness 2\n"
                           "    from tick 30      glow 0.5\n"), std::string::npos) << info.out;
   // A long list stops after twelve and says how many more --json has.

@@ -13,7 +13,7 @@ struct RecordArgs {
   std::uint32_t ticks = 0;
   bool autoplay = false;
   std::string script;
-  std::uint32_t level = 0;
+  std::uint32_t level = 1;  // as the game shows it: 1..kLevelCount
   std::uint32_t debrisCap = sim::kDefaultDebrisCap;
   std::uint32_t keyframeInterval = replay::kDefaultKeyframeInterval;
   std::string name;
@@ -27,7 +27,7 @@ Exit runRecord(const RecordArgs& a) {
   meta.seed = a.seed;
   meta.ticks = a.ticks;
   meta.autoplay = a.autoplay;
-  meta.level = a.level;
+  meta.level = a.level - 1;  // the trace's field counts from 0
   meta.debrisCap = a.debrisCap;
   meta.keyframeInterval = a.keyframeInterval;
   meta.recordedBy = currentBuild();
@@ -66,7 +66,8 @@ void addRecordCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--script", args->script, "Input script: one 'TICK ACTION [ARG]' per line, '#' comments.\nActions: " +
                                                 replay::scriptActions())
       ->check(CLI::ExistingFile);
-  cmd->add_option("--level", args->level, "Starting level")->check(CLI::Range(0, sim::kLevelCount - 1));
+  cmd->add_option("--level", args->level, "Starting level, numbered as the game shows it")
+      ->check(CLI::Range(1, sim::kLevelCount));
   cmd->add_option("--debris-cap", args->debrisCap, "Debris particle cap")
       ->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
   cmd->add_option("--keyframe-interval", args->keyframeInterval, "Ticks between keyframes (0: none)")

@@ -58,7 +58,7 @@ Exit runInfo(const std::string& path, bool asJson) {
   fmt::print("  name            {}\n", withoutControls(m.name));  // a trace may come from anywhere
   fmt::print("  versions        container {}, sim semantics {}\n", replay::kContainerVersion, sim::kSimSemanticsVersion);
   fmt::print("  seed            {}\n", m.seed);
-  fmt::print("  start           level {}, debris cap {}, autoplay {}\n", m.level, m.debrisCap, m.autoplay ? "on" : "off");
+  fmt::print("  start           level {}, debris cap {}, autoplay {}\n", m.level + 1, m.debrisCap, m.autoplay ? "on" : "off");
   fmt::print("  ticks           {} ({:.2f} s at {} ticks/s)\n", m.ticks, m.ticks / double(m.tickRate), m.tickRate);
   if (m.keyframeInterval == 0) {
     fmt::print("  keyframes       none (keyframe interval 0: seeking re-simulates from tick 0)\n");

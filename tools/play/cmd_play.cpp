@@ -16,7 +16,7 @@ struct PlayArgs {
   std::string size;  // empty: 480p
   std::string window;
   std::uint32_t debris = sim::kDefaultDebrisCap;
-  std::uint32_t level = 0;
+  std::uint32_t level = 1;  // as the game shows it: 1..kLevelCount
   std::optional<std::uint64_t> seed;
   bool autoplay = false;
   std::string vsync;  // empty: the config file's, else off
@@ -140,7 +140,7 @@ Result<play::SessionOptions> prepare(const PlayArgs& a) {
   }
   o.start.seed = a.seed ? *a.seed
                         : static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
-  o.start.level = a.level;
+  o.start.level = a.level - 1;  // the simulation counts from 0
   // 0: no debris, as the benchmark's --debris 0 and the panel's "no debris" have it; the game starts with the
   // default cap and the debris switch pressed at its first tick, which is all a trace can record.
   o.start.debrisCap = a.debris == 0 ? sim::kDefaultDebrisCap : a.debris;
@@ -184,7 +184,8 @@ void addPlayCommand(CLI::App& app, Runner& run) {
         const bool ok = CLI::detail::lexical_cast(v, n) && limits::isDebrisSetting(n);
         return ok ? std::string() : fmt::format("must be 0 or {}..{}, not {}", sim::kMinDebrisCap, sim::kMaxDebrisCap, v);
       });
-  cmd->add_option("--level", a->level, "Starting level")->check(CLI::Range(0, sim::kLevelCount - 1));
+  cmd->add_option("--level", a->level, "Starting level, numbered as the game shows it")
+      ->check(CLI::Range(1, sim::kLevelCount));
   cmd->add_option("--seed", a->seed, "RNG seed (default: from the clock; the trace keeps it)")->check(cli::seedDigits());
   cmd->add_flag("--autoplay", a->autoplay, "Start with autoplay on");
   cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE), on (FIFO) or triple (MAILBOX); default: as F2 or the panel last left it, else off")
