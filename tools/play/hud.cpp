@@ -82,7 +82,14 @@ void Hud::drawStatus(const HudInfo& in, int flags) const {
     if (in.paused) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.2f, 1.0f), "PAUSED");
     ImGui::Text("tick %u (%.1f s)", in.tick, in.tick / 60.0);
     if (in.watching) {
-      ImGui::Text("watching: %u / %u ticks, %gx", in.tick, in.lastTick, in.speed);
+      // Each frame steps at most a few ticks per 1x of speed: a frame rate too low for the speed caps it, and the
+      // HUD says what it reaches rather than what was asked.
+      if (in.achievedSpeed > 0.0 && in.achievedSpeed < 0.9 * in.speed) {
+        ImGui::Text("watching: %u / %u ticks, %gx (%.1fx reached: the frame rate caps it)", in.tick, in.lastTick,
+                    in.speed, in.achievedSpeed);
+      } else {
+        ImGui::Text("watching: %u / %u ticks, %gx", in.tick, in.lastTick, in.speed);
+      }
       ImGui::Text("final hash %s", in.finalHash.c_str());
       if (in.desyncTick) {
         ImGui::TextColored(ImVec4(1.0f, 0.25f, 0.25f, 1.0f), "DESYNC at tick %u: the replay differs from the recording",

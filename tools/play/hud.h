@@ -31,6 +31,7 @@ struct HudInfo {
   bool watching = false;
   std::uint32_t lastTick = 0;
   double speed = 1.0;
+  double achievedSpeed = 0.0;  // what the last second reached; 0: not known
   std::string finalHash;
   std::optional<std::uint32_t> desyncTick;
   // The last bug report (F12): where it went, or why it was not saved; empty once kNoticeTime has passed.

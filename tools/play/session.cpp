@@ -110,8 +110,10 @@ std::uint32_t PlaySource::ticksDue(double rate) {
   accumulator_ += dt * rate;
   auto n = static_cast<std::uint32_t>(accumulator_);
   accumulator_ -= n;
-  if (n > limits::kMaxCatchUpTicks) n = limits::kMaxCatchUpTicks;  // a stall's remaining time is dropped
-  return n;
+  // A stall's remaining time is dropped. The cap is per frame at 1x and grows with the speed, so that watching at
+  // 8x keeps its speed at a frame rate an eighth of what 1x needs.
+  const auto cap = static_cast<std::uint32_t>(limits::kMaxCatchUpTicks * std::max(1.0, rate / sim::kTicksPerSecond));
+  return std::min(n, cap);
 }
 
 std::uint32_t PlaySource::limitTicks(std::uint32_t n) const {
@@ -289,6 +291,7 @@ Exit runSession(SessionOptions& o) {
       info.traceFile = o.watchPath;
       info.lastTick = o.watch->meta.ticks;
       info.speed = watch->speed();
+      info.achievedSpeed = watch->achievedSpeed();
       info.finalHash = o.watch->hashes.empty() ? "(no ticks)" : cli::hex(o.watch->hashes.back().whole);
       info.desyncTick = watch->desync();
     } else {

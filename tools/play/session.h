@@ -89,7 +89,8 @@ class PlaySource : public frame::FrameSource {
   // Commands; window and Mission Control actions are handled here, the rest returned.
   bool poll(std::vector<Command>& rest);
   void mcHandle(const Command& c);
-  // Ticks due on the clock at `rate` ticks per second of wall time (0 while paused), at most limits::kMaxCatchUpTicks.
+  // Ticks due on the clock at `rate` ticks per second of wall time (0 while paused), at most limits::kMaxCatchUpTicks
+  // times the speed (rate over 60 ticks/s, at least 1).
   std::uint32_t ticksDue(double rate);
   // `n` ticks from the current tick, cut so that a screenshot tick or the quit tick is rendered.
   std::uint32_t limitTicks(std::uint32_t n) const;
@@ -150,12 +151,20 @@ class WatchSource final : public PlaySource {
   Result<frame::Advance> advance(const frame::TickHook& onTick) override;
   replay::RenderSettings settings() const override;
   double speed() const { return speed_; }
+  // The speed the last second of playing reached (ticks stepped over wall time, over 60 ticks/s); 0 when not known
+  // (paused, or less than a second since the last seek or speed change).
+  double achievedSpeed() const { return achieved_; }
   std::optional<std::uint32_t> desync() const { return desync_; }
 
  private:
   Status seek(std::int64_t tick);
+  void restartSpeedWindow();
+  void measureSpeed(std::uint32_t stepped);
   const replay::Trace& trace_;
   double speed_ = 1.0;
+  std::chrono::steady_clock::time_point windowStart_ = std::chrono::steady_clock::now();
+  std::uint32_t windowTicks_ = 0;
+  double achieved_ = 0.0;
   std::optional<std::uint32_t> desync_;
 };
 

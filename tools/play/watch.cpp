@@ -27,6 +27,23 @@ Status WatchSource::seek(std::int64_t tick) {
   return success();
 }
 
+void WatchSource::restartSpeedWindow() {
+  windowStart_ = std::chrono::steady_clock::now();
+  windowTicks_ = 0;
+  achieved_ = 0.0;
+}
+
+void WatchSource::measureSpeed(std::uint32_t stepped) {
+  if (paused_) return restartSpeedWindow();
+  const auto now = std::chrono::steady_clock::now();
+  windowTicks_ += stepped;
+  const double seconds = std::chrono::duration<double>(now - windowStart_).count();
+  if (seconds < 1.0) return;
+  achieved_ = windowTicks_ / seconds / sim::kTicksPerSecond;
+  windowStart_ = now;
+  windowTicks_ = 0;
+}
+
 Result<frame::Advance> WatchSource::advance(const frame::TickHook& onTick) {
   if (jumpPending_) {
     jumpPending_ = false;
@@ -52,6 +69,11 @@ Result<frame::Advance> WatchSource::advance(const frame::TickHook& onTick) {
       default: break;
     }
     if (!s) return s.error();
+    switch (c.action) {  // a new speed or place: the speed reached is measured anew
+      case Action::Back1s: case Action::Forward1s: case Action::Back10s: case Action::Forward10s: case Action::First:
+      case Action::Last: case Action::Slower: case Action::Faster: restartSpeedWindow(); break;
+      default: break;
+    }
   }
   if (jumpPending_) {
     jumpPending_ = false;
@@ -60,6 +82,7 @@ Result<frame::Advance> WatchSource::advance(const frame::TickHook& onTick) {
   std::uint32_t n = paused_ ? single : ticksDue(sim::kTicksPerSecond * speed_);
   n = std::min(n, trace_.meta.ticks - state_.game.tick);
   n = limitTicks(n);
+  measureSpeed(paused_ ? 0 : n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t tick = state_.game.tick;
     const sim::TickReport report = sim::step(state_, trace_.inputs[tick]);
