@@ -218,6 +218,31 @@ TEST(AccuracySummary, TheKneeIsTheDefaultWhereADearerSettingTiesIt) {
   EXPECT_TRUE(r.points[*s.knee].isDefault) << r.points[*s.knee].label;
 }
 
+TEST(AccuracySummary, TiedSettingsAreSettledByLessWorkNotByTheNoise) {
+  AccuracyReport r = test::syntheticSweep();
+  for (AccuracyPoint& p : r.points) {
+    if (p.label == "steps 1024") p.ms = spreadOf({136, 139, 150});  // a median under 48's 141, inside its spread
+  }
+  const AccuracySummary s = summarizeAccuracy(r);
+  // 1024 steps is now the frontier's cheapest invisible setting by its median, but it cannot be told from 48 steps,
+  // which asks less work: both the headline's knee and the knob's verdict name 48, and 1024 as just as fast.
+  ASSERT_TRUE(s.knee.has_value());
+  EXPECT_EQ(r.points[*s.knee].label, "steps 48");
+  EXPECT_EQ(r.points[*knob(s, "steps").cheapestInvisible].label, "steps 48");
+  EXPECT_NE(knob(s, "steps").verdict.find("1024 steps is as fast within the spread"), std::string::npos) << knob(s, "steps").verdict;
+  ASSERT_TRUE(s.nextCheaper.has_value());
+  EXPECT_EQ(r.points[*s.nextCheaper].label, "steps 32");
+  // Less work is a larger epsilon: 0.01 made invisible and tied with the default 0.001 still loses to the default.
+  for (AccuracyPoint& p : r.points) {
+    if (p.label == "epsilon 0.01") p.error.displayP99Levels = 1;
+  }
+  EXPECT_EQ(r.points[*knob(summarizeAccuracy(r), "epsilon").cheapestInvisible].label, "epsilon 0.001");
+  for (AccuracyPoint& p : r.points) {
+    if (p.label == "epsilon 0.001") p.isDefault = false;  // with no default among them, the larger epsilon
+  }
+  EXPECT_EQ(r.points[*knob(summarizeAccuracy(r), "epsilon").cheapestInvisible].label, "epsilon 0.01");
+}
+
 TEST(AccuracySummary, AKnobStoppedPartWayHasNoVerdict) {
   AccuracyReport r = test::syntheticSweep();
   r.complete = false;

@@ -62,33 +62,52 @@ std::vector<std::size_t> knobOrder(const std::vector<AccuracyPoint>& points, con
   return out;
 }
 
-// The fastest setting whose error cannot be seen; but the default where it is invisible too and its time cannot be
-// told from that one's: a verdict must not send users from the default to another setting on a draw of the noise.
+// `a` asks less work of the renderer than `b`, by the setting alone: fewer steps, a larger hit epsilon. Other knobs'
+// settings are not ordered by work.
+bool lessWork(const AccuracyPoint& a, const AccuracyPoint& b) {
+  if (a.knob != b.knob) return false;
+  if (a.knob == "steps" || a.knob == "shadow-steps") return a.value < b.value;
+  if (a.knob == "epsilon") return a.value > b.value;
+  return false;
+}
+
+// Which of the invisible settings among `candidates` whose times cannot be told from `fastest`'s (the fastest
+// invisible one by its median) to name the cheapest: the default, if it is one of them (the fastest default by its
+// median), else the one of least work of the fastest's knob. Which of two tied settings has the lower median is a
+// draw of the noise: a verdict must not send users from the default, or to a dearer setting, on it.
+template <typename Indices>
+std::size_t settleTie(const std::vector<AccuracyPoint>& points, const Indices& candidates, std::size_t fastest) {
+  std::optional<std::size_t> byDefault;
+  std::size_t leastWork = fastest;
+  for (std::size_t i : candidates) {
+    const AccuracyPoint& p = points[i];
+    if (!againstReference(p) || !invisible(p.error) || !indistinguishable(p.ms, points[fastest].ms)) continue;
+    if (p.isDefault && (!byDefault || p.ms.median < points[*byDefault].ms.median)) byDefault = i;
+    if (lessWork(p, points[leastWork])) leastWork = i;
+  }
+  return byDefault.value_or(leastWork);
+}
+
+// The cheapest setting of a knob whose error cannot be seen (ties settled as above).
 std::optional<std::size_t> cheapestInvisible(const std::vector<AccuracyPoint>& points, const std::vector<std::size_t>& order) {
-  std::optional<std::size_t> best, byDefault;
+  std::optional<std::size_t> best;
   for (std::size_t i : order) {
     if (points[i].costOnly || !invisible(points[i].error)) continue;
     if (!best || points[i].ms.median < points[*best].ms.median) best = i;
-    if (points[i].isDefault && !byDefault) byDefault = i;
   }
-  if (best && byDefault && indistinguishable(points[*byDefault].ms, points[*best].ms)) return byDefault;
-  return best;
+  if (!best) return best;
+  return settleTie(points, order, *best);
 }
 
-// The cheapest frontier setting whose error cannot be seen; but, as in each knob's verdict, an invisible default
-// whose time cannot be told from that one's where there is one (the fastest such by its median): which of two tied
-// settings is on the frontier is a draw of the noise, and the headline must not name a dearer setting, or another
-// one than its knob's verdict does, on it.
+// The cheapest frontier setting whose error cannot be seen, its ties settled as in each knob's verdict (which of two
+// tied settings is on the frontier is a draw of the noise too): the headline may then name a setting off the
+// frontier, the default or one of less work whose time cannot be told from the frontier's.
 std::optional<std::size_t> frontierKnee(const std::vector<AccuracyPoint>& points, const std::vector<std::size_t>& frontier) {
   const auto first = std::find_if(frontier.begin(), frontier.end(), [&](std::size_t i) { return invisible(points[i].error); });
   if (first == frontier.end()) return std::nullopt;
-  std::optional<std::size_t> byDefault;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const AccuracyPoint& p = points[i];
-    if (!p.isDefault || !againstReference(p) || !invisible(p.error) || !indistinguishable(p.ms, points[*first].ms)) continue;
-    if (!byDefault || p.ms.median < points[*byDefault].ms.median) byDefault = i;
-  }
-  return byDefault ? byDefault : *first;
+  std::vector<std::size_t> every(points.size());
+  std::iota(every.begin(), every.end(), std::size_t{0});
+  return settleTie(points, every, *first);
 }
 
 // The frontier setting just cheaper than the knee whose error shows.
