@@ -329,9 +329,11 @@ void addBenchCommands(CLI::App& app, Runner& run) {
                                                         limits::kMaxDebrisCap));
   cmd->add_option("--steps", args->steps, fmt::format("Override the march steps: {}..{}", limits::kMinRaySteps,
                                                       limits::kMaxRaySteps));
-  cmd->add_option("--runs", args->runs, "Measured runs: 1 (single) or 4 (multi)");
-  cmd->add_option("--frame-step", args->frameStep, "Render every k-th tick: 1, 2, 3 or 6");
-  cmd->add_option("--verify-frames", args->verifyFrames, "Strict frames per run checked against the CPU reference (0: none)");
+  cmd->add_option("--runs", args->runs, "Measured runs: 1 (single, the default) or 4 (multi)");
+  cmd->add_option("--frame-step", args->frameStep, "Render every k-th tick: 1, 2, 3 or 6 (default: the preset's)");
+  cmd->add_option("--verify-frames", args->verifyFrames,
+                  fmt::format("Strict frames per run checked against the CPU reference (default {}; 0: none)",
+                              limits::kBenchVerifyFrames));
   cmd->add_option("--backend", args->backend, "gpu (Vulkan) or cpu (the reference renderer)")
       ->transform(backendChoice())
       ->capture_default_str();

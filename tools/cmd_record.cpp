@@ -67,11 +67,14 @@ void addRecordCommand(CLI::App& app, Runner& run) {
                                                 replay::scriptActions())
       ->check(CLI::ExistingFile);
   cmd->add_option("--level", args->level, "Starting level, numbered as the game shows it")
-      ->check(CLI::Range(1, sim::kLevelCount));
+      ->check(CLI::Range(1, sim::kLevelCount))
+      ->capture_default_str();
   cmd->add_option("--debris-cap", args->debrisCap, "Debris particle cap")
-      ->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap));
+      ->check(CLI::Range(sim::kMinDebrisCap, sim::kMaxDebrisCap))
+      ->capture_default_str();
   cmd->add_option("--keyframe-interval", args->keyframeInterval, "Ticks between keyframes (0: none)")
-      ->check(CLI::Range(0u, replay::kMaxTicks));
+      ->check(CLI::Range(0u, replay::kMaxTicks))
+      ->capture_default_str();
   cmd->add_option("--name", args->name, "Name stored in the trace (default: the output file's stem)");
   cmd->add_option("-o,--output", args->output, "Trace file to write")->type_name("FILE")->required();
   cmd->callback([&run, args] { run = [args] { return runRecord(*args); }; });

@@ -8,8 +8,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/limits.h"
+
 namespace rad::play {
 namespace {
+
+// F12's line in the key map says "the last 3 s": what the report window keeps (base/limits.h).
+static_assert((limits::kWindowReportFrames - 1) * limits::kWindowReportSpacingTicks == 3 * 60);
 
 using replay::RenderSetting;
 constexpr RenderSetting kNone = RenderSetting::Brightness;
@@ -49,7 +54,7 @@ constexpr Binding kLive[] = {
     {GLFW_KEY_TAB, 0, "Tab", Action::TogglePanel, Kind::Window, 0, kNone, 0, "Mission Control panel on/off", "hide panel", nullptr},
     {GLFW_KEY_ESCAPE, GLFW_KEY_PAUSE, "Esc, Pause", Action::Pause, Kind::Window, 0, kNone, 0, "pause (the sim clock stops)", "pause", nullptr},
     {GLFW_KEY_Q, 0, "Q", Action::Quit, Kind::Window, 0, kNone, 0, "quit (the trace is written)", "quit", nullptr},
-    {GLFW_KEY_F12, 0, "F12", Action::SaveReport, Kind::Window, 0, kNone, 0, "save a bug report (.rreport) of this tick and the last seconds", "Save bug report", nullptr},
+    {GLFW_KEY_F12, 0, "F12", Action::SaveReport, Kind::Window, 0, kNone, 0, "save a bug report (.rreport) of this tick and the last 3 s", "Save bug report", nullptr},
     // Mission Control only: choices among several values, and values, that the guide's key map has no key for.
     {0, 0, "", Action::SetSize, Kind::Panel, 0, kNone, 0, "render at 480p", "480p", kChoice},
     {0, 0, "", Action::SetSize, Kind::Panel, 0, kNone, 1, "render at 720p", "720p", kChoice},

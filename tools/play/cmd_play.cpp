@@ -183,9 +183,11 @@ void addPlayCommand(CLI::App& app, Runner& run) {
         std::uint32_t n = 0;
         const bool ok = CLI::detail::lexical_cast(v, n) && limits::isDebrisSetting(n);
         return ok ? std::string() : fmt::format("must be 0 or {}..{}, not {}", sim::kMinDebrisCap, sim::kMaxDebrisCap, v);
-      });
+      })
+      ->capture_default_str();
   cmd->add_option("--level", a->level, "Starting level, numbered as the game shows it")
-      ->check(CLI::Range(1, sim::kLevelCount));
+      ->check(CLI::Range(1, sim::kLevelCount))
+      ->capture_default_str();
   cmd->add_option("--seed", a->seed, "RNG seed (default: from the clock; the trace keeps it)")->check(cli::seedDigits());
   cmd->add_flag("--autoplay", a->autoplay, "Start with autoplay on");
   cmd->add_option("--vsync", a->vsync, "off (IMMEDIATE), on (FIFO) or triple (MAILBOX); default: as F2 or the panel last left it, else off")
@@ -213,7 +215,8 @@ void addPlayCommand(CLI::App& app, Runner& run) {
                                              "({label: [x, y, w, h]} in window pixels), rewritten when it changes");
   cmd->add_option("-o,--output", a->output, "Where Mission Control's benchmark writes its JSON, CSV and HTML files")
       ->capture_default_str();
-  cmd->add_option("--traces", a->traces, "Directory holding the benchmark's canonical traces")->capture_default_str();
+  cmd->add_option("--traces", a->traces, "Directory holding the benchmark's canonical traces (default: ./traces, else "
+                                         "the source tree's traces/)");
   cmd->add_option("--report-dir", a->reportDir, "Where F12 (Mission Control's \"Save bug report\") writes its .rreport "
                                                 "files (created when needed)")
       ->capture_default_str();

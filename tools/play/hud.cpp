@@ -11,6 +11,7 @@
 namespace rad::play {
 namespace {
 constexpr double kGraphSeconds = 5.0;
+constexpr float kCompactHudBelowHeight = 360.0f;  // display pixels: below, the HUD leaves out its graph and settings
 constexpr double kHistorySeconds = 10.0;  // Mission Control's graphs
 constexpr double kFpsSeconds = 1.0;
 }  // namespace
@@ -77,10 +78,20 @@ void Hud::drawStatus(const HudInfo& in, int flags) const {
       if (std::chrono::duration<double>(newest - s.at).count() <= kGraphSeconds) ms.push_back(static_cast<float>(s.gpuMs));
     }
     const float top = ms.empty() ? 1.0f : std::max(1.0f, *std::max_element(ms.begin(), ms.end()) * 1.2f);
-    ImGui::TextDisabled("GPU ms, last %.0f s (top %.1f)", kGraphSeconds, static_cast<double>(top));
-    ImGui::PlotLines("##gpu", ms.data(), static_cast<int>(ms.size()), 0, nullptr, 0.0f, top, ImVec2(220, 36));
-    if (in.paused) ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.2f, 1.0f), "PAUSED");
+    // In a small window the HUD keeps what a player needs (the game, the trace's sync, the keys) and leaves the graph
+    // and the settings, which Mission Control shows, out: the window takes no input, so it could not scroll.
+    const bool compact = ImGui::GetIO().DisplaySize.y < kCompactHudBelowHeight;
+    if (!compact) {
+      ImGui::TextDisabled("GPU ms, last %.0f s (top %.1f)", kGraphSeconds, static_cast<double>(top));
+      ImGui::PlotLines("##gpu", ms.data(), static_cast<int>(ms.size()), 0, nullptr, 0.0f, top, ImVec2(220, 36));
+    }
+    // PAUSED shares the tick's line: a line more would be cut off for a frame, since an auto-sized window takes the
+    // size of the frame before's content (a second at lavapipe's frame rates).
     ImGui::Text("tick %u (%.1f s)", in.tick, in.tick / 60.0);
+    if (in.paused) {
+      ImGui::SameLine();
+      ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.2f, 1.0f), " PAUSED");
+    }
     if (in.watching) {
       // Each frame steps at most a few ticks per 1x of speed: a frame rate too low for the speed caps it, and the
       // HUD says what it reaches rather than what was asked.
@@ -101,8 +112,10 @@ void Hud::drawStatus(const HudInfo& in, int flags) const {
     ImGui::Text("bricks %u  balls %u  debris %u/%u%s", in.bricks, in.balls, in.debris, in.debrisCap,
                 in.debrisOn ? "" : " (off)");
     ImGui::Text("level %u  autoplay %s", in.level + 1, in.autoplay ? "on" : "off");
-    ImGui::Text("brightness %.1f  glow %.1f  steps %u", in.settings.brightness, in.settings.glow, in.settings.steps);
-    ImGui::Text("render %ux%u %s, effects %s", in.renderWidth, in.renderHeight, in.mode.c_str(), in.effects.c_str());
+    if (!compact) {
+      ImGui::Text("brightness %.1f  glow %.1f  steps %u", in.settings.brightness, in.settings.glow, in.settings.steps);
+      ImGui::Text("render %ux%u %s, effects %s", in.renderWidth, in.renderHeight, in.mode.c_str(), in.effects.c_str());
+    }
     ImGui::Text("vsync %s", std::string(vsyncName(in.present.actual)).c_str());
     if (!in.present.note.empty()) {
       const bool fallback = in.present.actual != in.present.requested;
@@ -110,7 +123,7 @@ void Hud::drawStatus(const HudInfo& in, int flags) const {
                          fallback ? fmt::format("asked {}: ", vsyncName(in.present.requested)).c_str() : "",
                          in.present.note.c_str());
     }
-    ImGui::Text("%s", in.device.c_str());
+    if (!compact) ImGui::Text("%s", in.device.c_str());
     if (!in.traceFile.empty()) ImGui::Text("trace %s", in.traceFile.c_str());
     if (!in.notice.empty()) {
       ImGui::TextColored(in.noticeOk ? ImVec4(0.4f, 1.0f, 0.4f, 1.0f) : ImVec4(1.0f, 0.4f, 0.3f, 1.0f), "%s",

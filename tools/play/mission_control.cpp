@@ -212,9 +212,16 @@ void MissionControl::handle(const Command& c) {
       if (!found) {
         outcome_->openMessage = fmt::format("xdg-open is not installed: open {} in a browser", outcome_->reportPath);
       } else {
-        const std::string cmd = fmt::format("xdg-open '{}' >/dev/null 2>&1 &", outcome_->reportPath);
+        // In the background, so that the game does not wait for a browser: whether one appears is not known here, so
+        // the message says what was done and where the file is.
+        std::string quoted;
+        for (char ch : outcome_->reportPath) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+        const std::string cmd = fmt::format("xdg-open '{}' >/dev/null 2>&1 &", quoted);
         const int rc = std::system(cmd.c_str());
-        outcome_->openMessage = rc == 0 ? fmt::format("opened with xdg-open") : fmt::format("xdg-open failed ({})", rc);
+        outcome_->openMessage = rc == 0 ? fmt::format("asked xdg-open to show it; if no browser appears, open {} by hand",
+                                                      outcome_->reportPath)
+                                        : fmt::format("xdg-open could not be started ({}): open {} in a browser", rc,
+                                                      outcome_->reportPath);
       }
       std::fprintf(stderr, "radiance: play: open report: %s\n", outcome_->openMessage.c_str());
       break;
@@ -285,7 +292,10 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
     const char* labels[] = {"80 debris", "320 debris", "640 debris"};
     for (int i = 0; i < 3; ++i) {
       sameLine();
-      button(labels[i], post, h.debrisOn && h.debrisCap == static_cast<std::uint32_t>(presets[i]));
+      // A preset lands on the cap lattice's nearest value (320 -> 304 from the start cap 80): shown as chosen within a
+      // step of it.
+      const int off = static_cast<int>(h.debrisCap) - presets[i];
+      button(labels[i], post, h.debrisOn && off > -static_cast<int>(sim::kDebrisCapStep) && off < static_cast<int>(sim::kDebrisCapStep));
     }
     ImGui::AlignTextToFramePadding();
     ImGui::Text("  cap %u%s", h.debrisCap, h.debrisOn ? "" : " (off)");
@@ -616,9 +626,10 @@ void MissionControl::drawOutcome(const std::function<void(const Command&)>& post
       if (!o.vsyncNote.empty()) ImGui::TextDisabled("%s", o.vsyncNote.c_str());
       ImGui::Text("report: %s", o.reportPath.c_str());
       button("Open report", post);
-      if (!o.openMessage.empty()) {
-        sameLine();
-        ImGui::TextDisabled("%s", o.openMessage.c_str());
+      if (!o.openMessage.empty()) {  // wrapped: it names the report's path, which may be long
+        ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+        ImGui::TextWrapped("%s", o.openMessage.c_str());
+        ImGui::PopStyleColor();
       }
       ImGui::TextDisabled("= %s", o.command.c_str());
     }
