@@ -74,13 +74,13 @@ inline std::string counted(std::size_t n, std::string_view noun) {
   return out;
 }
 
-// ASCII lower case: sizes, presets and device names are matched without regard to case ("1080P", "Extreme").
 // A text file without the UTF-8 byte-order mark that some editors and spreadsheets write at its start: no part of
 // the first line.
 inline std::string_view withoutByteOrderMark(std::string_view text) {
   return text.starts_with("\xEF\xBB\xBF") ? text.substr(3) : text;
 }
 
+// ASCII lower case: sizes, presets and device names are matched without regard to case ("1080P", "Extreme").
 inline std::string lowercase(std::string_view s) {
   std::string out(s);
   for (char& c : out) {

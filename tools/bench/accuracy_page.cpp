@@ -62,6 +62,13 @@ std::vector<std::size_t> knobOrder(const std::vector<AccuracyPoint>& points, con
   return out;
 }
 
+// 0, 1, ... one per point: every setting of the sweep as candidates.
+std::vector<std::size_t> everyIndex(const std::vector<AccuracyPoint>& points) {
+  std::vector<std::size_t> out(points.size());
+  std::iota(out.begin(), out.end(), std::size_t{0});
+  return out;
+}
+
 // `a` asks less work of the renderer than `b`, by the setting alone: fewer steps, a larger hit epsilon. Other knobs'
 // settings are not ordered by work.
 bool lessWork(const AccuracyPoint& a, const AccuracyPoint& b) {
@@ -75,8 +82,8 @@ bool lessWork(const AccuracyPoint& a, const AccuracyPoint& b) {
 // invisible one by its median) to name the cheapest: the default, if it is one of them (the fastest default by its
 // median), else the one of least work of the fastest's knob. Which of two tied settings has the lower median is a
 // draw of the noise: a verdict must not send users from the default, or to a dearer setting, on it.
-template <typename Indices>
-std::size_t settleTie(const std::vector<AccuracyPoint>& points, const Indices& candidates, std::size_t fastest) {
+std::size_t settleTie(const std::vector<AccuracyPoint>& points, const std::vector<std::size_t>& candidates,
+                      std::size_t fastest) {
   std::optional<std::size_t> byDefault;
   std::size_t leastWork = fastest;
   for (std::size_t i : candidates) {
@@ -105,9 +112,7 @@ std::optional<std::size_t> cheapestInvisible(const std::vector<AccuracyPoint>& p
 std::optional<std::size_t> frontierKnee(const std::vector<AccuracyPoint>& points, const std::vector<std::size_t>& frontier) {
   const auto first = std::find_if(frontier.begin(), frontier.end(), [&](std::size_t i) { return invisible(points[i].error); });
   if (first == frontier.end()) return std::nullopt;
-  std::vector<std::size_t> every(points.size());
-  std::iota(every.begin(), every.end(), std::size_t{0});
-  return settleTie(points, every, *first);
+  return settleTie(points, everyIndex(points), *first);
 }
 
 // The frontier setting just cheaper than the knee whose error shows.
@@ -771,14 +776,12 @@ std::string answer(const AccuracyReport& r, const AccuracySummary& s) {
   std::string out = "<ul class=\"verdicts\">\n";
   if (s.knee) {
     const AccuracyPoint& k = r.points[*s.knee];
-    std::vector<std::size_t> every(r.points.size());
-    std::iota(every.begin(), every.end(), std::size_t{0});
     out += fmt::format("<li><b>The cheapest setting measured whose error you cannot see: {}{}</b> ({} a frame, mean error "
                        "{} levels, {} of pixels off by more than one level){}{}.</li>\n",
                        escapeHtml(k.label), k.isDefault ? " (the default)" : "", msText(k.ms.median), levelsText(errorOf(k)), percentText(k.error.shareOverOneLevel),
                        s.nextCheaper ? fmt::format("; the next cheaper on the frontier, {}, shows", escapeHtml(r.points[*s.nextCheaper].label))
                                      : std::string(),
-                       escapeHtml(asFastNote(asFastAndInvisible(r, every, k), k)));
+                       escapeHtml(asFastNote(asFastAndInvisible(r, everyIndex(r.points), k), k)));
     if (!everySpreadMeasured(r)) {
       out += fmt::format("<li>Some settings were timed in fewer than {0} rounds: their times rank by a draw of the "
                          "noise, and the cheapest setting above is a guess until they are timed with --repeats {0} or "

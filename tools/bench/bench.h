@@ -300,8 +300,8 @@ struct AccuracySummary {
   // Settings with an error against the reference (not debris, not effects) that no other such setting beats on
   // both error and time (median), by time ascending.
   std::vector<std::size_t> frontier;
-  // The cheapest frontier setting whose error cannot be seen, or an invisible default (on the frontier or not)
-  // whose time cannot be told from that one's.
+  // The cheapest frontier setting whose error cannot be seen; where invisible settings (on the frontier or not)
+  // cannot be told from it in time, the default among them, else the one of less work (fewer steps, a larger epsilon).
   std::optional<std::size_t> knee;
   std::optional<std::size_t> nextCheaper;  // the frontier setting just cheaper than the knee whose error shows
   std::vector<KnobSummary> knobs;          // in the order of the report's knobs

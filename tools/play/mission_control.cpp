@@ -86,7 +86,12 @@ std::string whyDamaged(const std::exception& e) {
   return what.starts_with("[json.exception.") && end != std::string::npos ? what.substr(end + 2) : what;
 }
 
-constexpr const char* kKeptAside = "it will be kept as %s.damaged when this session saves its settings";
+// `what` of the config at `path` is damaged: the defaults stand in for it, and the file is kept when the state is saved.
+void warnDamaged(const std::string& what, const std::string& path, const std::exception& e, const char* defaults) {
+  std::fprintf(stderr, "radiance: play: warning: ignoring the damaged %s %s (%s); using %s; it will be kept as "
+               "%s.damaged when this session saves its settings\n", what.c_str(), path.c_str(), whyDamaged(e).c_str(),
+               defaults, path.c_str());
+}
 
 }  // namespace
 
@@ -99,10 +104,7 @@ McConfig readConfig(const std::string& path) {
     j = nlohmann::json::parse(std::string{std::istreambuf_iterator<char>(in), {}});
     if (!j.is_object()) throw std::runtime_error("not a JSON object");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "radiance: play: warning: ignoring the damaged Mission Control config %s (%s); using the "
-                 "defaults; ", path.c_str(), whyDamaged(e).c_str());
-    std::fprintf(stderr, kKeptAside, path.c_str());
-    std::fprintf(stderr, "\n");
+    warnDamaged("Mission Control config", path, e, "the defaults");
     c.damaged = true;
     return c;
   }
@@ -112,10 +114,7 @@ McConfig readConfig(const std::string& path) {
     try {
       read();
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "radiance: play: warning: ignoring the damaged '%s' of the Mission Control config %s (%s); "
-                   "using its defaults; ", name, path.c_str(), whyDamaged(e).c_str());
-      std::fprintf(stderr, kKeptAside, path.c_str());
-      std::fprintf(stderr, "\n");
+      warnDamaged(fmt::format("'{}' of the Mission Control config", name), path, e, "its defaults");
       r.damaged = true;
     }
   };
@@ -294,8 +293,8 @@ void MissionControl::drawLive(const PanelInfo& in, const std::function<void(cons
       sameLine();
       // A preset lands on the cap lattice's nearest value (320 -> 304 from the start cap 80): shown as chosen within a
       // step of it.
-      const int off = static_cast<int>(h.debrisCap) - presets[i];
-      button(labels[i], post, h.debrisOn && off > -static_cast<int>(sim::kDebrisCapStep) && off < static_cast<int>(sim::kDebrisCapStep));
+      const int off = std::abs(static_cast<int>(h.debrisCap) - presets[i]);
+      button(labels[i], post, h.debrisOn && off < static_cast<int>(sim::kDebrisCapStep));
     }
     ImGui::AlignTextToFramePadding();
     ImGui::Text("  cap %u%s", h.debrisCap, h.debrisOn ? "" : " (off)");

@@ -24,6 +24,7 @@ Status WatchSource::seek(std::int64_t tick) {
   if (!s) return s.error();
   state_ = std::move(*s);
   jumpPending_ = true;
+  restartSpeedWindow();  // the speed reached is measured anew from the new place
   return success();
 }
 
@@ -64,16 +65,11 @@ Result<frame::Advance> WatchSource::advance(const frame::TickHook& onTick) {
       case Action::Forward10s: s = seek(now + 10 * sim::kTicksPerSecond); break;
       case Action::First: s = seek(0); break;
       case Action::Last: s = seek(trace_.meta.ticks); break;
-      case Action::Slower: speed_ = std::max(0.5, speed_ / 2.0); break;
-      case Action::Faster: speed_ = std::min(8.0, speed_ * 2.0); break;
+      case Action::Slower: speed_ = std::max(0.5, speed_ / 2.0); restartSpeedWindow(); break;
+      case Action::Faster: speed_ = std::min(8.0, speed_ * 2.0); restartSpeedWindow(); break;
       default: break;
     }
     if (!s) return s.error();
-    switch (c.action) {  // a new speed or place: the speed reached is measured anew
-      case Action::Back1s: case Action::Forward1s: case Action::Back10s: case Action::Forward10s: case Action::First:
-      case Action::Last: case Action::Slower: case Action::Faster: restartSpeedWindow(); break;
-      default: break;
-    }
   }
   if (jumpPending_) {
     jumpPending_ = false;
