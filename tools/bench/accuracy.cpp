@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "base/clock.h"
 #include "bench.h"
 #include "render_with_hooks.h"
 #include "html.h"
@@ -320,7 +321,7 @@ Result<AccuracyReport> runAccuracySweep(const AccuracyConfig& config, const repl
   w.report.backend = renderer.name();
   w.report.gpuClock = renderer.timesOnGpu();
   w.report.reference = reference.name();
-  w.report.started = localTime("%Y-%m-%d %H:%M:%S");
+  w.report.started = formatNow("%Y-%m-%d %H:%M:%S");
 
   frame::RenderOptions base;
   base.width = config.width;

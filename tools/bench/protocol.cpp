@@ -6,13 +6,13 @@
 //   Verification ..... a few strict frames per run, back end under test against the CPU reference
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <fstream>
 #include <iterator>
 
 #include <fmt/format.h>
 #include <xxhash.h>
 
+#include "base/clock.h"
 #include "base/limits.h"
 #include "base/text.h"
 #include "bench.h"
@@ -173,15 +173,6 @@ replay::Trace traceWithDebris(const replay::Trace& trace, std::uint32_t debris) 
   return replay::record(trace.meta, script);
 }
 
-std::string localTime(const char* format) {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char buf[64];
-  std::strftime(buf, sizeof buf, format, &tm);
-  return buf;
-}
-
 Result<bool> renderTimed(frame::Renderer& renderer, const replay::Trace& trace, const frame::FrameSet& frames,
                          const frame::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
                          const std::function<void(const frame::Frame&)>& onFrame) {
@@ -305,7 +296,7 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
   result.settings.verifyFrames = std::min(settings.verifyFrames, kRunTicks / settings.frameStep);
   result.environment.backend = renderer.name();
   result.environment.gpuClock = renderer.timesOnGpu();
-  result.started = localTime("%Y-%m-%d %H:%M:%S");
+  result.started = formatNow("%Y-%m-%d %H:%M:%S");
   const Clock::time_point began = Clock::now();
 
   auto warmup = loadCanonical(tracesDir, "bench_warmup", settings.debris);

@@ -13,7 +13,4 @@ Result<bool> renderTimed(frame::Renderer& renderer, const replay::Trace& trace, 
                          const frame::RenderOptions& options, const RunHooks& hooks, const std::string& phase,
                          const std::function<void(const frame::Frame&)>& onFrame);
 
-// Local time now, strftime-formatted ("%Y-%m-%d %H:%M:%S").
-std::string localTime(const char* format);
-
 }  // namespace rad::bench

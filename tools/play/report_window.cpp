@@ -9,7 +9,6 @@
 // progress view after every frame keeps the window as responsive as the game itself was, and nothing else competes
 // for lavapipe's CPU threads meanwhile. The game clock drops the time the save took (limits::kMaxCatchUpTicks), as for any
 // stall: the game does not jump ahead.
-#include "base/text.h"
 #include "report_window.h"
 
 #include <GLFW/glfw3.h>
@@ -17,11 +16,12 @@
 #include <imgui.h>
 
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <functional>
 
+#include "base/clock.h"
 #include "base/limits.h"
+#include "base/text.h"
 #include "tools/cli.h"
 #include "tools/play/play.h"
 #include "tools/report/report.h"
@@ -61,11 +61,7 @@ frame::FrameSet windowReportTicks(std::uint32_t tick) {
 }
 
 std::string windowReportPath(const std::string& dir, std::uint32_t tick) {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char stamp[64];
-  std::strftime(stamp, sizeof stamp, "radiance_report_%Y-%m-%d_%H%M%S", &tm);
+  const std::string stamp = formatNow("radiance_report_%Y-%m-%d_%H%M%S");
   const std::string stem = fmt::format("{}/{}_tick{}", dir, stamp, tick);
   std::string path = stem + ".rreport";
   for (int n = 2; std::filesystem::exists(path); ++n) path = fmt::format("{}_{}.rreport", stem, n);

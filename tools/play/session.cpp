@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "base/clock.h"
 #include "tools/cli.h"
 #include "tools/images.h"
 #include "render_gpu/render_gpu.h"
@@ -179,20 +180,11 @@ ReportNotice saveSessionReport(Presenter& p, render_gpu::GpuRenderer& renderer, 
   return saveWindowReport(p, renderer, job);
 }
 
-std::string defaultTraceName() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "radiance_%Y-%m-%d_%H%M%S.rtrace", &tm);
-  return buf;
-}
-
 }  // namespace
 
 Exit runSession(SessionOptions& o) {
   const bool watching = o.watch.has_value();
-  if (!watching && o.recordPath.empty()) o.recordPath = defaultTraceName();
+  if (!watching && o.recordPath.empty()) o.recordPath = formatNow("radiance_%Y-%m-%d_%H%M%S.rtrace");
   // What the session will write must be writable before it starts: a session cannot be played again.
   if (!watching) {
     if (auto s = cli::checkOutputFile(o.recordPath); !s) return cli::report(s.error());

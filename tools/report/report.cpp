@@ -7,23 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <map>
 
+#include "base/clock.h"
 #include "internal.h"
 #include "tools/images.h"
 
 namespace rad::report {
 namespace {
-
-std::string utcNow() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
 
 Status stopped(const std::atomic<bool>* stop) {
   if (stop && stop->load()) return checkFailed("stopped: nothing written");
@@ -142,7 +133,7 @@ Result<Report> createReport(const CreateOptions& o, const replay::Trace& trace, 
   if (o.backend != "gpu" && o.backend != "cpu") return badInput(fmt::format("unknown back end '{}'", o.backend));
 
   Report r;
-  r.created = utcNow();
+  r.created = formatNow("%Y-%m-%dT%H:%M:%SZ", true);
   r.note = o.note;
   r.backend = o.backend;
   r.renderer = renderer.name();
