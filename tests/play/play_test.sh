@@ -8,7 +8,8 @@
 #      the validation layers stayed silent; then watched (`--trace`) to its end, in sync. F12 before Q writes a bug
 #      report into the default folder, of the tick it was pressed at and the frames a second apart before it; it
 #      holds the session's frames (the hashes `render --backend gpu` gives for the written trace) and
-#      `report check` reproduces it exactly
+#      `report check` reproduces it exactly. In small windows the HUD fits (640x240: no graph, PAUSED on the tick's
+#      line, the key map inside) and has its graph where there is room (640x400)
 #   3. strict, --no-hud, window at the render size: the screenshot equals `render --backend cpu` of the written
 #      trace bit for bit, for the window presenter and for the offscreen presenter (--headless)
 #   4. each VSync mode presents with the validation layers silent; a surface without IMMEDIATE falls back and says so
@@ -243,6 +244,41 @@ wait $watcher || { cat watch.log; fail "watch exited $?"; }
 grep -q "in sync with the recording" watch.log || fail "watch: $(cat watch.log)"
 silent_layers watch.log
 echo "  watch: $ticks ticks, in sync"
+
+# The HUD in a small window (--ui-layout gives its windows' rectangles): at 640x240 it leaves its graph and settings
+# out and fits, PAUSED shares the tick's line (pausing adds no line, which would be cut off for a frame), and the key
+# map fits as well (it scrolls); at 640x400 the graph and the settings are there. A watch shows the most lines.
+"$radiance" record --seed 8 --ticks 7200 --autoplay -o long.rtrace >/dev/null || fail "record long.rtrace"
+rect() { python3 -c 'import json, sys; r = json.load(open(sys.argv[1])).get(sys.argv[2]); print(*(r or ["none"]))' "$@"; }
+settle() { sleep 2; }  # an auto-sized window takes its size from the frame before's content
+declare -A hud_height
+for size in 640x240 640x400; do
+  height=${size#*x}
+  "$radiance" play --trace long.rtrace --window $size --size 64x36 --ui-layout hud_$size.json >hud_$size.log 2>&1 &
+  watcher=$!
+  wid=$(timeout 60 xdotool search --sync --name 'watching' | head -1) || fail "HUD $size: no watch window"
+  first_frame hud_$size.log
+  xdotool windowfocus --sync "$wid" 2>/dev/null || true
+  settle
+  read -r _ y _ h < <(rect hud_$size.json HUD)
+  [ "$h" != "" ] && [ "$y" != none ] || fail "HUD $size: no HUD in the layout: $(cat hud_$size.json)"
+  [ $((y + h)) -le "$height" ] || fail "HUD $size: the HUD runs off the window (y $y, height $h)"
+  key space; settle
+  read -r _ _ _ paused_h < <(rect hud_$size.json HUD)
+  [ "$paused_h" = "$h" ] || fail "HUD $size: pausing changed the HUD's height ($h -> $paused_h)"
+  key F1; settle
+  read -r kx ky kw kh < <(rect hud_$size.json "key map")
+  [ "$kx" != none ] || fail "HUD $size: F1 showed no key map: $(cat hud_$size.json)"
+  [ "$kx" -ge 0 ] && [ $((ky + kh)) -le "$height" ] && [ $((kx + kw)) -le 640 ] ||
+    fail "HUD $size: the key map runs off the window ($kx $ky $kw $kh)"
+  key q
+  timeout 60 tail --pid=$watcher -f /dev/null || { kill $watcher; fail "HUD $size: Q did not end the watch"; }
+  hud_height[$size]=$h
+done
+# The graph alone is 36 px high: the taller window's HUD has it (and the settings' lines), the small one's not.
+[ "${hud_height[640x400]}" -ge $((hud_height[640x240] + 36)) ] ||
+  fail "HUD: 640x400 shows no more than 640x240 (${hud_height[640x400]} against ${hud_height[640x240]} px)"
+echo "  HUD: fits 640x240 (${hud_height[640x240]} px high, paused the same, the key map inside), full at 640x400 (${hud_height[640x400]} px)"
 
 # ---- 3. strict screenshots equal the CPU reference -----------------------------------------------------------------
 printf '2 launch\n6 right 10\n14 rgb\n16 steps 64\n' >strict.txt

@@ -14,7 +14,19 @@ constexpr double kGraphSeconds = 5.0;
 constexpr float kCompactHudBelowHeight = 360.0f;  // display pixels: below, the HUD leaves out its graph and settings
 constexpr double kHistorySeconds = 10.0;  // Mission Control's graphs
 constexpr double kFpsSeconds = 1.0;
+constexpr const char* kStatusWindow = "Radiance";
+constexpr const char* kKeysWindow = "Keys";
+
+std::optional<std::array<int, 4>> windowRect(const char* name) {
+  const ImGuiWindow* w = ImGui::FindWindowByName(name);
+  if (w == nullptr || !w->Active) return std::nullopt;
+  return std::array<int, 4>{static_cast<int>(w->Pos.x), static_cast<int>(w->Pos.y), static_cast<int>(w->Size.x),
+                            static_cast<int>(w->Size.y)};
+}
 }  // namespace
+
+std::optional<std::array<int, 4>> Hud::statusRect() { return windowRect(kStatusWindow); }
+std::optional<std::array<int, 4>> Hud::keysRect() { return windowRect(kKeysWindow); }
 
 void Hud::addFrame(double gpuMs) {
   const auto now = std::chrono::steady_clock::now();
@@ -69,7 +81,7 @@ void Hud::draw(const HudInfo& in, std::span<const Binding> keys, bool showKeys, 
 void Hud::drawStatus(const HudInfo& in, int flags) const {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.6f);
-  if (ImGui::Begin("Radiance", nullptr, flags)) {
+  if (ImGui::Begin(kStatusWindow, nullptr, flags)) {
     ImGui::Text("%.1f FPS   GPU %.2f ms", fps(), gpuMs());
     std::vector<float> ms;
     ms.reserve(samples_.size());
@@ -151,7 +163,7 @@ void Hud::drawKeys(const HudInfo& in, std::span<const Binding> keys) const {
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                  ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
                                  ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
-  if (ImGui::Begin("Keys", nullptr, flags)) {
+  if (ImGui::Begin(kKeysWindow, nullptr, flags)) {
     // In front of the panel however it was last clicked, without taking the keyboard focus (which would take it from
     // the benchmark dialog's text field).
     ImGui::BringWindowToDisplayFront(ImGui::GetCurrentWindow());

@@ -2,6 +2,7 @@
 // game's counts, VSync mode and fallback, render size and mode, tick and trace; in watch mode the trace's position,
 // speed, final hash and any desync; the F1 key map, drawn from the action table.
 #pragma once
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -56,6 +57,10 @@ class Hud {
   // The status window (top left) unless `status` is false (Mission Control shows the same then), and the keys
   // window (top right) when showKeys.
   void draw(const HudInfo& info, std::span<const Binding> keys, bool showKeys, bool status = true) const;
+  // After draw, before ImGui::Render: the status window's and the key map's rectangles ({x, y, w, h} in window pixels)
+  // for --ui-layout; nullopt for a window not drawn this frame.
+  static std::optional<std::array<int, 4>> statusRect();
+  static std::optional<std::array<int, 4>> keysRect();
 
  private:
   struct Sample {

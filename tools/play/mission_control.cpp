@@ -235,6 +235,14 @@ void MissionControl::record(const char* label) {
   layout_[label] = {static_cast<int>(a.x), static_cast<int>(a.y), static_cast<int>(s.x), static_cast<int>(s.y)};
 }
 
+void MissionControl::recordWindow(const char* label, const std::optional<std::array<int, 4>>& rect) {
+  if (rect) {
+    layout_[label] = *rect;
+  } else {
+    layout_.erase(label);
+  }
+}
+
 bool MissionControl::button(const char* control, const std::function<void(const Command&)>& post, bool selected) {
   const Binding* b = bindingForControl(liveBindings(), control);
   if (b == nullptr) b = bindingForControl(benchBindings(), control);

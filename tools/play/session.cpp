@@ -313,14 +313,16 @@ Exit runSession(SessionOptions& o) {
       // With the panel shown the status window would lie under it in a small window; the panel carries its lines.
       hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys, !panelShown);
       if (drawPanel) mc.drawLive(panel, [&](const Command& c) { source->post(c); });
+      mc.recordWindow("HUD", Hud::statusRect());
+      mc.recordWindow("key map", Hud::keysRect());
     };
     std::vector<std::uint8_t> shot;
     std::uint32_t sw = 0, sh = 0;
     auto wanted = shotsLeft.find(f.tick);
     const bool take = wanted != shotsLeft.end();
     if (auto s = p.present(f.display.data(), f.width, f.height, drawHud, take ? &shot : nullptr, &sw, &sh); !s) return s;
+    mc.endFrame();
     if (drawPanel) {
-      mc.endFrame();
       lastImage.assign(f.display.begin(), f.display.end());
       lastWidth = f.width;
       lastHeight = f.height;
