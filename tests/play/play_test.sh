@@ -260,14 +260,14 @@ for size in 640x240 640x400; do
   first_frame hud_$size.log
   xdotool windowfocus --sync "$wid" 2>/dev/null || true
   settle
-  read -r _ y _ h < <(rect hud_$size.json HUD)
+  read -r _ y _ h < <(rect hud_$size.json "HUD window")
   [ "$h" != "" ] && [ "$y" != none ] || fail "HUD $size: no HUD in the layout: $(cat hud_$size.json)"
   [ $((y + h)) -le "$height" ] || fail "HUD $size: the HUD runs off the window (y $y, height $h)"
   key space; settle
-  read -r _ _ _ paused_h < <(rect hud_$size.json HUD)
+  read -r _ _ _ paused_h < <(rect hud_$size.json "HUD window")
   [ "$paused_h" = "$h" ] || fail "HUD $size: pausing changed the HUD's height ($h -> $paused_h)"
   key F1; settle
-  read -r kx ky kw kh < <(rect hud_$size.json "key map")
+  read -r kx ky kw kh < <(rect hud_$size.json "key map window")
   [ "$kx" != none ] || fail "HUD $size: F1 showed no key map: $(cat hud_$size.json)"
   [ "$kx" -ge 0 ] && [ $((ky + kh)) -le "$height" ] && [ $((kx + kw)) -le 640 ] ||
     fail "HUD $size: the key map runs off the window ($kx $ky $kw $kh)"

@@ -212,7 +212,7 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--screenshot", a->screenshots, "TICK:FILE.png: the presented frame at that tick, as the window "
                                                   "shows it (repeatable; that tick is always rendered)");
   cmd->add_option("--ui-layout", a->uiLayout, "Write every Mission Control control's rectangle, and the HUD's "
-                                             "windows' (\"HUD\", \"key map\"), here as JSON ({label: [x, y, w, h]} "
+                                             "windows' (\"HUD window\", \"key map window\"), here as JSON ({label: [x, y, w, h]} "
                                              "in window pixels), rewritten when one changes");
   cmd->add_option("-o,--output", a->output, "Where Mission Control's benchmark writes its JSON, CSV and HTML files")
       ->capture_default_str();

@@ -88,8 +88,8 @@ class MissionControl {
   // Between ImGui::NewFrame and ImGui::Render. `post` takes the Command of a clicked control.
   void drawLive(const PanelInfo& info, const std::function<void(const Command&)>& post);
   void drawBenchmark(const BenchProgress& p, const std::function<void(const Command&)>& post);
-  // A window's rectangle for --ui-layout under `label` (the HUD's: "HUD", "key map"); nullopt: not shown this frame.
-  // After drawLive, which starts the layout anew.
+  // A window's rectangle for --ui-layout under `label` (the HUD's: "HUD window", "key map window", which no control
+  // takes); nullopt: not shown this frame. After drawLive, which starts the layout anew.
   void recordWindow(const char* label, const std::optional<std::array<int, 4>>& rect);
   // After ImGui::Render: rewrites --ui-layout when a rectangle changed.
   void endFrame();

@@ -313,8 +313,8 @@ Exit runSession(SessionOptions& o) {
       // With the panel shown the status window would lie under it in a small window; the panel carries its lines.
       hud.draw(info, watching ? watchBindings() : liveBindings(), showKeys, !panelShown);
       if (drawPanel) mc.drawLive(panel, [&](const Command& c) { source->post(c); });
-      mc.recordWindow("HUD", Hud::statusRect());
-      mc.recordWindow("key map", Hud::keysRect());
+      mc.recordWindow("HUD window", Hud::statusRect());
+      mc.recordWindow("key map window", Hud::keysRect());
     };
     std::vector<std::uint8_t> shot;
     std::uint32_t sw = 0, sh = 0;
