@@ -11,6 +11,8 @@
 #include <fstream>
 #include <system_error>
 
+#include "base/text.h"
+
 #include <unistd.h>
 
 #include "replay.h"
@@ -290,21 +292,22 @@ DiffReport diff(const Trace& a, const Trace& b) {
   auto note = [&](const char* field, const auto& x, const auto& y) {
     if (x != y) r.metadataDifferences.push_back(fmt::format("{}: {} vs {}", field, x, y));
   };
-  // Quoted with their own quotes and backslashes escaped, so that a name holding " reads unambiguously.
+  // Quoted with their own quotes and backslashes escaped, so that a name holding " reads unambiguously, and control
+  // characters as \xNN: a trace from elsewhere must not reach the terminal raw.
   const auto quoted = [](const std::string& name) {
     std::string out = "\"";
     for (char c : name) {
       if (c == '"' || c == '\\') out += '\\';
       out += c;
     }
-    return out + "\"";
+    return withoutControls(out + "\"");
   };
   if (a.meta.name != b.meta.name) r.namesDiffer = fmt::format("{} vs {}", quoted(a.meta.name), quoted(b.meta.name));
   if (a.meta.keyframeInterval != b.meta.keyframeInterval) {
     r.keyframesDiffer = fmt::format("{} vs {}", a.meta.keyframeInterval, b.meta.keyframeInterval);
   }
   note("seed", a.meta.seed, b.meta.seed);
-  note("level", a.meta.level, b.meta.level);
+  note("level", a.meta.level + 1, b.meta.level + 1);  // numbered from 1, as record and play take it
   note("debris_cap", a.meta.debrisCap, b.meta.debrisCap);
   note("autoplay", a.meta.autoplay, b.meta.autoplay);
   note("ticks", a.meta.ticks, b.meta.ticks);

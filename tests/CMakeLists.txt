@@ -59,6 +59,11 @@ add_test(NAME bench.StrictQuickPresetAgainstShippedList
           ${CMAKE_CURRENT_BINARY_DIR}/strict_quick quick)
 set_tests_properties(bench.StrictQuickPresetAgainstShippedList PROPERTIES TIMEOUT 900 LABELS slow)
 
+# traces/regenerate.sh gives back every shipped trace (golden.txt's hashes; the same inputs and states).
+add_test(NAME traces.RegenerateReproducesTheShippedTraces
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_test.sh $<TARGET_FILE:radiance> ${PROJECT_SOURCE_DIR}/traces
+          ${CMAKE_CURRENT_BINARY_DIR}/regenerate)
+
 # The shared shading headers must stay valid GLSL (compiled through a tiny compute shader that includes them all)
 # and keep to the common subset's rules (no swizzles).
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "replay/replay.h"
@@ -73,6 +74,17 @@ TEST_F(Cli, HelpOnEveryCommand) {
       for (const char* typeName : {"UINT", "TEXT", "FLOAT", "VALUE"}) EXPECT_EQ(opts.find(typeName), std::string::npos) << cmd << ": " << line;
     }
   }
+  // Every command's help ends with its exit statuses, and says what 1 means where a check can fail.
+  for (const char* cmd : {"record", "trace info", "trace verify", "trace dump", "trace diff", "render", "validate",
+                          "devices", "bench", "score", "accuracy", "play", "report create", "report check",
+                          "report info"}) {
+    const Outcome r = radiance(std::string(cmd) + " --help");
+    EXPECT_NE(r.out.find("Exit status: 0 done"), std::string::npos) << cmd << ": " << r.out;
+    EXPECT_NE(r.out.find("; 2 bad usage or input"), std::string::npos) << cmd;
+  }
+  EXPECT_NE(radiance("bench --help").out.find("; 1 stopped early, or a verified frame differs"), std::string::npos);
+  EXPECT_NE(radiance("trace diff --help").out.find("; 1 the traces differ"), std::string::npos);
+  EXPECT_EQ(radiance("devices --help").out.find("; 1 "), std::string::npos) << "devices has no check that fails";
   const Outcome render = radiance("render --help");
   for (const char* shown : {"--trace FILE REQUIRED", "--steps N ", "--mode {strict,fast}=strict", "-o,--output DIR", "--profile-repeats N (1..9)"}) {
     EXPECT_NE(render.out.find(shown), std::string::npos) << shown << " in " << render.out;
@@ -562,6 +574,43 @@ TEST_F(Cli, BenchVerifiesEveryFrameWhenAskedForMoreThanItRenders) {
     if (entry.path().extension() == ".json") json = slurp(entry.path());
   }
   EXPECT_EQ(nlohmann::json::parse(json)["settings"]["verify_frames_per_run"], 400);
+}
+
+// Two benchmarks started in the same second into one folder keep both results (the second is named _2); one run with
+// --verify-frames 0 says it is unverified and exits 0, as asked.
+TEST_F(Cli, BenchmarksOfTheSameSecondKeepTheirOwnFiles) {
+  const std::string bench = test::radianceBinary() + " bench --backend cpu --preset quick --size 8x8 -o " + path("same");
+  const std::string cmd = "sh -c '" + bench + " >" + path("a") + " 2>&1 & " + bench + " --debris 8 --verify-frames 0 >" +
+                          path("b") + " 2>&1; b=$?; wait $!; a=$?; exit $((a * 16 + b))'";
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 0) << slurp(dir_ / "a") << slurp(dir_ / "b");
+  EXPECT_NE(slurp(dir_ / "b").find("Verification: not verified (--verify-frames 0: no strict frames were checked)"),
+            std::string::npos) << slurp(dir_ / "b");
+  std::set<int> debris;
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(path("same"))) {
+    ++files;
+    if (entry.path().extension() == ".json") debris.insert(nlohmann::json::parse(slurp(entry.path()))["settings"]["debris"].get<int>());
+  }
+  EXPECT_EQ(files, 6u) << "two results of three files each";
+  EXPECT_EQ(debris, (std::set<int>{8, 80})) << "both runs' JSON";
+}
+
+// A result set is one thing: where its HTML cannot be written (a file-size limit, as a full disk), the JSON and the
+// CSV written before it are removed too, and the exit status is 3 (the environment).
+TEST_F(Cli, BenchLeavesNoPartOfAResultThatCouldNotBeWrittenWhole) {
+  fs::create_directories(dir_ / "limited");
+  // dash's ulimit -f counts 512-byte blocks: 50 KB takes the JSON (4 KB) and CSV (18 KB), not the HTML (300 KB).
+  const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 100; exec " + test::radianceBinary() +
+                          " bench --backend cpu --preset quick --size 8x8 -o " + path("limited") + "\" >" + path("out") +
+                          " 2>" + path("err");
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 3) << slurp(dir_ / "err");
+  EXPECT_NE(slurp(dir_ / "err").find(".html: write failed"), std::string::npos) << slurp(dir_ / "err");
+  EXPECT_NE(slurp(dir_ / "out").find("Report: not written (the error follows)"), std::string::npos);
+  EXPECT_TRUE(fs::is_empty(dir_ / "limited")) << "a part of the result set was left behind";
 }
 
 TEST_F(Cli, AFailedRunRemovesOnlyTheEmptyFoldersItMade) {

@@ -5,11 +5,14 @@
 // (benchmark_<time>.json, .csv, .html). Ctrl-C stops after the current frame and still writes them, marked
 // incomplete; a second Ctrl-C ends the process at once. Exit status 0 when complete and verified, 1 when stopped early
 // or a verified frame differs from the CPU reference, 2 bad usage, 3 no device.
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -180,13 +183,41 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
   fmt::print("Report: {}\n", reportPath.empty() ? "not written (the error follows)" : reportPath);
 }
 
+namespace {
+// The result set's name: benchmark_<date>_<time>, with _2, _3, ... where a benchmark of the same second (another
+// process into the same folder, or one finished within the second) holds it. The name is claimed by creating its JSON
+// exclusively, so that two processes cannot both take it; the claim is then replaced whole by the real file.
+Result<std::string> claimResultName(const std::string& dir, const std::string& stem) {
+  for (int n = 1; n < 1000; ++n) {
+    const std::string base = n == 1 ? dir + "/" + stem : fmt::format("{}/{}_{}", dir, stem, n);
+    if (std::filesystem::exists(base + ".csv") || std::filesystem::exists(base + ".html")) continue;
+    const int fd = ::open((base + ".json").c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+    if (fd >= 0) {
+      ::close(fd);
+      return base;
+    }
+    if (errno != EEXIST) return badInput(fmt::format("{}.json: cannot write there: {}", base, std::strerror(errno)));
+  }
+  return badInput(fmt::format("{}: a thousand benchmarks of the same second are there already", dir));
+}
+}  // namespace
+
 Status writeBenchResults(const bench::BenchResult& r, const std::string& dir, std::string& reportPath) {
   reportPath.clear();
-  const std::string base = dir + "/" + bench::resultBaseName(r);
-  if (auto s = writeTextFile(base + ".json", bench::resultJson(r)); !s) return s;
-  if (auto s = writeTextFile(base + ".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)); !s) return s;
-  if (auto s = writeTextFile(base + ".html", bench::reportHtml(r)); !s) return s;
-  reportPath = base + ".html";
+  auto base = claimResultName(dir, bench::resultBaseName(r));
+  if (!base) return base.error();
+  // The three files are one result: where one cannot be written (a full disk), none is left behind.
+  const std::pair<std::string, std::string> files[] = {
+      {*base + ".json", bench::resultJson(r)},
+      {*base + ".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)},
+      {*base + ".html", bench::reportHtml(r)}};
+  for (const auto& [path, text] : files) {
+    if (auto s = writeTextFile(path, text); !s) {
+      for (const auto& [written, unused] : files) std::remove(written.c_str());
+      return s;
+    }
+  }
+  reportPath = *base + ".html";
   return success();
 }
 
@@ -237,6 +268,7 @@ Exit runBench(const BenchArgs& a) {
   std::string reportPath;
   const Status written = writeBenchResults(*result, a.output, reportPath);
   printBenchSummary(*result, reportPath);  // a full disk must not hide the score: it is shown, then the error
+  std::fflush(stdout);                      // before the error on stderr, also where both go to one file
   if (!written) return report(written.error());
   if (!a.writeReference.empty()) {  // the generator: a GPU's frames are cross-checked on the CPU reference first
     auto list = bench::makeReferenceList(*result, traces, *reference,
@@ -247,7 +279,11 @@ Exit runBench(const BenchArgs& a) {
     if (auto s = writeTextFile(a.writeReference, *list); !s) return report(s.error());
     fmt::print("Reference list: {} ({})\n", a.writeReference, counted(result->frameHashes.size(), "frame"));
   }
-  return result->complete && (result->verified() || !a.writeReference.empty()) ? Exit::Ok : Exit::CheckFailed;
+  // Exit 1 for a run stopped early or a checked frame that differs. A run without checks (--verify-frames 0 in fast
+  // mode, which has no reference list) says "not verified" and exits 0: nothing was found wrong, as asked.
+  const bool unchecked = result->settings.verifyFrames == 0 && result->reference.agrees();
+  return result->complete && (result->verified() || unchecked || !a.writeReference.empty()) ? Exit::Ok
+                                                                                             : Exit::CheckFailed;
 }
 
 // ---- score -------------------------------------------------------------------------------------------------------

@@ -278,7 +278,7 @@ Exit runRender(const RenderCommandArgs& a) {
   // The frames' own times (GPU timestamps, or the CPU's render passes), not the command's wall time, which also
   // holds start-up, simulation, profile renders and file writing.
   fmt::print("rendered {} of {} at {}x{} on {}: {:.1f} ms/frame of {} time ({:.2f} s in all); wrote {}/render.json\n",
-             counted(total, "frame"), job->trace.meta.name, o.width, o.height, (*renderer)->name(),
+             counted(total, "frame"), withoutControls(job->trace.meta.name), o.width, o.height, (*renderer)->name(),
              total ? totalMs / static_cast<double>(total) : 0.0, (*renderer)->timesOnGpu() ? "GPU" : "render",
              totalMs / 1000.0, a.output);
   if (const std::size_t older = countOlderFrameFiles(a.output, frames)) {

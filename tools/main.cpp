@@ -110,6 +110,37 @@ std::string commandMessage(const CLI::App& app, const CLI::Error& e) {
                      path);
 }
 
+// Every command's --help ends with its exit statuses (docs/RULES.md, "Exit statuses"): what 1 means there, if it
+// can happen at all, and the three every command shares.
+void addExitStatuses(CLI::App& app, const std::string& path = "") {
+  static const std::pair<const char*, const char*> kCheckFailed[] = {
+      {"trace verify", "a tick's state is not the recorded one (desync)"},
+      {"trace dump", "that tick's state is not the recorded one"},
+      {"trace diff", "the traces differ"},
+      {"render", "stopped early (the frames written are listed)"},
+      {"validate", "a frame is out of tolerance, or stopped early"},
+      {"bench", "stopped early, or a verified frame differs from the CPU reference or the shipped list"},
+      {"accuracy", "stopped early"},
+      {"play", "a watched trace desyncs, or a --screenshot tick is never reached"},
+      {"report create", "the trace does not replay as recorded, or stopped early"},
+      {"report check", "something differs (or the embedded trace desyncs)"}};
+  for (CLI::App* sub : app.get_subcommands({})) {
+    const std::string name = path.empty() ? sub->get_name() : path + " " + sub->get_name();
+    if (!sub->get_subcommands({}).empty()) {
+      addExitStatuses(*sub, name);
+      continue;
+    }
+    std::string footer = "Exit status: 0 done";
+    for (const auto& [command, why] : kCheckFailed) {
+      if (name == command) footer += fmt::format("; 1 {}", why);
+    }
+    footer += "; 2 bad usage or input (a message, nothing half-written); 3 the environment (no Vulkan device at all, "
+              "a missing dependency, a file that cannot be written, such as on a full disk).";
+    if (name == "play") footer += " 3 also: no display without --headless.";
+    sub->footer(footer);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,6 +171,7 @@ int main(int argc, char** argv) {
   cli::addPlayCommand(app, run);
   cli::addReportCommand(app, run);
   nameTextOptions(app);
+  addExitStatuses(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

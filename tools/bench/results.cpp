@@ -68,7 +68,10 @@ std::vector<std::string> warnings(const BenchResult& r) {
 
 std::string verificationText(const BenchResult& r) {
   if (r.rescored) return "re-scored telemetry: verification is not part of the file";
-  if (r.verifications.empty()) return "not verified (no strict frames were checked)";
+  if (r.verifications.empty()) {
+    return r.settings.verifyFrames == 0 ? "not verified (--verify-frames 0: no strict frames were checked)"
+                                        : "not verified (no strict frames were checked)";
+  }
   if (std::all_of(r.verifications.begin(), r.verifications.end(), [](const Verification& v) { return v.identical(); })) {
     return fmt::format("verified ({} bit-identical to the CPU reference)", counted(r.verifications.size(), "strict frame"));
   }
