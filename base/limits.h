@@ -14,6 +14,8 @@ inline constexpr std::uint32_t kMaxRaySteps = 1024;
 inline constexpr std::uint32_t kRayStepsKeyStep = 8;    // the play window's [ and ]
 inline constexpr std::uint32_t kMaxShadowSteps = 160;   // soft-shadow budget, also the default
 inline constexpr float kHitEpsilon = 0.001f;            // a primary ray hits below this scene distance
+inline constexpr float kMinHitEpsilon = 1.0e-6f;        // what --hit-epsilon accepts
+inline constexpr float kMaxHitEpsilon = 0.1f;
 inline constexpr std::uint32_t kReferenceRaySteps = 1024;  // the accuracy sweep's reference
 
 // ---- The accuracy sweep's timing (radiance accuracy) --------------------------------------------------------------

@@ -80,6 +80,21 @@ inline std::string_view withoutByteOrderMark(std::string_view text) {
   return text.starts_with("\xEF\xBB\xBF") ? text.substr(3) : text;
 }
 
+// A word for a POSIX shell: as it is when it holds only characters no shell treats specially, else in single quotes
+// (a quote inside as '\''). For the commands the tools print and run (xdg-open, report extract's render line).
+inline std::string shellQuoted(std::string_view s) {
+  bool plain = !s.empty();
+  for (char c : s) {
+    const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                      c == '-' || c == '.' || c == '/' || c == ',' || c == ':' || c == '=' || c == '+' || c == '@';
+    if (!safe) plain = false;
+  }
+  if (plain) return std::string(s);
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 // ASCII lower case: sizes, presets and device names are matched without regard to case ("1080P", "Extreme").
 inline std::string lowercase(std::string_view s) {
   std::string out(s);

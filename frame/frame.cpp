@@ -75,8 +75,9 @@ Status checkOptions(const RenderOptions& o) {
   if (o.shadowSteps < 1 || o.shadowSteps > shade::MAX_SHADOW_STEPS) {
     return badInput(fmt::format("shadow steps {} is outside 1..{}", o.shadowSteps, shade::MAX_SHADOW_STEPS));
   }
-  if (!(o.hitEpsilon >= 1.0e-6f && o.hitEpsilon <= 0.1f)) {
-    return badInput(fmt::format("hit epsilon {} is outside 1e-6..0.1", o.hitEpsilon));
+  if (!(o.hitEpsilon >= limits::kMinHitEpsilon && o.hitEpsilon <= limits::kMaxHitEpsilon)) {
+    return badInput(fmt::format("hit epsilon {} is outside {}..{}", o.hitEpsilon, limits::kMinHitEpsilon,
+                                limits::kMaxHitEpsilon));
   }
   if (o.profileRepeats < 1 || o.profileRepeats > limits::kMaxProfileRepeats) {
     return badInput(fmt::format("profile repeats {} is outside 1..{}", o.profileRepeats, limits::kMaxProfileRepeats));

@@ -223,7 +223,7 @@ class Decoder {
         return fail(0, "damaged magic bytes: the file was probably transferred in text mode (line endings changed)");
       }
       if (bytes_.size() >= 4 && std::equal(kReportMagic.begin(), kReportMagic.begin() + 4, bytes_.begin())) {
-        return fail(0, "this is a bug report (.rreport), not a trace: see `radiance report info`");
+        return fail(0, "this is a bug report (.rreport), not a trace: `radiance report extract` writes its trace");
       }
       return fail(0, "not a Radiance trace (wrong magic bytes)");
     }

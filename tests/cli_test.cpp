@@ -63,7 +63,7 @@ void expectRefused(const Outcome& r, int status, const std::string& text) {
 TEST_F(Cli, HelpOnEveryCommand) {
   for (const char* cmd : {"", "record", "trace", "trace info", "trace verify", "trace dump", "trace diff",
                           "render", "validate", "devices", "bench", "score", "accuracy", "play", "report",
-                          "report create", "report check", "report info"}) {
+                          "report create", "report check", "report info", "report extract"}) {
     const Outcome r = radiance(std::string(cmd) + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
     EXPECT_NE(r.out.find("Usage: radiance " + std::string(cmd)), std::string::npos) << cmd;  // its own help
@@ -77,7 +77,7 @@ TEST_F(Cli, HelpOnEveryCommand) {
   // Every command's help ends with its exit statuses, and says what 1 means where a check can fail.
   for (const char* cmd : {"record", "trace info", "trace verify", "trace dump", "trace diff", "render", "validate",
                           "devices", "bench", "score", "accuracy", "play", "report create", "report check",
-                          "report info"}) {
+                          "report info", "report extract"}) {
     const Outcome r = radiance(std::string(cmd) + " --help");
     EXPECT_NE(r.out.find("Exit status: 0 done"), std::string::npos) << cmd << ": " << r.out;
     EXPECT_NE(r.out.find("; 2 bad usage or input"), std::string::npos) << cmd;
@@ -499,6 +499,25 @@ TEST_F(Cli, ScorePrintsTheSpecJson) {
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(quick.out).at("score").get<double>(), 10.0 * std::sqrt(96.0 * 54.0) / 64.0);
 }
 
+// score's text says what bench's summary says of the numbers: four runs, each slower than the one before, warn of
+// throttling; one sample in five an outlier (20 %) warns of too many.
+TEST_F(Cli, ScoreTextCarriesTheWarnings) {
+  std::string csv = "run,time_s,fps,bricks,debris,balls\n";
+  for (int run = 1; run <= 4; ++run) {
+    for (int i = 1; i <= 5; ++i) csv += fmt::format("{},{}.{},{},0,0,1\n", run, i / 10, i % 10, 100 - 10 * run);
+  }
+  write("falling.csv", csv);
+  const Outcome falling = radiance("score --telemetry " + path("falling.csv") + " --size 64x64");
+  ASSERT_EQ(falling.status, 0) << falling.err;
+  EXPECT_NE(falling.out.find("WARNING: Performance fell run over run (stability 0.667)"), std::string::npos) << falling.out;
+  EXPECT_EQ(falling.out.find("outliers, more than 10 %"), std::string::npos) << falling.out;
+  write("t.csv", "time_s,fps,bricks,debris,balls\n0.1,10,0,0,1\n0.2,10,0,0,1\n0.3,30,0,0,1\n0.4,10,0,0,1\n0.5,10,0,0,1\n");
+  const Outcome spiky = radiance("score --telemetry " + path("t.csv") + " --size 64x64");
+  ASSERT_EQ(spiky.status, 0) << spiky.err;
+  EXPECT_NE(spiky.out.find("WARNING: 1 of 5 samples (20.0 %) are outliers, more than 10 %"), std::string::npos) << spiky.out;
+  EXPECT_EQ(spiky.out.find("run over run"), std::string::npos) << spiky.out;
+}
+
 TEST_F(Cli, ScoreRefusesMalformedTelemetryWithStatusTwo) {
   write("missing.csv", "time_s,fps,bricks,debris\n0.1,10,80,0\n");
   expectRefused(radiance("score --telemetry " + path("missing.csv") + " --size 854x480"), 2, "missing column(s) balls");
@@ -568,6 +587,8 @@ TEST_F(Cli, BenchVerifiesEveryFrameWhenAskedForMoreThanItRenders) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("Verification: verified (400 strict frames bit-identical to the CPU reference)"),
             std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("note: --verify-frames 100000 is more than a run renders: all 400 frames of each run are verified"),
+            std::string::npos) << r.err;
   // The JSON records the frames verified, not the number asked for.
   std::string json;
   for (const auto& entry : fs::directory_iterator(path("v"))) {

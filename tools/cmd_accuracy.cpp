@@ -135,6 +135,7 @@ Exit runAccuracy(const AccuracyArgs& a) {
                         interrupt.stop()};
   auto result = bench::runAccuracySweep(config, trace, **renderer, **reference, hooks);
   if (!result) return report(result.error());
+  result->traceFile = std::filesystem::absolute(tracePath).lexically_normal().string();
 
   std::vector<std::string> encoded;
   for (const bench::Picture& p : result->pictures) {
@@ -164,7 +165,9 @@ void addAccuracyCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<AccuracyArgs>();
   CLI::App* cmd = app.add_subcommand("accuracy", "What accuracy costs in time: sweep one knob at a time against a "
                                                  "1024-step strict reference; JSON + HTML");
-  cmd->add_option("--trace", args->trace, "Trace file")->capture_default_str();
+  cmd->add_option("--trace", args->trace, "Trace file (the default, bench_2, is ./traces' or else the source tree's; "
+                                          "accuracy.json names the file read)")
+      ->capture_default_str();
   cmd->add_option("--frames", args->frames, "Ticks to render: A, or A:B[:STEP]")->capture_default_str();
   cmd->add_option("--size", args->size, "WxH or a preset (480p, 720p, ...)")->capture_default_str();
   cmd->add_option("--knobs", args->knobs, "all, or a comma list of steps, shadow-steps, epsilon, mode, debris, effects "
@@ -176,15 +179,20 @@ void addAccuracyCommand(CLI::App& app, Runner& run) {
   cmd->add_option("--mode", args->mode, "Mode of every setting but the mode knob's (default: fast on the GPU, strict on the CPU)")
       ->transform(modeChoice());
   cmd->add_option("--repeats", args->timing.minRounds,
-                  "Timed rounds at least: each round renders every setting of a knob once, in turn (ABC ABC ...), "
-                  "after one untimed pass per setting; the time is the median of the rounds")
+                  fmt::format("Timed rounds at least, 1..{}: each round renders every setting of a knob once, in "
+                              "turn (ABC ABC ...), after one untimed pass per setting; the time is the median of the "
+                              "rounds", limits::kAccuracyRoundsLimit))
       ->capture_default_str();
-  cmd->add_option("--max-repeats", args->timing.maxRounds, "Timed rounds at most")->capture_default_str();
+  cmd->add_option("--max-repeats", args->timing.maxRounds,
+                  fmt::format("Timed rounds at most: --repeats..{}", limits::kAccuracyRoundsLimit))
+      ->capture_default_str();
   cmd->add_option("--target-spread", args->timing.targetSpread,
-                  "Stop adding rounds once every setting's interquartile range is at most this share of its median")
+                  "Stop adding rounds once every setting's interquartile range is at most this share of its median: "
+                  "above 0, at most 1")
       ->capture_default_str();
   cmd->add_option("--time-limit", args->timing.timeLimitS,
-                  "Seconds of timed rounds per knob after which no round is added (0: exactly --repeats rounds)")
+                  fmt::format("Seconds of timed rounds per knob after which no round is added, 0..{} (0: exactly "
+                              "--repeats rounds)", limits::kAccuracyMaxTimeLimitS))
       ->capture_default_str();
   cmd->add_option("--backend", args->backend, "gpu or cpu")->transform(backendChoice())->capture_default_str();
   cmd->add_option("--device", args->device, "GPU device: index, name or UUID");

@@ -169,8 +169,7 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
     fmt::print("\n");
   }
   fmt::print("Stability (worst run / best run): {}\n", bench::stabilityText(r.scored));
-  if (r.scored.fallingRunOverRun) fmt::print("WARNING: performance fell run over run: the device may be throttling\n");
-  if (r.scored.manyOutliers) fmt::print("WARNING: more than 10 % of the samples are outliers: consider running again\n");
+  for (const std::string& w : bench::scoreWarnings(r.scored)) fmt::print("WARNING: {}\n", w);
   if (r.verifications.empty() || r.verified()) {
     fmt::print("Verification: {}\n", bench::verificationText(r));
   } else {  // a line per frame that differs, where the files list them in one
@@ -240,6 +239,10 @@ Exit runBench(const BenchArgs& a) {
   }
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
+  if (const std::uint32_t perRun = bench::kRunTicks / settings->frameStep; settings->verifyFrames > perRun) {
+    fmt::print(stderr, "note: --verify-frames {} is more than a run renders: all {} of each run are verified\n",
+               settings->verifyFrames, counted(perRun, "frame"));
+  }
   bench::Environment env;
   std::unique_ptr<frame::Renderer> renderer;
   if (a.backend == "gpu") {
@@ -346,6 +349,7 @@ Exit runScore(const ScoreArgs& a) {
     fmt::print("{}: {} in {}, {}; cleaned average {:.3f} FPS; stability {}\nscore {:.3f}\n", a.telemetry,
                counted(o.samples, "sample"), counted(r.scored.runs.size(), "run"), counted(o.outliers, "outlier"),
                o.cleanedAvgFps, bench::stabilityText(r.scored), o.score);
+    for (const std::string& w : bench::scoreWarnings(r.scored)) fmt::print("WARNING: {}\n", w);
     if (a.html) fmt::print("Report: {}\n", *a.html);
   }
   return Exit::Ok;

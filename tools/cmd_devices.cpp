@@ -17,7 +17,7 @@ nlohmann::json deviceJson(const render_gpu::DeviceInfo& d) {
   }
   return {{"index", d.index}, {"name", d.name}, {"type", d.type}, {"driver", d.driverName}, {"driver_info", d.driverInfo},
           {"driver_version", d.driverVersion}, {"vulkan", d.apiVersion}, {"uuid", d.uuid},
-          {"vendor_id", fmt::format("{:#06x}", d.vendorId)}, {"device_id", fmt::format("{:#06x}", d.deviceId)},
+          {"vendor_id", d.vendorId}, {"device_id", d.deviceId},  // numbers, as in a bug report's manifest
           {"subgroup_size", d.subgroupSize}, {"timestamps", d.timestamps}, {"timestamp_period_ns", d.timestampPeriodNs},
           {"kernel_statistics", d.kernelStatistics},
           {"max_storage_buffer_range", d.maxStorageBufferRange}, {"float_controls", fc}};

@@ -170,6 +170,43 @@ Exit runInfo(const std::string& file, bool asJson) {
   return Exit::Ok;
 }
 
+// ---- extract -----------------------------------------------------------------------------------------------------
+
+// The embedded trace as a file of its own, so that every tool (render --diagnostics or --profile, validate, play)
+// can replay what the reporter saw; and the render command that gives the report's frames with its settings.
+Exit runExtract(const std::string& file, const std::string& output) {
+  if (auto s = checkOutputFile(output); !s) return report(s.error());
+  auto rep = report::readReportFile(file);
+  if (!rep) return report(rep.error());
+  if (auto s = replay::writeTraceFile(output, rep->trace); !s) return report(s.error());
+  const frame::RenderOptions& o = rep->options;
+  // --frames takes A or A:B:STEP: one command where the ticks are evenly spaced (as create and F12 make them), else
+  // one per tick.
+  std::vector<std::string> specs;
+  const auto& fr = rep->frames;
+  const std::uint32_t step = fr.size() > 1 ? fr[1].tick - fr[0].tick : 0;
+  bool even = true;
+  for (std::size_t i = 1; i < fr.size(); ++i) even = even && fr[i].tick - fr[i - 1].tick == step;
+  if (fr.size() > 1 && even) {
+    specs.push_back(fmt::format("{}:{}:{}", fr.front().tick, fr.back().tick, step));
+  } else {
+    for (const report::FrameRecord& f : fr) specs.push_back(std::to_string(f.tick));
+  }
+  fmt::print("wrote {}: the report's trace, {} (seed {}, level {}, debris cap {})\n", output,
+             counted(rep->trace.meta.ticks, "tick"), rep->trace.meta.seed, rep->trace.meta.level + 1,
+             rep->trace.meta.debrisCap);
+  // Steps unset: the trace's own setting at each frame, which is render's default too.
+  fmt::print("its frames with the report's settings:\n");
+  for (const std::string& spec : specs) {
+    fmt::print("  radiance render --trace {} --frames {} --size {}x{} --mode {}{} --shadow-steps {} --hit-epsilon {} "
+               "--effects {}\n",
+               shellQuoted(output), spec, o.width, o.height, frame::accuracyName(o.accuracy),
+               o.steps ? fmt::format(" --steps {}", *o.steps) : std::string(), o.shadowSteps, o.hitEpsilon,
+               frame::effectsName(o.savings));
+  }
+  return Exit::Ok;
+}
+
 }  // namespace
 
 void addReportCommand(CLI::App& app, Runner& run) {
@@ -207,6 +244,15 @@ void addReportCommand(CLI::App& app, Runner& run) {
     cmd->add_option("file", *file, "Report file (.rreport)")->required();
     cmd->add_flag("--json", *asJson, "Print JSON");
     cmd->callback([&run, file, asJson] { run = [file, asJson] { return runInfo(*file, *asJson); }; });
+  }
+  {
+    auto file = std::make_shared<std::string>();
+    auto output = std::make_shared<std::string>();
+    CLI::App* cmd = rep->add_subcommand("extract", "Write a report's embedded trace as an .rtrace file, for render, "
+                                                   "validate and play, and print the render command of its frames");
+    cmd->add_option("file", *file, "Report file (.rreport)")->required();
+    cmd->add_option("-o,--output", *output, "The trace file to write (.rtrace)")->type_name("FILE")->required();
+    cmd->callback([&run, file, output] { run = [file, output] { return runExtract(*file, *output); }; });
   }
 }
 

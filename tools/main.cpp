@@ -1,5 +1,7 @@
 // tools/main.cpp — `radiance <command> [options]`. Exit status: 0 ok, 1 check failed, 2 bad usage or input,
 // 3 environment (docs/RULES.md, "Exit statuses").
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <regex>
@@ -70,6 +72,26 @@ void nameTextOptions(CLI::App& app) {
     }
   }
   for (CLI::App* sub : app.get_subcommands({})) nameTextOptions(*sub);
+}
+
+// A whole number too large for any integer (CLI11 would read 99999999999999999999 as 2^63 - 1 and a message would
+// quote that) is refused as typed, before it is converted.
+void refuseHugeNumbers(CLI::App& app) {
+  const CLI::Validator fits(
+      [](std::string& text) -> std::string {
+        const char* begin = text.data() + (!text.empty() && (text[0] == '-' || text[0] == '+') ? 1 : 0);
+        const char* end = text.data() + text.size();
+        std::uint64_t value = 0;
+        const auto [stop, ec] = std::from_chars(begin, end, value);
+        if (ec == std::errc::result_out_of_range && stop == end) return text + " is too large a number";
+        return {};
+      },
+      "", "a number that fits");
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string type = opt->get_type_name();
+    if (type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0) opt->check(fits);
+  }
+  for (CLI::App* sub : app.get_subcommands({})) refuseHugeNumbers(*sub);
 }
 
 // The commands an app offers, for a message: "info, verify, dump, diff".
@@ -170,6 +192,7 @@ int main(int argc, char** argv) {
   cli::addAccuracyCommand(app, run);
   cli::addPlayCommand(app, run);
   cli::addReportCommand(app, run);
+  refuseHugeNumbers(app);  // before nameTextOptions, while the numbers' types still read INT and UINT
   nameTextOptions(app);
   addExitStatuses(app);
   try {

@@ -26,7 +26,9 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--shadow-steps", a.shadowSteps, fmt::format("Soft-shadow march steps, 1..{}", limits::kMaxShadowSteps))
       ->check(CLI::Range(1u, limits::kMaxShadowSteps))
       ->capture_default_str();
-  cmd->add_option("--hit-epsilon", a.hitEpsilon, "Scene distance below which a ray hits")->capture_default_str();
+  cmd->add_option("--hit-epsilon", a.hitEpsilon, fmt::format("Scene distance below which a ray hits, {}..{}",
+                                                             limits::kMinHitEpsilon, limits::kMaxHitEpsilon))
+      ->capture_default_str();
   cmd->add_option("--mode", a.mode, "Accuracy: strict (bit-exact everywhere) or fast (native GPU arithmetic; the CPU reference always renders strict)")
       ->transform(modeChoice())
       ->capture_default_str();

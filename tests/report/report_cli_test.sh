@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tests/report/report_cli_test.sh RADIANCE OUT TRACES — `radiance report` end to end on the default Vulkan device
 # (lavapipe in CI), at 64x36 over three frames of test_short:
-#   1. create -> check reproduces exactly (exit 0) in strict mode and in fast mode; info and info --json
+#   1. create -> check reproduces exactly (exit 0) in strict mode and in fast mode; info and info --json; extract
+#      writes the embedded trace and a render command that gives the report's frames
 #   2. the fast report checked in strict mode: exit 1, every frame named "reporter differs from the reference"; the
 #      strict report checked in fast mode: refused (exit 2), nothing to compare
 #   3. bad input: truncated, foreign (a trace, text), newer version, flipped byte, missing file, a folder -> exit 2 with one line;
@@ -53,6 +54,29 @@ s=$(status "$radiance" report info "$out/escapes.rreport")
 grep -qF 'note      red \x1b[31mRED\x1b[0m\x0aline' "$out/last.out" || { cat "$out/last.out"; fail "the note's escapes are not spelled out"; }
 if LC_ALL=C grep -q $'\e' "$out/last.out"; then fail "report info wrote a raw escape character"; fi
 echo "info: a note's control characters spelled out, none raw"
+# extract: the embedded trace as a file, and the render command it prints gives the report's own frames (the HDR
+# hashes of report info --json). A debris cap the report was made with shows in info, text and JSON.
+s=$(status "$radiance" report create --trace "$trace" --frames 20:60:20 --size 32x18 --debris-cap 320 -o "$out/cap.rreport")
+[ "$s" = 0 ] || { cat "$out/last.err"; fail "create with --debris-cap exits $s"; }
+s=$(status "$radiance" report info "$out/cap.rreport")
+grep -q '(seed 7, level 1, debris cap 320), 60 of 300 ticks kept' "$out/last.out" || { cat "$out/last.out"; fail "info does not show the trace's cap"; }
+s=$(status "$radiance" report extract "$out/cap.rreport" -o "$out/extracted trace.rtrace")
+[ "$s" = 0 ] || { cat "$out/last.err"; fail "extract exits $s"; }
+"$radiance" trace verify "$out/extracted trace.rtrace" >/dev/null || fail "the extracted trace does not verify"
+line=$(grep '^  radiance render ' "$out/last.out") || { cat "$out/last.out"; fail "extract printed no render command"; }
+eval "\"$radiance\" ${line#  radiance } --no-exr -o \"$out/extracted-render\"" >/dev/null || fail "the printed command fails: $line"
+"$radiance" report info "$out/cap.rreport" --json >"$out/cap.json"
+python3 - "$out/cap.json" "$out/extracted-render/render.json" <<'PY' || fail "the printed render command does not give the report's frames"
+import json, sys
+info, ren = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert info["trace"]["debris_cap"] == 320, info["trace"]
+a = [(f["tick"], f["hdr_hash"]) for f in info["frames"]]
+b = [(f["tick"], f["hdr_hash"]) for f in ren["frames"]]
+assert a == b and len(a) == 3, (a, b)
+PY
+s=$(status "$radiance" report extract "$out/cap.rreport" -o "$out/no/such/folder/x.rtrace")
+[ "$s" = 2 ] || fail "extract into a missing folder exits $s, expected 2"
+echo "extract: the trace verifies, the printed render command gives the report's 3 frames; info shows debris cap 320"
 
 # ---- 2. made in fast, checked in strict ---------------------------------------------------------------------------
 s=$(status "$radiance" report check "$out/fast.rreport" --mode strict -o "$out/fast-page")
@@ -88,7 +112,7 @@ done
 refused "$trace" "this is a trace"
 # ... and the other way round: the trace commands name the report's.
 s=$(status "$radiance" trace info "$out/strict.rreport")
-[ "$s" = 2 ] && grep -q 'this is a bug report (.rreport), not a trace: see `radiance report info`' "$out/last.err" ||
+[ "$s" = 2 ] && grep -q 'this is a bug report (.rreport), not a trace: `radiance report extract` writes its trace' "$out/last.err" ||
   { cat "$out/last.err"; fail "trace info on a report: exit $s"; }
 echo "just some text, long enough to fill a header and then some more" >"$out/text.rreport"
 refused "$out/text.rreport" "not a Radiance bug report"

@@ -231,6 +231,18 @@ TEST(Report, ForeignFilesNewerVersionsAndNonsenseBehindValidChecksums) {
   r = good;
   r.frames[0].displayHash ^= 1;
   refused(r, "frame at tick 5: the image does not match its display_hash");
+  // The reporter's own comparison with the reference must fit the frame's hashes: "0 pixels differ" with a reference
+  // hash other than the frame's (the frame's hash edited, its comparison not) is an edited file.
+  r = good;
+  r.frames[0].reference = report::ReferenceComparison{};
+  r.frames[0].reference->hdrHash = r.frames[0].hdrHash;
+  r.frames[0].reference->displayHash = r.frames[0].displayHash;
+  EXPECT_TRUE(report::decodeReport(report::encodeReport(r), "consistent").ok());
+  r.frames[0].reference->hdrHash ^= 1;
+  refused(r, "frame at tick 5 has a comparison with the reference that contradicts its hashes");
+  r.frames[0].reference->hdrHash ^= 1;
+  r.frames[0].reference->displayDifferingPixels = 3;  // pixels differ, yet the display hashes are equal
+  refused(r, "frame at tick 5 has a comparison with the reference that contradicts its hashes");
   // A device block exactly where a GPU rendered the frames.
   r = good;
   r.device = report::Device{"dev", "cpu", "drv", "info", "1.3", "0x1", "000102030405060708090a0b0c0d0eff", 1, 2, true, false, true, true, false};

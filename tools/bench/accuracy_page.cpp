@@ -434,7 +434,8 @@ json reportObject(const AccuracyReport& r) {
   json points = json::array();
   for (const AccuracyPoint& p : r.points) points.push_back(pointJson(p));
   const TimingPlan& plan = r.config.timing;
-  return {{"format", "radiance-accuracy-2"}, {"trace", r.traceName}, {"ticks", r.config.ticks},
+  return {{"format", "radiance-accuracy-2"}, {"trace", r.traceName}, {"trace_file", r.traceFile},
+          {"ticks", r.config.ticks},
           {"width", r.config.width}, {"height", r.config.height},
           {"timing", {{"min_rounds", plan.minRounds}, {"max_rounds", plan.maxRounds}, {"target_spread", plan.targetSpread},
                       {"time_limit_s", plan.timeLimitS}, {"order", "interleaved rounds after one untimed pass per setting"},

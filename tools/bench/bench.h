@@ -176,6 +176,9 @@ std::string resultBaseName(const BenchResult& r);
 std::string verificationText(const BenchResult& r);
 // The stability as the summary and the report print it: "0.973", or "n/a (one run)" where there is nothing to compare.
 std::string stabilityText(const Scored& s);
+// What the numbers themselves warn of (run-over-run throttling, too many outliers), as the summary, `score`, the JSON
+// and the report give it.
+std::vector<std::string> scoreWarnings(const Scored& s);
 
 // The canonical inputs re-simulated with another debris cap; 0 switches debris off from the first tick.
 replay::Trace traceWithDebris(const replay::Trace& trace, std::uint32_t debris);
@@ -275,6 +278,7 @@ struct Picture {
 struct AccuracyReport {
   AccuracyConfig config;
   std::string traceName, backend, reference, started;
+  std::string traceFile;  // the file read (the default bench_2 may come from the source tree's traces/)
   bool gpuClock = true;  // frame::Renderer::timesOnGpu of the back end measured
   std::vector<AccuracyPoint> points;
   std::vector<KnobTiming> timings;

@@ -45,15 +45,7 @@ json statsJson(const Stats& s, bool passes) {
 std::vector<std::string> warnings(const BenchResult& r) {
   std::vector<std::string> out;
   if (!r.complete) out.push_back("Incomplete: the benchmark was stopped before every run finished; the score covers what was measured.");
-  if (r.scored.fallingRunOverRun) {
-    out.push_back(fmt::format("Performance fell run over run (stability {:.3f}): the device may be throttling (heat or power).",
-                              r.scored.stability));
-  }
-  if (r.scored.manyOutliers) {
-    out.push_back(fmt::format("{} of {} samples ({:.1f} %) are outliers, more than 10 %: close background work and run again.",
-                              r.scored.overall.outliers, r.scored.overall.samples,
-                              100.0 * static_cast<double>(r.scored.overall.outliers) / static_cast<double>(r.scored.overall.samples)));
-  }
+  for (std::string& w : scoreWarnings(r.scored)) out.push_back(std::move(w));
   if (!r.reference.agrees()) out.push_back("Strict frames: " + referenceSummary(r).front());
   for (const Verification& v : r.verifications) {
     if (!v.identical()) {
@@ -80,6 +72,20 @@ std::string verificationText(const BenchResult& r) {
     if (!v.identical()) ticks += fmt::format("{}run {} tick {}", ticks.empty() ? "" : ", ", v.run, v.tick);
   }
   return "NOT verified: differs from the CPU reference at " + ticks;
+}
+
+std::vector<std::string> scoreWarnings(const Scored& s) {
+  std::vector<std::string> out;
+  if (s.fallingRunOverRun) {
+    out.push_back(fmt::format("Performance fell run over run (stability {:.3f}): the device may be throttling (heat or power).",
+                              s.stability));
+  }
+  if (s.manyOutliers) {
+    out.push_back(fmt::format("{} of {} samples ({:.1f} %) are outliers, more than 10 %: close background work and run again.",
+                              s.overall.outliers, s.overall.samples,
+                              100.0 * static_cast<double>(s.overall.outliers) / static_cast<double>(s.overall.samples)));
+  }
+  return out;
 }
 
 std::string stabilityText(const Scored& s) {

@@ -213,9 +213,7 @@ void MissionControl::handle(const Command& c) {
       } else {
         // In the background, so that the game does not wait for a browser: whether one appears is not known here, so
         // the message says what was done and where the file is.
-        std::string quoted;
-        for (char ch : outcome_->reportPath) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-        const std::string cmd = fmt::format("xdg-open '{}' >/dev/null 2>&1 &", quoted);
+        const std::string cmd = fmt::format("xdg-open {} >/dev/null 2>&1 &", shellQuoted(outcome_->reportPath));
         const int rc = std::system(cmd.c_str());
         outcome_->openMessage = rc == 0 ? fmt::format("asked xdg-open to show it; if no browser appears, open {} by hand",
                                                       outcome_->reportPath)

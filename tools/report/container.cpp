@@ -257,6 +257,14 @@ Status readManifest(std::string_view text, std::string_view name, Report& r, Chu
       REPORT_TRY(f.unsignedInt(*ref, "steps_differing", 0, maxPixels, c.stepsDiffering));
       REPORT_TRY(f.unsignedInt(*ref, "material_differing", 0, maxPixels, c.materialDiffering));
       REPORT_TRY(f.unsignedInt(*ref, "depth_differing", 0, maxPixels, c.depthDiffering));
+      // The comparison is of the images the frame's own hashes name: no pixel differs exactly where the hashes are
+      // equal. Where they disagree the file was edited behind valid checksums (a hash changed, its comparison not).
+      if ((c.hdrDifferingPixels == 0) != (c.hdrHash == rec.hdrHash) ||
+          (c.displayDifferingPixels == 0) != (c.displayHash == rec.displayHash)) {
+        return badInput(fmt::format("{}: the frame at tick {} has a comparison with the reference that contradicts "
+                                    "its hashes (a damaged or edited report)",
+                                    name, rec.tick));
+      }
       rec.reference = c;
     }
     sizes.pngBytes.push_back(bytes);

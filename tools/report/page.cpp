@@ -42,6 +42,8 @@ std::string infoJson(const Report& r, std::string_view path, std::uint64_t fileB
   j["report_version"] = kReportVersion;
   j["trace"]["keyframes"] = r.trace.keyframes.size();
   j["trace"]["seed"] = r.trace.meta.seed;
+  j["trace"]["level"] = r.trace.meta.level;  // 0-based, as the trace file's own JSON
+  j["trace"]["debris_cap"] = r.trace.meta.debrisCap;
   j["trace"]["recorded_by"] = r.trace.meta.recordedBy.version;
   std::uint64_t png = 0;
   for (const FrameRecord& f : r.frames) png += f.png.size();
@@ -56,7 +58,10 @@ std::string infoText(const Report& r, std::string_view path, std::uint64_t fileB
   // Every text the file brings goes through withoutControls: the report may come from anywhere.
   out += fmt::format("  created   {}\n", withoutControls(r.created));
   if (!r.note.empty()) out += fmt::format("  note      {}\n", withoutControls(r.note));
-  out += fmt::format("  trace     {} (seed {}), {} of {} ticks kept, {}\n", withoutControls(r.traceName), r.trace.meta.seed,
+  // The debris cap is the embedded trace's: `report create --debris-cap` re-simulates with another one, and a receiver
+  // must see that the frames are not the named trace's own workload.
+  out += fmt::format("  trace     {} (seed {}, level {}, debris cap {}), {} of {} ticks kept, {}\n",
+                     withoutControls(r.traceName), r.trace.meta.seed, r.trace.meta.level + 1, r.trace.meta.debrisCap,
                      r.trace.meta.ticks, r.originalTicks, counted(r.trace.keyframes.size(), "keyframe"));
   out += fmt::format("  settings  {}\n", settingsText(r.options));
   // The renderer's name starts with its back end ("gpu: llvmpipe ...", "cpu reference ..."): named once.
