@@ -36,8 +36,15 @@ FrameDiff compareFrames(const Frame& ref, const Frame& test) {
   for (std::size_t i = 0; i < d.pixels; ++i) {
     bool hdrDiffers = false, displayDiffers = false, overOne = false;
     for (int c = 0; c < 3; ++c) {
+      // The display bytes are compared for every channel, a non-finite one's too: they are what the display hash
+      // covers, so that no differing display pixel means equal display hashes (a bug report's reader relies on it).
+      const int levels = std::abs(int(ref.display[3 * i + c]) - int(test.display[3 * i + c]));
+      levelSum += static_cast<std::uint64_t>(levels);
+      d.displayMaxLevels = std::max(d.displayMaxLevels, levels);
+      displayDiffers = displayDiffers || levels != 0;
+      overOne = overOne || levels > 1;
       const float a = ref.hdr[3 * i + c], b = test.hdr[3 * i + c];
-      if (!std::isfinite(b)) {
+      if (!std::isfinite(b)) {  // never a match, even where the reference has the same bits
         ++d.nonFinite;
         hdrDiffers = true;
         d.ulpMap[i] = UINT32_MAX;
@@ -50,11 +57,6 @@ FrameDiff compareFrames(const Frame& ref, const Frame& test) {
         d.hdrMaxUlp = std::max(d.hdrMaxUlp, ulp);
         d.ulpMap[i] = std::max(d.ulpMap[i], static_cast<std::uint32_t>(std::min<std::uint64_t>(ulp, UINT32_MAX)));
       }
-      const int levels = std::abs(int(ref.display[3 * i + c]) - int(test.display[3 * i + c]));
-      levelSum += static_cast<std::uint64_t>(levels);
-      d.displayMaxLevels = std::max(d.displayMaxLevels, levels);
-      displayDiffers = displayDiffers || levels != 0;
-      overOne = overOne || levels > 1;
     }
     if (hdrDiffers && d.firstDifferingPixel < 0) d.firstDifferingPixel = static_cast<std::int64_t>(i);
     d.hdrDifferingPixels += hdrDiffers ? 1 : 0;

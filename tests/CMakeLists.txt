@@ -63,6 +63,7 @@ set_tests_properties(bench.StrictQuickPresetAgainstShippedList PROPERTIES TIMEOU
 add_test(NAME traces.RegenerateReproducesTheShippedTraces
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_test.sh $<TARGET_FILE:radiance> ${PROJECT_SOURCE_DIR}/traces
           ${CMAKE_CURRENT_BINARY_DIR}/regenerate)
+set_tests_properties(traces.RegenerateReproducesTheShippedTraces PROPERTIES TIMEOUT 300)  # about 5 s
 
 # The shared shading headers must stay valid GLSL (compiled through a tiny compute shader that includes them all)
 # and keep to the common subset's rules (no swizzles).

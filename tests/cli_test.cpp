@@ -82,7 +82,7 @@ TEST_F(Cli, HelpOnEveryCommand) {
     EXPECT_NE(r.out.find("Exit status: 0 done"), std::string::npos) << cmd << ": " << r.out;
     EXPECT_NE(r.out.find("; 2 bad usage or input"), std::string::npos) << cmd;
   }
-  EXPECT_NE(radiance("bench --help").out.find("; 1 stopped early, or a verified frame differs"), std::string::npos);
+  EXPECT_NE(radiance("bench --help").out.find("; 1 stopped early, a verified frame differs"), std::string::npos);
   EXPECT_NE(radiance("trace diff --help").out.find("; 1 the traces differ"), std::string::npos);
   EXPECT_EQ(radiance("devices --help").out.find("; 1 "), std::string::npos) << "devices has no check that fails";
   const Outcome render = radiance("render --help");
@@ -335,6 +335,19 @@ TEST_F(Cli, SeedsAreDecimalDigitsThatFit) {
     EXPECT_FALSE(fs::exists(dir_ / "s.rtrace")) << seed;
   }
   EXPECT_EQ(radiance("record --seed 18446744073709551615 --ticks 10 -o " + path("s.rtrace")).status, 0);
+}
+
+// A number outside its option's integer type is quoted as typed (CLI11 alone would saturate it to 2^63 - 1 and a
+// message would quote that), in decimal and in hex, on either side; numbers in range still reach their own checks.
+TEST_F(Cli, NumbersOutsideTheirTypeAreQuotedAsTyped) {
+  const std::string trace = test::tracePath("test_short.rtrace");
+  expectRefused(radiance("trace dump " + trace + " --tick 99999999999999999999"), 2,
+                "--tick: 99999999999999999999 is out of range");
+  for (const char* debris : {"10000000000000000000", "-9223372036854775809", "0x7fffffffffffffffff"}) {
+    expectRefused(radiance(std::string("bench --debris ") + debris), 2, std::string("--debris: ") + debris + " is out of range");
+  }
+  expectRefused(radiance("bench --debris -1"), 2, "--debris must be a whole number, 0 or more, not -1");
+  EXPECT_EQ(radiance("trace dump " + trace + " --tick +5").status, 0);
 }
 
 TEST_F(Cli, StepsOutsideTheirRangeAreRefused) {
@@ -597,25 +610,43 @@ TEST_F(Cli, BenchVerifiesEveryFrameWhenAskedForMoreThanItRenders) {
   EXPECT_EQ(nlohmann::json::parse(json)["settings"]["verify_frames_per_run"], 400);
 }
 
-// Two benchmarks started in the same second into one folder keep both results (the second is named _2); one run with
-// --verify-frames 0 says it is unverified and exits 0, as asked.
+// Two benchmarks started in the same second into one folder keep both results: the second to claim the name gets _2.
+// The start time is the process's own, so the pair is run again (up to five times) until both started in one second.
 TEST_F(Cli, BenchmarksOfTheSameSecondKeepTheirOwnFiles) {
-  const std::string bench = test::radianceBinary() + " bench --backend cpu --preset quick --size 8x8 -o " + path("same");
-  const std::string cmd = "sh -c '" + bench + " >" + path("a") + " 2>&1 & " + bench + " --debris 8 --verify-frames 0 >" +
-                          path("b") + " 2>&1; b=$?; wait $!; a=$?; exit $((a * 16 + b))'";
-  const int raw = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(raw));
-  EXPECT_EQ(WEXITSTATUS(raw), 0) << slurp(dir_ / "a") << slurp(dir_ / "b");
-  EXPECT_NE(slurp(dir_ / "b").find("Verification: not verified (--verify-frames 0: no strict frames were checked)"),
-            std::string::npos) << slurp(dir_ / "b");
-  std::set<int> debris;
-  std::size_t files = 0;
-  for (const auto& entry : fs::directory_iterator(path("same"))) {
-    ++files;
-    if (entry.path().extension() == ".json") debris.insert(nlohmann::json::parse(slurp(entry.path()))["settings"]["debris"].get<int>());
+  bool sameSecond = false;
+  for (int attempt = 0; attempt < 5 && !sameSecond; ++attempt) {
+    const fs::path dir = dir_ / fmt::format("same{}", attempt);
+    const std::string bench = test::radianceBinary() + " bench --backend cpu --preset quick --size 8x8 -o " + dir.string();
+    const std::string cmd = "sh -c '" + bench + " >" + path("a") + " 2>&1 & " + bench + " --debris 8 >" + path("b") +
+                            " 2>&1; b=$?; wait $!; a=$?; exit $((a * 16 + b))'";
+    const int raw = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(raw));
+    ASSERT_EQ(WEXITSTATUS(raw), 0) << slurp(dir_ / "a") << slurp(dir_ / "b");
+    std::set<std::string> stems, started;
+    std::set<int> debris;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      stems.insert(entry.path().stem().string());
+      if (entry.path().extension() != ".json") continue;
+      const auto j = nlohmann::json::parse(slurp(entry.path()));
+      debris.insert(j["settings"]["debris"].get<int>());
+      started.insert(j["started"].get<std::string>());
+    }
+    EXPECT_EQ(stems.size(), 2u) << "two results of three files each";
+    EXPECT_EQ(debris, (std::set<int>{8, 80})) << "both runs' JSON";
+    sameSecond = started.size() == 1;
+    if (sameSecond) {
+      EXPECT_TRUE(stems.count(*stems.begin() + "_2")) << *stems.begin();
+    }
   }
-  EXPECT_EQ(files, 6u) << "two results of three files each";
-  EXPECT_EQ(debris, (std::set<int>{8, 80})) << "both runs' JSON";
+  EXPECT_TRUE(sameSecond) << "no attempt started both benchmarks in one second";
+}
+
+// --verify-frames 0 is a run without checks, as asked: it says so and exits 0.
+TEST_F(Cli, BenchWithoutVerificationSaysSoAndSucceeds) {
+  const Outcome r = radiance("bench --backend cpu --preset quick --size 8x8 --verify-frames 0 -o " + path("unverified"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Verification: not verified (--verify-frames 0: no strict frames were checked)"),
+            std::string::npos) << r.out;
 }
 
 // A result set is one thing: where its HTML cannot be written (a file-size limit, as a full disk), the JSON and the

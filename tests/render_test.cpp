@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "render_cpu/render_cpu.h"
 #include "frame/frame.h"
@@ -569,6 +570,27 @@ TEST(Frames, UlpHeatmapColours) {
       255, 255, 60,     // 2^23: t = 1
       255, 255, 60};    // beyond: clamped
   EXPECT_EQ(rgb, expected);
+}
+
+// A non-finite HDR value never matches (even the same NaN bits), and its display bytes are still compared: a pixel
+// whose display differs only in a NaN channel counts as a display difference, so that no display pixel differing
+// means equal display bytes (what a bug report's reader checks against the display hashes).
+TEST(Frames, CompareCountsNonFiniteValuesAndTheirDisplayBytes) {
+  frame::Frame ref, test;
+  ref.width = test.width = 2;
+  ref.height = test.height = 1;
+  ref.hdr = {0.5f, 0.5f, 0.5f, 1.0f, 1.0f, 1.0f};
+  ref.display = {128, 128, 128, 255, 255, 255};
+  test = ref;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  ref.hdr[1] = test.hdr[1] = nan;  // pixel 0: the same NaN in both, same display bytes
+  test.hdr[3] = nan;               // pixel 1: a NaN where the reference is finite, and its display byte differs
+  test.display[3] = 0;
+  const frame::FrameDiff d = frame::compareFrames(ref, test);
+  EXPECT_EQ(d.nonFinite, 2u);
+  EXPECT_EQ(d.hdrDifferingPixels, 2u);
+  EXPECT_EQ(d.displayDifferingPixels, 1u);
+  EXPECT_EQ(d.displayMaxLevels, 255);
 }
 
 }  // namespace

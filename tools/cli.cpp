@@ -35,6 +35,15 @@ CLI::Validator seedDigits() {
       "UINT64");
 }
 
+std::string exitStatuses(std::string_view checkFailed, std::string_view more) {
+  std::string out = "Exit status: 0 done";
+  if (!checkFailed.empty()) out += fmt::format("; 1 {}", checkFailed);
+  out += "; 2 bad usage or input (a message, nothing half-written); 3 the environment (no Vulkan device at all, a "
+         "missing dependency, a write that fails midway such as on a full disk).";
+  if (!more.empty()) out += fmt::format(" {}", more);
+  return out;
+}
+
 Exit report(const Error& error) {
   std::fprintf(stderr, "radiance: %s\n", error.message.c_str());
   return error.exit;

@@ -35,6 +35,9 @@ CLI::Validator oneOf(std::vector<std::string> names);
 
 // Prints "radiance: <message>" on stderr and returns the error's exit status.
 Exit report(const Error& error);
+// The end of a command's --help: its exit statuses (docs/RULES.md, "Exit statuses"). `checkFailed`: what exit 1 means
+// for it, empty where no check can fail; `more`: what the command adds to them.
+std::string exitStatuses(std::string_view checkFailed = {}, std::string_view more = {});
 
 // Where bench, render, accuracy and validate --heatmaps write when not given -o: a folder in the current directory.
 inline constexpr const char* kDefaultOutputRoot = "radiance-results";

@@ -165,6 +165,7 @@ void addAccuracyCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<AccuracyArgs>();
   CLI::App* cmd = app.add_subcommand("accuracy", "What accuracy costs in time: sweep one knob at a time against a "
                                                  "1024-step strict reference; JSON + HTML");
+  cmd->footer(exitStatuses("stopped early"));
   cmd->add_option("--trace", args->trace, "Trace file (the default, bench_2, is ./traces' or else the source tree's; "
                                           "accuracy.json names the file read)")
       ->capture_default_str();

@@ -183,19 +183,23 @@ void printBenchSummary(const bench::BenchResult& r, const std::string& reportPat
 }
 
 namespace {
-// The result set's name: benchmark_<date>_<time>, with _2, _3, ... where a benchmark of the same second (another
-// process into the same folder, or one finished within the second) holds it. The name is claimed by creating its JSON
-// exclusively, so that two processes cannot both take it; the claim is then replaced whole by the real file.
+// The result set's name: benchmark_<date>_<time> from the start time, with _2, _3, ... where a benchmark that started
+// in the same second (another process into the same folder, or an earlier run) holds it. The name is claimed by
+// creating its JSON exclusively, so that two processes cannot both take it; the claim is then replaced whole by the
+// real file.
 Result<std::string> claimResultName(const std::string& dir, const std::string& stem) {
   for (int n = 1; n < 1000; ++n) {
     const std::string base = n == 1 ? dir + "/" + stem : fmt::format("{}/{}_{}", dir, stem, n);
-    if (std::filesystem::exists(base + ".csv") || std::filesystem::exists(base + ".html")) continue;
+    std::error_code ec;
+    if (std::filesystem::exists(base + ".csv", ec) || std::filesystem::exists(base + ".html", ec)) continue;
     const int fd = ::open((base + ".json").c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
     if (fd >= 0) {
       ::close(fd);
       return base;
     }
-    if (errno != EEXIST) return badInput(fmt::format("{}.json: cannot write there: {}", base, std::strerror(errno)));
+    if (errno == EEXIST) continue;
+    const std::string why = fmt::format("{}.json: cannot write there: {}", base, std::strerror(errno));
+    return errno == ENOSPC || errno == EDQUOT ? environmentError(why) : badInput(why);
   }
   return badInput(fmt::format("{}: a thousand benchmarks of the same second are there already", dir));
 }
@@ -203,16 +207,16 @@ Result<std::string> claimResultName(const std::string& dir, const std::string& s
 
 Status writeBenchResults(const bench::BenchResult& r, const std::string& dir, std::string& reportPath) {
   reportPath.clear();
+  // The texts first, so that nothing between the claim and the writes can fail or take long.
+  const std::pair<const char*, std::string> texts[] = {{".json", bench::resultJson(r)},
+                                                       {".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)},
+                                                       {".html", bench::reportHtml(r)}};
   auto base = claimResultName(dir, bench::resultBaseName(r));
   if (!base) return base.error();
   // The three files are one result: where one cannot be written (a full disk), none is left behind.
-  const std::pair<std::string, std::string> files[] = {
-      {*base + ".json", bench::resultJson(r)},
-      {*base + ".csv", bench::formatTelemetryCsv(r.samples, r.scored.flags)},
-      {*base + ".html", bench::reportHtml(r)}};
-  for (const auto& [path, text] : files) {
-    if (auto s = writeTextFile(path, text); !s) {
-      for (const auto& [written, unused] : files) std::remove(written.c_str());
+  for (const auto& [extension, text] : texts) {
+    if (auto s = writeTextFile(*base + extension, text); !s) {
+      for (const auto& [written, unused] : texts) std::remove((*base + written).c_str());
       return s;
     }
   }
@@ -239,7 +243,7 @@ Exit runBench(const BenchArgs& a) {
   }
   auto outputDir = makeOutputDirectory(a.output);
   if (!outputDir) return report(outputDir.error());
-  if (const std::uint32_t perRun = bench::kRunTicks / settings->frameStep; settings->verifyFrames > perRun) {
+  if (const std::uint32_t perRun = settings->framesPerRun(); settings->verifyFrames > perRun) {
     fmt::print(stderr, "note: --verify-frames {} is more than a run renders: all {} of each run are verified\n",
                settings->verifyFrames, counted(perRun, "frame"));
   }
@@ -361,6 +365,8 @@ void addBenchCommands(CLI::App& app, Runner& run) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
       "bench", "The benchmark: warm-up, 1 or 4 measured runs of the canonical traces, score, JSON + CSV + HTML report");
+  cmd->footer(exitStatuses("stopped early, a verified frame differs from the CPU reference or the shipped list, or a "
+                           "canonical trace does not replay as recorded"));
   cmd->add_option("--preset", args->preset, "default (480p, 80 debris), rtx5090 (720p), extreme (1080p, 640 debris, "
                                             "every 6th tick) or quick (96x54, about three minutes on lavapipe with 2 cores)")
       ->capture_default_str();
@@ -398,6 +404,7 @@ void addBenchCommands(CLI::App& app, Runner& run) {
 
   auto score = std::make_shared<ScoreArgs>();
   CLI::App* sc = app.add_subcommand("score", "Score and outliers of a telemetry CSV, by the benchmark's own rules");
+  sc->footer(exitStatuses());
   sc->add_option("--telemetry", score->telemetry, "CSV with a header naming at least time_s,fps,bricks,debris,balls "
                                                   "(optional: run, gpu_ms)")->required();
   sc->add_option("--size", score->size, "The resolution the telemetry was measured at: WxH, a size preset (480p..4k) or a benchmark preset (quick, default, rtx5090, extreme)")->required();

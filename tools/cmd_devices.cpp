@@ -52,6 +52,7 @@ Exit runDevices(bool asJson) {
 void addDevicesCommand(CLI::App& app, Runner& run) {
   auto asJson = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("devices", "List Vulkan devices with type, driver, Vulkan version and float controls");
+  cmd->footer(exitStatuses());
   cmd->add_flag("--json", *asJson, "Print JSON");
   cmd->callback([&run, asJson] { run = [asJson] { return runDevices(*asJson); }; });
 }

@@ -58,6 +58,7 @@ Exit runRecord(const RecordArgs& a) {
 void addRecordCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<RecordArgs>();
   CLI::App* cmd = app.add_subcommand("record", "Simulate a run from a seed and inputs and write it as a trace (.rtrace)");
+  cmd->footer(exitStatuses());
   cmd->add_option("--seed", args->seed, "RNG seed")->required()->check(seedDigits());
   cmd->add_option("--ticks", args->ticks, "Number of ticks to simulate (60 per second of game time)")
       ->required()

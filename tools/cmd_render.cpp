@@ -293,6 +293,7 @@ Exit runRender(const RenderCommandArgs& a) {
 void addRenderCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<RenderCommandArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Render frames of a trace to OpenEXR (HDR) and PNG, with render.json");
+  cmd->footer(exitStatuses("stopped early (the frames written are listed)"));
   addRenderOptions(cmd, args->render);
   addBackendOptions(cmd, args->render);
   cmd->add_flag("--diagnostics", args->diagnostics, "Also write depth, material and march-step heat-map images");

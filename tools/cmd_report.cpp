@@ -174,35 +174,42 @@ Exit runInfo(const std::string& file, bool asJson) {
 
 // The embedded trace as a file of its own, so that every tool (render --diagnostics or --profile, validate, play)
 // can replay what the reporter saw; and the render command that gives the report's frames with its settings.
+// render's --frames for the report's ticks: one A:B:STEP where they are evenly spaced (as create and F12 make them),
+// else one per tick.
+std::vector<std::string> framesSpecs(const std::vector<report::FrameRecord>& frames) {
+  std::vector<std::string> specs;
+  const std::uint32_t step = frames.size() > 1 ? frames[1].tick - frames[0].tick : 0;
+  bool even = frames.size() > 1;
+  for (std::size_t i = 1; i < frames.size(); ++i) even = even && frames[i].tick - frames[i - 1].tick == step;
+  if (even) return {fmt::format("{}:{}:{}", frames.front().tick, frames.back().tick, step)};
+  for (const report::FrameRecord& f : frames) specs.push_back(std::to_string(f.tick));
+  return specs;
+}
+
 Exit runExtract(const std::string& file, const std::string& output) {
+  std::error_code ec;
+  if (std::filesystem::equivalent(file, output, ec)) {
+    return report(badInput(fmt::format("{}: is the report itself; name another file for its trace", output)));
+  }
   if (auto s = checkOutputFile(output); !s) return report(s.error());
   auto rep = report::readReportFile(file);
   if (!rep) return report(rep.error());
   if (auto s = replay::writeTraceFile(output, rep->trace); !s) return report(s.error());
   const frame::RenderOptions& o = rep->options;
-  // --frames takes A or A:B:STEP: one command where the ticks are evenly spaced (as create and F12 make them), else
-  // one per tick.
-  std::vector<std::string> specs;
-  const auto& fr = rep->frames;
-  const std::uint32_t step = fr.size() > 1 ? fr[1].tick - fr[0].tick : 0;
-  bool even = true;
-  for (std::size_t i = 1; i < fr.size(); ++i) even = even && fr[i].tick - fr[i - 1].tick == step;
-  if (fr.size() > 1 && even) {
-    specs.push_back(fmt::format("{}:{}:{}", fr.front().tick, fr.back().tick, step));
-  } else {
-    for (const report::FrameRecord& f : fr) specs.push_back(std::to_string(f.tick));
-  }
+  const std::vector<std::string> specs = framesSpecs(rep->frames);
   fmt::print("wrote {}: the report's trace, {} (seed {}, level {}, debris cap {})\n", output,
              counted(rep->trace.meta.ticks, "tick"), rep->trace.meta.seed, rep->trace.meta.level + 1,
              rep->trace.meta.debrisCap);
-  // Steps unset: the trace's own setting at each frame, which is render's default too.
+  // The reporter's back end (render's default is the CPU, which renders strict only); steps unset: the trace's own
+  // setting at each frame, which is render's default too. Several commands write into folders of their own.
   fmt::print("its frames with the report's settings:\n");
   for (const std::string& spec : specs) {
-    fmt::print("  radiance render --trace {} --frames {} --size {}x{} --mode {}{} --shadow-steps {} --hit-epsilon {} "
-               "--effects {}\n",
-               shellQuoted(output), spec, o.width, o.height, frame::accuracyName(o.accuracy),
+    const std::string folder = specs.size() == 1 ? "" : fmt::format(" -o radiance-results/render_tick{}", spec);
+    fmt::print("  radiance render --trace {} --backend {} --frames {} --size {}x{} --mode {}{} --shadow-steps {} "
+               "--hit-epsilon {} --effects {}{}\n",
+               shellQuoted(output), rep->backend, spec, o.width, o.height, frame::accuracyName(o.accuracy),
                o.steps ? fmt::format(" --steps {}", *o.steps) : std::string(), o.shadowSteps, o.hitEpsilon,
-               frame::effectsName(o.savings));
+               frame::effectsName(o.savings), folder);
   }
   return Exit::Ok;
 }
@@ -218,6 +225,7 @@ void addReportCommand(CLI::App& app, Runner& run) {
     a->render.backend = "gpu";
     CLI::App* cmd = rep->add_subcommand("create", "Render frames of a trace and write them with everything needed to "
                                                   "reproduce them into one .rreport file");
+    cmd->footer(exitStatuses("the trace does not replay as recorded, or stopped early"));
     addRenderOptions(cmd, a->render);
     addBackendOptions(cmd, a->render);
     cmd->add_option("--note", a->note, "What the reporter saw");
@@ -229,6 +237,7 @@ void addReportCommand(CLI::App& app, Runner& run) {
     auto a = std::make_shared<CheckArgs>();
     CLI::App* cmd = rep->add_subcommand("check", "Verify a report's trace, re-render its frames on this machine's GPU "
                                                  "and the CPU reference, and say which agree (exit 0: reproduced exactly)");
+    cmd->footer(exitStatuses("something differs, or the embedded trace desyncs"));
     cmd->add_option("file", a->file, "Report file (.rreport)")->required();
     cmd->add_option("--device", a->device, "GPU device: index, name or UUID (see `radiance devices`)");
     cmd->add_option("--mode", a->mode, "Render the local GPU in this mode instead of the report's (strict or fast)")
@@ -241,6 +250,7 @@ void addReportCommand(CLI::App& app, Runner& run) {
     auto file = std::make_shared<std::string>();
     auto asJson = std::make_shared<bool>(false);
     CLI::App* cmd = rep->add_subcommand("info", "What a report holds, without rendering");
+    cmd->footer(exitStatuses());
     cmd->add_option("file", *file, "Report file (.rreport)")->required();
     cmd->add_flag("--json", *asJson, "Print JSON");
     cmd->callback([&run, file, asJson] { run = [file, asJson] { return runInfo(*file, *asJson); }; });
@@ -250,6 +260,7 @@ void addReportCommand(CLI::App& app, Runner& run) {
     auto output = std::make_shared<std::string>();
     CLI::App* cmd = rep->add_subcommand("extract", "Write a report's embedded trace as an .rtrace file, for render, "
                                                    "validate and play, and print the render command of its frames");
+    cmd->footer(exitStatuses());
     cmd->add_option("file", *file, "Report file (.rreport)")->required();
     cmd->add_option("-o,--output", *output, "The trace file to write (.rtrace)")->type_name("FILE")->required();
     cmd->callback([&run, file, output] { run = [file, output] { return runExtract(*file, *output); }; });

@@ -198,6 +198,7 @@ void addTraceCommands(CLI::App& app, Runner& run) {
     auto path = std::make_shared<std::string>();
     auto asJson = std::make_shared<bool>(false);
     CLI::App* cmd = trace->add_subcommand("info", "Print a trace's header, metadata and contents");
+    cmd->footer(exitStatuses());
     cmd->add_option("file", *path, "Trace file")->required();
     cmd->add_flag("--json", *asJson, "Print JSON");
     cmd->callback([&run, path, asJson] { run = [path, asJson] { return runInfo(*path, *asJson); }; });
@@ -206,6 +207,7 @@ void addTraceCommands(CLI::App& app, Runner& run) {
     auto path = std::make_shared<std::string>();
     CLI::App* cmd = trace->add_subcommand(
         "verify", "Re-simulate every tick and compare with the recorded hashes and keyframes (exit 1 on desync)");
+    cmd->footer(exitStatuses("a tick's state is not the recorded one (desync)"));
     cmd->add_option("file", *path, "Trace file")->required();
     cmd->callback([&run, path] { run = [path] { return runVerify(*path); }; });
   }
@@ -213,6 +215,7 @@ void addTraceCommands(CLI::App& app, Runner& run) {
     auto path = std::make_shared<std::string>();
     auto tick = std::make_shared<std::int64_t>(0);  // wide, so that any number gets the range message
     CLI::App* cmd = trace->add_subcommand("dump", "Print the whole state after a given tick (seeks via keyframes)");
+    cmd->footer(exitStatuses("that tick's state is not the recorded one"));
     cmd->add_option("file", *path, "Trace file")->required();
     cmd->add_option("--tick", *tick, "Tick (0 = the initial state)")->required();
     cmd->add_flag("--json")->description("Print JSON (the only format; accepted for clarity)");
@@ -223,6 +226,7 @@ void addTraceCommands(CLI::App& app, Runner& run) {
     auto b = std::make_shared<std::string>();
     CLI::App* cmd = trace->add_subcommand(
         "diff", "Compare two traces: metadata, inputs, and the first tick where their states diverge (exit 1 if they differ)");
+    cmd->footer(exitStatuses("the traces differ"));
     cmd->add_option("a", *a, "First trace")->required();
     cmd->add_option("b", *b, "Second trace")->required();
     cmd->callback([&run, a, b] { run = [a, b] { return runDiff(*a, *b); }; });

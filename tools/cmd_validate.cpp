@@ -155,6 +155,7 @@ void addValidateCommand(CLI::App& app, Runner& run) {
   auto args = std::make_shared<ValidateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "validate", "Render frames on the CPU reference and the GPU and compare them (strict: zero differing bits)");
+  cmd->footer(exitStatuses("a frame is out of tolerance, or stopped early"));
   addRenderOptions(cmd, args->render);
   cmd->add_option("--device", args->render.device, "GPU device: index, name or UUID (see `radiance devices`)");
   cmd->add_option("--json", args->jsonPath, "Write a JSON summary here");

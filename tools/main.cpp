@@ -74,24 +74,37 @@ void nameTextOptions(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands({})) nameTextOptions(*sub);
 }
 
-// A whole number too large for any integer (CLI11 would read 99999999999999999999 as 2^63 - 1 and a message would
-// quote that) is refused as typed, before it is converted.
-void refuseHugeNumbers(CLI::App& app) {
-  const CLI::Validator fits(
-      [](std::string& text) -> std::string {
-        const char* begin = text.data() + (!text.empty() && (text[0] == '-' || text[0] == '+') ? 1 : 0);
-        const char* end = text.data() + text.size();
-        std::uint64_t value = 0;
-        const auto [stop, ec] = std::from_chars(begin, end, value);
-        if (ec == std::errc::result_out_of_range && stop == end) return text + " is too large a number";
+// A whole number outside the option's integer type is refused as typed, before CLI11 converts it: its conversion
+// saturates (99999999999999999999 becomes 2^63 - 1), and a message would quote that instead. Decimal or 0x hex, as
+// CLI11 reads them; other text is left to CLI11's own conversion, which refuses it.
+CLI::Validator wholeNumberInRange(bool isSigned) {
+  return CLI::Validator(
+      [isSigned](std::string& text) -> std::string {
+        std::string_view digits = text;
+        const bool negative = digits.starts_with('-');
+        if (negative || digits.starts_with('+')) digits.remove_prefix(1);
+        int base = 10;
+        if (digits.starts_with("0x") || digits.starts_with("0X")) {
+          digits.remove_prefix(2);
+          base = 16;
+        }
+        std::uint64_t magnitude = 0;
+        const auto [stop, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), magnitude, base);
+        if (digits.empty() || stop != digits.data() + digits.size()) return {};
+        const std::uint64_t limit = isSigned ? (negative ? std::uint64_t{1} << 63 : INT64_MAX) : UINT64_MAX;
+        if (ec == std::errc::result_out_of_range || magnitude > limit) return text + " is out of range";
         return {};
       },
-      "", "a number that fits");
+      "", "a whole number in range");
+}
+
+void refuseNumbersOutOfRange(CLI::App& app) {
   for (CLI::Option* opt : app.get_options()) {
     const std::string type = opt->get_type_name();
-    if (type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0) opt->check(fits);
+    if (type.rfind("INT", 0) == 0) opt->check(wholeNumberInRange(true));
+    if (type.rfind("UINT", 0) == 0) opt->check(wholeNumberInRange(false));
   }
-  for (CLI::App* sub : app.get_subcommands({})) refuseHugeNumbers(*sub);
+  for (CLI::App* sub : app.get_subcommands({})) refuseNumbersOutOfRange(*sub);
 }
 
 // The commands an app offers, for a message: "info, verify, dump, diff".
@@ -132,37 +145,6 @@ std::string commandMessage(const CLI::App& app, const CLI::Error& e) {
                      path);
 }
 
-// Every command's --help ends with its exit statuses (docs/RULES.md, "Exit statuses"): what 1 means there, if it
-// can happen at all, and the three every command shares.
-void addExitStatuses(CLI::App& app, const std::string& path = "") {
-  static const std::pair<const char*, const char*> kCheckFailed[] = {
-      {"trace verify", "a tick's state is not the recorded one (desync)"},
-      {"trace dump", "that tick's state is not the recorded one"},
-      {"trace diff", "the traces differ"},
-      {"render", "stopped early (the frames written are listed)"},
-      {"validate", "a frame is out of tolerance, or stopped early"},
-      {"bench", "stopped early, or a verified frame differs from the CPU reference or the shipped list"},
-      {"accuracy", "stopped early"},
-      {"play", "a watched trace desyncs, or a --screenshot tick is never reached"},
-      {"report create", "the trace does not replay as recorded, or stopped early"},
-      {"report check", "something differs (or the embedded trace desyncs)"}};
-  for (CLI::App* sub : app.get_subcommands({})) {
-    const std::string name = path.empty() ? sub->get_name() : path + " " + sub->get_name();
-    if (!sub->get_subcommands({}).empty()) {
-      addExitStatuses(*sub, name);
-      continue;
-    }
-    std::string footer = "Exit status: 0 done";
-    for (const auto& [command, why] : kCheckFailed) {
-      if (name == command) footer += fmt::format("; 1 {}", why);
-    }
-    footer += "; 2 bad usage or input (a message, nothing half-written); 3 the environment (no Vulkan device at all, "
-              "a missing dependency, a file that cannot be written, such as on a full disk).";
-    if (name == "play") footer += " 3 also: no display without --headless.";
-    sub->footer(footer);
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,9 +174,8 @@ int main(int argc, char** argv) {
   cli::addAccuracyCommand(app, run);
   cli::addPlayCommand(app, run);
   cli::addReportCommand(app, run);
-  refuseHugeNumbers(app);  // before nameTextOptions, while the numbers' types still read INT and UINT
+  refuseNumbersOutOfRange(app);
   nameTextOptions(app);
-  addExitStatuses(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

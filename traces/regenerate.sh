@@ -2,7 +2,8 @@
 # traces/regenerate.sh [DIR] — re-records every shipped trace from its seed and script into DIR (default: traces/
 # itself) and prints each one's final hash. Overwrite the shipped traces only when the sim semantics change on purpose
 # (and bump sim::kSimSemanticsVersion); then update traces/golden.txt from the printed hashes. Into another folder it
-# is a check: the test traces.RegenerateReproducesTheShippedTraces runs it and compares the files byte for byte.
+# is a check: the test traces.RegenerateReproducesTheShippedTraces runs it and compares every trace with `trace diff`
+# (the bytes differ only in the recorded_by block) and the printed hashes with golden.txt.
 # Levels are record's, 1..6.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)

@@ -74,9 +74,24 @@ a = [(f["tick"], f["hdr_hash"]) for f in info["frames"]]
 b = [(f["tick"], f["hdr_hash"]) for f in ren["frames"]]
 assert a == b and len(a) == 3, (a, b)
 PY
+# A fast report's command renders on the GPU in fast mode, as the reporter did (render's default back end, the CPU,
+# renders strict only): its frames are the reporter's, the same device here.
+s=$(status "$radiance" report extract "$out/fast.rreport" -o "$out/fast.rtrace")
+[ "$s" = 0 ] || { cat "$out/last.err"; fail "extract of the fast report exits $s"; }
+line=$(grep '^  radiance render ' "$out/last.out") || fail "extract printed no render command for the fast report"
+grep -q -- '--backend gpu .*--mode fast' <<<"$line" || fail "the fast report's command: $line"
+eval "\"$radiance\" ${line#  radiance } --no-exr -o \"$out/fast-render\"" >/dev/null || fail "the printed command fails: $line"
+"$radiance" report info "$out/fast.rreport" --json >"$out/fast.json"
+python3 - "$out/fast.json" "$out/fast-render/render.json" <<'PY' || fail "the fast report's command does not give its frames"
+import json, sys
+info, ren = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert [(f["tick"], f["hdr_hash"]) for f in info["frames"]] == [(f["tick"], f["hdr_hash"]) for f in ren["frames"]]
+PY
+s=$(status "$radiance" report extract "$out/cap.rreport" -o "$out/cap.rreport")
+[ "$s" = 2 ] && grep -q "is the report itself" "$out/last.err" || fail "extract onto the report itself exits $s"
 s=$(status "$radiance" report extract "$out/cap.rreport" -o "$out/no/such/folder/x.rtrace")
 [ "$s" = 2 ] || fail "extract into a missing folder exits $s, expected 2"
-echo "extract: the trace verifies, the printed render command gives the report's 3 frames; info shows debris cap 320"
+echo "extract: the trace verifies, the printed render commands give the strict and fast reports' frames; info shows debris cap 320; the report itself or a missing folder refused"
 
 # ---- 2. made in fast, checked in strict ---------------------------------------------------------------------------
 s=$(status "$radiance" report check "$out/fast.rreport" --mode strict -o "$out/fast-page")

@@ -241,6 +241,8 @@ TEST(Report, ForeignFilesNewerVersionsAndNonsenseBehindValidChecksums) {
   r.frames[0].reference->hdrHash ^= 1;
   refused(r, "frame at tick 5 has a comparison with the reference that contradicts its hashes");
   r.frames[0].reference->hdrHash ^= 1;
+  r.frames[0].reference->hdrDifferingPixels = 2;  // equal HDR hashes with pixels counted: the same NaN in both images
+  EXPECT_TRUE(report::decodeReport(report::encodeReport(r), "non-finite").ok());
   r.frames[0].reference->displayDifferingPixels = 3;  // pixels differ, yet the display hashes are equal
   refused(r, "frame at tick 5 has a comparison with the reference that contradicts its hashes");
   // A device block exactly where a GPU rendered the frames.

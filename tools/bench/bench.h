@@ -95,6 +95,7 @@ struct Settings {
   // The workload scored: 0 = the full reference workload (every effect evaluated, comparable with every other
   // score); shade::SAVE_ALL (`--effects needed`) = the engine with its savings.
   std::uint32_t savings = 0;
+  std::uint32_t framesPerRun() const { return kRunTicks / frameStep; }  // what a run renders, hence verifies at most
 };
 Result<Settings> presetSettings(std::string_view name); // any case; "RTX 5090" and "rtx5090" both name the 720p preset
 // What of the workload the command line changed from the preset it names: "size", "debris", "steps", "frame step"

@@ -293,7 +293,7 @@ Result<BenchResult> runBenchmark(const Settings& settings, const std::string& tr
   BenchResult result;
   result.settings = settings;
   // More strict frames than a run renders means all of them: the result records how many that is.
-  result.settings.verifyFrames = std::min(settings.verifyFrames, kRunTicks / settings.frameStep);
+  result.settings.verifyFrames = std::min(settings.verifyFrames, settings.framesPerRun());
   result.environment.backend = renderer.name();
   result.environment.gpuClock = renderer.timesOnGpu();
   result.started = formatNow("%Y-%m-%d %H:%M:%S");

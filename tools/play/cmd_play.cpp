@@ -174,6 +174,8 @@ void addPlayCommand(CLI::App& app, Runner& run) {
   auto a = std::make_shared<PlayArgs>();
   CLI::App* cmd = app.add_subcommand("play", "Play the game in a window (the live Vulkan render), or watch a trace; "
                                              "every session is written as a trace");
+  cmd->footer(exitStatuses("a watched trace desyncs, or a --screenshot tick is never reached",
+                           "3 also: no display without --headless."));
   cmd->add_option("--size", a->size, "Render resolution: 480p, 720p, 1080p, 2.5k, 4k or WxH (default 480p)");
   cmd->add_option("--window", a->window, "Window (or offscreen target) size, WxH or a preset (default: the render size); "
                                          "the frame is scaled to it, letterboxed");

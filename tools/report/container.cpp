@@ -160,6 +160,20 @@ struct ChunkSizes {
   std::optional<std::uint64_t> traceFinalHash;  // its last tick's state hash (reports before it was written: none)
 };
 
+// The reporter's comparison is of the images the frame's own hashes name: no display pixel differs exactly where the
+// display hashes are equal, and no HDR pixel differs only where the HDR hashes are (equal HDR hashes may still count
+// differing pixels: a non-finite value never matches, frame::compareFrames). Where they disagree the file was edited
+// behind valid checksums (a hash changed, its comparison not).
+Status checkComparisonFitsHashes(const FrameRecord& frame, const ReferenceComparison& c, std::string_view name) {
+  if ((c.hdrDifferingPixels == 0 && c.hdrHash != frame.hdrHash) ||
+      (c.displayDifferingPixels == 0) != (c.displayHash == frame.displayHash)) {
+    return badInput(fmt::format("{}: the frame at tick {} has a comparison with the reference that contradicts its "
+                                "hashes (a damaged or edited report)",
+                                name, frame.tick));
+  }
+  return success();
+}
+
 Status readManifest(std::string_view text, std::string_view name, Report& r, ChunkSizes& sizes) {
   if (!shallowJson(text)) return badInput(fmt::format("{}: manifest JSON is nested too deeply", name));
   const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
@@ -257,14 +271,7 @@ Status readManifest(std::string_view text, std::string_view name, Report& r, Chu
       REPORT_TRY(f.unsignedInt(*ref, "steps_differing", 0, maxPixels, c.stepsDiffering));
       REPORT_TRY(f.unsignedInt(*ref, "material_differing", 0, maxPixels, c.materialDiffering));
       REPORT_TRY(f.unsignedInt(*ref, "depth_differing", 0, maxPixels, c.depthDiffering));
-      // The comparison is of the images the frame's own hashes name: no pixel differs exactly where the hashes are
-      // equal. Where they disagree the file was edited behind valid checksums (a hash changed, its comparison not).
-      if ((c.hdrDifferingPixels == 0) != (c.hdrHash == rec.hdrHash) ||
-          (c.displayDifferingPixels == 0) != (c.displayHash == rec.displayHash)) {
-        return badInput(fmt::format("{}: the frame at tick {} has a comparison with the reference that contradicts "
-                                    "its hashes (a damaged or edited report)",
-                                    name, rec.tick));
-      }
+      REPORT_TRY(checkComparisonFitsHashes(rec, c, name));
       rec.reference = c;
     }
     sizes.pngBytes.push_back(bytes);
