@@ -3,8 +3,8 @@
 //
 // bench: a progress line while it runs, a one-screen summary at the end, and three files in the output directory
 // (benchmark_<time>.json, .csv, .html). Ctrl-C stops after the current frame and still writes them, marked
-// incomplete; a second Ctrl-C ends the process at once. Exit status 0 when complete and verified, 1 when stopped early
-// or a verified frame differs from the CPU reference, 2 bad usage, 3 no device.
+// incomplete; a second Ctrl-C ends the process at once. Exit statuses: cli::exitStatuses where the command is declared
+// (below), and runBench's last line.
 #include <fcntl.h>
 #include <unistd.h>
 

@@ -1,8 +1,9 @@
-// tools/cmd_report.cpp — `radiance report create|check|info`: bug reports (issue 14; tools/report/report.h,
+// tools/cmd_report.cpp — `radiance report create|check|info|extract`: bug reports (issue 14; tools/report/report.h,
 // docs/REPORT_FORMAT.md). This file only parses options, opens the renderers and prints; the library does the rest.
 //
-// Exit status: 0 reproduced exactly (check) / written (create) / read (info); 1 something differs (a desync, a frame
-// that differs); 2 a damaged, foreign or newer file, or bad usage; 3 no Vulkan device.
+// Exit status: 0 reproduced exactly (check) / written (create, extract) / read (info); 1 something differs (a desync,
+// a frame that differs); 2 a damaged, foreign or newer file, or bad usage; 3 no Vulkan device, or a write that fails
+// midway. Each command's --help says the same (cli::exitStatuses where it is declared).
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -172,8 +173,6 @@ Exit runInfo(const std::string& file, bool asJson) {
 
 // ---- extract -----------------------------------------------------------------------------------------------------
 
-// The embedded trace as a file of its own, so that every tool (render --diagnostics or --profile, validate, play)
-// can replay what the reporter saw; and the render command that gives the report's frames with its settings.
 // render's --frames for the report's ticks: one A:B:STEP where they are evenly spaced (as create and F12 make them),
 // else one per tick.
 std::vector<std::string> framesSpecs(const std::vector<report::FrameRecord>& frames) {
@@ -186,6 +185,8 @@ std::vector<std::string> framesSpecs(const std::vector<report::FrameRecord>& fra
   return specs;
 }
 
+// The embedded trace as a file of its own, so that every tool (render --diagnostics or --profile, validate, play)
+// can replay what the reporter saw; and the render command that gives the report's frames with its settings.
 Exit runExtract(const std::string& file, const std::string& output) {
   std::error_code ec;
   if (std::filesystem::equivalent(file, output, ec)) {

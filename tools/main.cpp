@@ -149,9 +149,8 @@ std::string commandMessage(const CLI::App& app, const CLI::Error& e) {
 
 int main(int argc, char** argv) {
   using namespace rad;
-  CLI::App app{"Radiance: a deterministic SDF-raymarching GPU benchmark with a bit-exact CPU reference.\n"
-               "Exit status: 0 ok, 1 a check failed, 2 bad usage or input, 3 environment (no device, missing dependency).",
-               "radiance"};
+  CLI::App app{"Radiance: a deterministic SDF-raymarching GPU benchmark with a bit-exact CPU reference.", "radiance"};
+  app.footer(cli::exitStatuses("a check failed (each command's --help says which)"));
   app.require_subcommand(0, 1);
   app.formatter(std::make_shared<HelpFormatter>());  // before the commands: each subcommand takes its parent's
   app.set_version_flag("--version", std::string("radiance ") + RADIANCE_VERSION);
