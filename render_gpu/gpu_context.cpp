@@ -351,10 +351,9 @@ Result<std::unique_ptr<GpuContext>> GpuContext::create(const std::string& device
 }
 
 GpuContext::~GpuContext() {
-  if (device != VK_NULL_HANDLE) {
-    vkDeviceWaitIdle(device);
-    vkDestroyDevice(device, nullptr);
-  }
+  // No wait for the queue here: its one user, the renderer, waits before it frees what the queue may still read,
+  // and one that only compiled kernels submitted nothing (a driver's null device cannot even wait).
+  if (device != VK_NULL_HANDLE) vkDestroyDevice(device, nullptr);
   if (messenger_ != VK_NULL_HANDLE) {
     auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));

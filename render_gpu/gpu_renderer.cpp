@@ -211,6 +211,32 @@ class VulkanRenderer final : public GpuRenderer {
   }
 
   Status init() {
+    if (auto s = initLayouts(); !s) return s;
+    return initFrameResources();
+  }
+
+  // The render kernel of each mode, with and without the savings, compiled with the driver's statistics and never
+  // run: what compileRenderKernels reports.
+  Result<std::vector<CompiledKernel>> compileRenderKernels() {
+    std::vector<CompiledKernel> out;
+    for (const Accuracy accuracy : {Accuracy::Fast, Accuracy::Strict}) {
+      mode_ = accuracy == Accuracy::Strict ? 0 : 1;
+      for (const bool culling : {true, false}) {
+        Variant v;
+        v.culling = culling;
+        v.captureStatistics = true;
+        auto p = pipeline(kRender, v);
+        if (!p) return p.error();
+        auto statistics = kernelStatistics(*p);
+        if (!statistics) return statistics.error();
+        out.push_back({accuracy, culling ? "needed" : "all", std::move(*statistics)});
+      }
+    }
+    return out;
+  }
+
+  // What every pipeline needs: the descriptor set and pipeline layouts, after the device's workgroup limits.
+  Status initLayouts() {
     const Workgroup& wg = options_.workgroup;
     const VkPhysicalDeviceLimits& l = ctx_->limits;
     if (wg.width > l.maxComputeWorkGroupSize[0] || wg.height > l.maxComputeWorkGroupSize[1] ||
@@ -237,6 +263,11 @@ class VulkanRenderer final : public GpuRenderer {
     pl.pushConstantRangeCount = 1;
     pl.pPushConstantRanges = &range;
     VK_CHECK(vkCreatePipelineLayout(dev(), &pl, nullptr, &pipelineLayout_));
+    return success();
+  }
+
+  // What rendering needs besides: descriptor sets, command buffers, fences, timestamp queries and buffers.
+  Status initFrameResources() {
     VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * kFramesInFlight};
     VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     dp.maxSets = kFramesInFlight;
@@ -743,6 +774,7 @@ class VulkanRenderer final : public GpuRenderer {
       infos[i].pCommandBuffers = &s.cmds[i];
     }
     VK_CHECK(vkQueueSubmit(ctx_->queue, s.used, infos.data(), s.fence));
+    submitted_ = true;
     s.pending = true;
     return success();
   }
@@ -927,7 +959,9 @@ class VulkanRenderer final : public GpuRenderer {
 
   void destroy() {
     if (ctx_ == nullptr || dev() == VK_NULL_HANDLE) return;
-    vkDeviceWaitIdle(dev());
+    // Only a renderer that submitted work waits for it: one that only compiled kernels, or failed to start, need not
+    // (and a driver's null device, which compiles but cannot run, cannot even wait).
+    if (submitted_) vkDeviceWaitIdle(dev());
     for (const auto& [key, p] : pipelines_) {
       if (p != VK_NULL_HANDLE) vkDestroyPipeline(dev(), p, nullptr);
     }
@@ -959,6 +993,7 @@ class VulkanRenderer final : public GpuRenderer {
   std::uint64_t physicsTicks_ = 0;
   int mode_ = 0;
   bool warnedLoopCap_ = false;
+  bool submitted_ = false;  // any work reached the queue (destroy() waits for it)
 };
 
 }  // namespace
@@ -982,6 +1017,22 @@ Result<Workgroup> parseWorkgroup(const std::string& text) {
     return usage();
   }
   return Workgroup{w, h};
+}
+
+Result<CompiledKernels> compileRenderKernels(const GpuOptions& options) {
+  auto ctx = GpuContext::create(options.device);
+  if (!ctx) return ctx.error();
+  if (!(*ctx)->info.kernelStatistics) {
+    return environmentError(fmt::format(
+        "{} reports no statistics of its compiled kernels (VK_KHR_pipeline_executable_properties; `radiance devices` "
+        "says which devices do)",
+        (*ctx)->info.name));
+  }
+  VulkanRenderer renderer(std::move(*ctx), options);
+  if (auto s = renderer.initLayouts(); !s) return s.error();
+  auto kernels = renderer.compileRenderKernels();
+  if (!kernels) return kernels.error();
+  return CompiledKernels{renderer.device(), std::move(*kernels)};
 }
 
 Result<std::unique_ptr<GpuRenderer>> makeGpuRenderer(const GpuOptions& options) {

@@ -64,4 +64,20 @@ class GpuRenderer : public frame::Renderer {
 
 Result<std::unique_ptr<GpuRenderer>> makeGpuRenderer(const GpuOptions& options);
 
+// The render kernel as the device's driver compiles it, never run: its statistics (registers, code size, spills,
+// as each driver names them) for both modes, with the savings and without. Compiling needs no working queue, so a
+// driver's offline compiler serves as well as a card: RADV's null device (RADV_FORCE_FAMILY=navi21, no AMD GPU
+// needed) measures a kernel change's registers and size on a machine without a GPU. An environment error (exit
+// status 3) where the device reports no statistics.
+struct CompiledKernel {
+  frame::Accuracy accuracy = frame::Accuracy::Fast;
+  std::string effects;  // "needed" (the savings) or "all" (the full workload)
+  std::vector<frame::KernelStatistic> statistics;
+};
+struct CompiledKernels {
+  DeviceInfo device;  // the device chosen as for rendering (GpuOptions::device)
+  std::vector<CompiledKernel> kernels;  // fast then strict; each with the savings, then without
+};
+Result<CompiledKernels> compileRenderKernels(const GpuOptions& options);
+
 }  // namespace rad::render_gpu

@@ -16,7 +16,7 @@ gtest_discover_tests(radiance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 add_executable(radiance_gpu_tests gpu_test.cpp)
 find_package(Vulkan REQUIRED)
 target_link_libraries(radiance_gpu_tests PRIVATE radiance_render_gpu radiance_render_cpu radiance_flags fmt::fmt Vulkan::Vulkan
-  GTest::gtest_main)
+  nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(radiance_gpu_tests PRIVATE RADIANCE_TRACES_DIR="${PROJECT_SOURCE_DIR}/traces"
   RADIANCE_SANITIZED=$<BOOL:${RADIANCE_SANITIZE}>
   RADIANCE_BINARY="$<TARGET_FILE:radiance>")

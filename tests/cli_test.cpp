@@ -62,7 +62,7 @@ void expectRefused(const Outcome& r, int status, const std::string& text) {
 
 TEST_F(Cli, HelpOnEveryCommand) {
   for (const char* cmd : {"", "record", "trace", "trace info", "trace verify", "trace dump", "trace diff",
-                          "render", "validate", "devices", "bench", "score", "accuracy", "play", "report",
+                          "render", "validate", "devices", "kernels", "bench", "score", "accuracy", "play", "report",
                           "report create", "report check", "report info", "report extract"}) {
     const Outcome r = radiance(std::string(cmd) + " --help");
     EXPECT_EQ(r.status, 0) << cmd;
@@ -76,7 +76,7 @@ TEST_F(Cli, HelpOnEveryCommand) {
   }
   // Every command's help ends with its exit statuses, and says what 1 means where a check can fail.
   for (const char* cmd : {"record", "trace info", "trace verify", "trace dump", "trace diff", "render", "validate",
-                          "devices", "bench", "score", "accuracy", "play", "report create", "report check",
+                          "devices", "kernels", "bench", "score", "accuracy", "play", "report create", "report check",
                           "report info", "report extract"}) {
     const Outcome r = radiance(std::string(cmd) + " --help");
     EXPECT_NE(r.out.find("Exit status: 0 done"), std::string::npos) << cmd << ": " << r.out;

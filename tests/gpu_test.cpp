@@ -3,6 +3,7 @@
 // must match the CPU sim every tick, and the Vulkan validation layers must stay silent throughout.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -993,6 +994,65 @@ TEST(GpuCli, DevicesShowsRoundingRte) {
   for (const auto& d : *all) {
     EXPECT_NE(out.find(fmt::format("rounding RTE: {}", d.roundingModeRteFloat32 ? "yes" : "no")), std::string::npos) << out;
   }
+}
+
+// `radiance kernels` compiles the render kernels and never runs them, so a driver's null device serves: RADV's
+// (RADV_FORCE_FAMILY, Mesa's Vulkan drivers as tools/deps.sh installs them) compiles for an AMD RDNA2 GPU here.
+std::string radianceOutput(const std::string& env, const std::string& args, int* status) {
+  std::string out;
+  FILE* p = ::popen((env + " " + test::radianceBinary() + " " + args + " 2>/dev/null").c_str(), "r");
+  if (p == nullptr) return out;
+  char buf[4096];
+  while (std::size_t got = std::fread(buf, 1, sizeof buf, p)) out.append(buf, got);
+  const int raw = ::pclose(p);
+  *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return out;
+}
+
+TEST(GpuCli, KernelsReportsWhatADriverCompiledWithoutRunningIt) {
+  const std::string radv = "RADV_FORCE_FAMILY=navi21";
+  int status = -1;
+  const std::string out = radianceOutput(radv, "kernels --device RADV --json", &status);
+  ASSERT_EQ(status, 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["workgroup"], "8x8");
+  EXPECT_NE(j["device"]["name"].get<std::string>().find("RADV"), std::string::npos) << j["device"];
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"fast", "needed"}, {"fast", "all"}, {"strict", "needed"}, {"strict", "all"}};
+  ASSERT_EQ(j["kernels"].size(), expected.size()) << out;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const nlohmann::json& k = j["kernels"][i];
+    EXPECT_EQ(k["mode"], expected[i].first);
+    EXPECT_EQ(k["effects"], expected[i].second);
+    const nlohmann::json& st = k["statistics"];
+    ASSERT_TRUE(st.contains("VGPRs") && st.contains("Code size")) << k;
+    EXPECT_GT(std::stoll(st["VGPRs"].get<std::string>()), 0) << k;
+    EXPECT_GT(std::stoll(st["Code size"].get<std::string>()), 0) << k;
+    // A spill sends registers to scratch memory, the slowest there is: no render kernel may need one here.
+    EXPECT_EQ(st["Spilled VGPRs"], "0") << k;
+    EXPECT_EQ(st["Scratch size"], "0") << k;
+  }
+  // The savings kernel and the full workload are different pipelines (culling is a specialization constant).
+  EXPECT_NE(j["kernels"][0]["statistics"]["Driver pipeline hash"], j["kernels"][1]["statistics"]["Driver pipeline hash"]);
+  // The text form: one row per statistic, one column per kernel.
+  const std::string text = radianceOutput(radv, "kernels --device RADV --workgroup 16x8", &status);
+  EXPECT_EQ(status, 0) << text;
+  EXPECT_NE(text.find("workgroup 16x8"), std::string::npos) << text;
+  EXPECT_NE(text.find("fast, needed"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nVGPRs "), std::string::npos) << text;
+
+  // lavapipe reports no statistics: the environment's status, with what to do.
+  std::string err;
+  EXPECT_EQ(radianceStatus("", "kernels --device llvmpipe", &err), 3) << err;
+  EXPECT_NE(err.find("reports no statistics of its compiled kernels"), std::string::npos) << err;
+  EXPECT_EQ(radianceStatus("", "kernels --workgroup 3x3", &err), 2) << err;
+  // A null device compiles but cannot run: rendering on it is refused with a message, never a crash.
+  EXPECT_EQ(radianceStatus(radv, "render --backend gpu --device RADV --trace " + test::tracePath("test_short.rtrace") +
+                                     " --size 8x8 -o /tmp/rgx-null",
+                           &err),
+            3)
+      << err;
+  EXPECT_NE(err.find("Vulkan call failed"), std::string::npos) << err;
 }
 
 }  // namespace rad

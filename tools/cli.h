@@ -22,6 +22,7 @@ void addRecordCommand(CLI::App& app, Runner& run);
 void addTraceCommands(CLI::App& app, Runner& run);
 void addRenderCommand(CLI::App& app, Runner& run);
 void addDevicesCommand(CLI::App& app, Runner& run);
+void addKernelsCommand(CLI::App& app, Runner& run);
 void addValidateCommand(CLI::App& app, Runner& run);
 void addBenchCommands(CLI::App& app, Runner& run);
 void addAccuracyCommand(CLI::App& app, Runner& run);

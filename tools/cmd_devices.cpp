@@ -1,7 +1,13 @@
-// tools/cmd_devices.cpp — `radiance devices [--json]`: every Vulkan device, with what strict mode cares about.
+// tools/cmd_devices.cpp — `radiance devices [--json]`: every Vulkan device, with what strict mode cares about;
+// `radiance kernels [--json]`: the render kernel as one device's driver compiles it (registers, code size).
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "base/text.h"
 #include "cli.h"
+#include "render_args.h"
 #include "render_gpu/render_gpu.h"
 
 namespace rad::cli {
@@ -47,7 +53,88 @@ Exit runDevices(bool asJson) {
   return Exit::Ok;
 }
 
+std::string kernelName(const render_gpu::CompiledKernel& k) {
+  return fmt::format("{}, {}", k.accuracy == frame::Accuracy::Strict ? "strict" : "fast", k.effects);
+}
+
+// One row per statistic, one column per kernel: the same driver names the same statistics for each of them.
+void printKernelTable(const std::vector<render_gpu::CompiledKernel>& kernels) {
+  std::vector<std::string> names;
+  for (const auto& k : kernels) {
+    for (const frame::KernelStatistic& st : k.statistics) {
+      if (std::find(names.begin(), names.end(), st.name) == names.end()) names.push_back(st.name);
+    }
+  }
+  const auto valueOf = [](const render_gpu::CompiledKernel& k, const std::string& name) {
+    const auto it = std::find_if(k.statistics.begin(), k.statistics.end(), [&](const auto& st) { return st.name == name; });
+    return it == k.statistics.end() ? std::string("-") : withoutControls(it->value);
+  };
+  std::size_t nameWidth = 9;
+  for (const std::string& n : names) nameWidth = std::max(nameWidth, withoutControls(n).size());
+  std::vector<std::size_t> widths;
+  for (const auto& k : kernels) {
+    std::size_t w = kernelName(k).size();
+    for (const std::string& n : names) w = std::max(w, valueOf(k, n).size());
+    widths.push_back(w);
+  }
+  fmt::print("{:<{}}", "statistic", nameWidth);
+  for (std::size_t i = 0; i < kernels.size(); ++i) fmt::print("  {:>{}}", kernelName(kernels[i]), widths[i]);
+  fmt::print("\n");
+  for (const std::string& n : names) {
+    fmt::print("{:<{}}", withoutControls(n), nameWidth);
+    for (std::size_t i = 0; i < kernels.size(); ++i) fmt::print("  {:>{}}", valueOf(kernels[i], n), widths[i]);
+    fmt::print("\n");
+  }
+}
+
+Exit runKernels(const std::string& device, const std::string& workgroup, bool asJson) {
+  auto options = gpuOptions(device, workgroup);
+  if (!options) return report(options.error());
+  auto compiled = render_gpu::compileRenderKernels(*options);
+  if (!compiled) return report(compiled.error());
+  const render_gpu::Workgroup& wg = options->workgroup;
+  if (asJson) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& k : compiled->kernels) {
+      nlohmann::json statistics = nlohmann::json::object();
+      for (const frame::KernelStatistic& st : k.statistics) statistics[st.name] = st.value;
+      all.push_back({{"mode", k.accuracy == frame::Accuracy::Strict ? "strict" : "fast"},
+                     {"effects", k.effects},
+                     {"statistics", statistics}});
+    }
+    fmt::print("{}\n", nlohmann::json{{"device", deviceJson(compiled->device)},
+                                      {"workgroup", fmt::format("{}x{}", wg.width, wg.height)},
+                                      {"kernels", all}}.dump(2));
+    return Exit::Ok;
+  }
+  const render_gpu::DeviceInfo& d = compiled->device;
+  fmt::print("The render kernel as {} ({} {}) compiled it, workgroup {}x{} (never run):\n", withoutControls(d.name),
+             withoutControls(d.driverName), withoutControls(d.driverInfo), wg.width, wg.height);
+  printKernelTable(compiled->kernels);
+  return Exit::Ok;
+}
+
 }  // namespace
+
+void addKernelsCommand(CLI::App& app, Runner& run) {
+  struct Args {
+    std::string device, workgroup;
+    bool asJson = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "kernels",
+      "Compile the render kernel on a device, never running it, and print what its driver reports of the code: "
+      "registers, size, spills, per mode and workload");
+  cmd->footer(
+      "A driver's offline compiler serves as well as a card: RADV_FORCE_FAMILY=navi21 radiance kernels --device RADV "
+      "compiles for an AMD RDNA2 GPU on a machine without one, which measures a kernel change's registers and size.\n\n" +
+      exitStatuses({}, "3 also: the device reports no kernel statistics (`radiance devices` says which do)."));
+  cmd->add_option("--device", a->device, "GPU device: index, name or UUID (see `radiance devices`)");
+  addWorkgroupOption(cmd, a->workgroup);
+  cmd->add_flag("--json", a->asJson, "Print JSON");
+  cmd->callback([&run, a] { run = [a] { return runKernels(a->device, a->workgroup, a->asJson); }; });
+}
 
 void addDevicesCommand(CLI::App& app, Runner& run) {
   auto asJson = std::make_shared<bool>(false);

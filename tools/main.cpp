@@ -169,6 +169,7 @@ int main(int argc, char** argv) {
   cli::addRenderCommand(app, run);
   cli::addValidateCommand(app, run);
   cli::addDevicesCommand(app, run);
+  cli::addKernelsCommand(app, run);
   cli::addBenchCommands(app, run);
   cli::addAccuracyCommand(app, run);
   cli::addPlayCommand(app, run);
