@@ -204,6 +204,7 @@ DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
   p2.pNext = &id;
   vkGetPhysicalDeviceProperties2(pd, &p2);
   for (std::uint8_t byte : id.deviceUUID) d.uuid += fmt::format("{:02x}", byte);
+  d.runs = std::any_of(std::begin(id.deviceUUID), std::end(id.deviceUUID), [](std::uint8_t b) { return b != 0; });
   d.subgroupSize = subgroup.subgroupSize;
   if (v12) {
     d.driverName = driver.driverName;
@@ -235,10 +236,10 @@ Result<std::vector<VkPhysicalDevice>> physicalDevices(VkInstance instance) {
 
 Result<std::uint32_t> chooseDevice(const std::vector<DeviceInfo>& devices, const std::string& spec) {
   if (spec.empty()) {
-    // A real GPU where present: discrete, then integrated, then virtual; the CPU (lavapipe) last.
+    // A real GPU where present: discrete, then integrated, then virtual; the CPU (lavapipe) last; never a null device.
     for (const char* type : {"discrete", "integrated", "virtual", "other", "cpu"}) {
       for (const DeviceInfo& d : devices) {
-        if (d.type == type) return d.index;
+        if (d.type == type && d.runs) return d.index;
       }
     }
     return 0u;

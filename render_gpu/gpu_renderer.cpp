@@ -215,21 +215,22 @@ class VulkanRenderer final : public GpuRenderer {
     return initFrameResources();
   }
 
-  // The render kernel of each mode, with and without the savings, compiled with the driver's statistics and never
-  // run: what compileRenderKernels reports.
+  // The render kernel of each mode the device allows, with and without the savings, compiled with the driver's
+  // statistics and never run: what compileRenderKernels reports.
   Result<std::vector<CompiledKernel>> compileRenderKernels() {
     std::vector<CompiledKernel> out;
     for (const Accuracy accuracy : {Accuracy::Fast, Accuracy::Strict}) {
-      mode_ = accuracy == Accuracy::Strict ? 0 : 1;
-      for (const bool culling : {true, false}) {
+      if (accuracy == Accuracy::Strict && !strictModeAllowed(ctx_->info)) continue;
+      accuracy_ = accuracy;
+      for (const bool fullWorkload : {false, true}) {
         Variant v;
-        v.culling = culling;
+        v.culling = !fullWorkload;
         v.captureStatistics = true;
         auto p = pipeline(kRender, v);
         if (!p) return p.error();
         auto statistics = kernelStatistics(*p);
         if (!statistics) return statistics.error();
-        out.push_back({accuracy, culling ? "needed" : "all", std::move(*statistics)});
+        out.push_back({accuracy, frame::savingsFor(fullWorkload), std::move(*statistics)});
       }
     }
     return out;
@@ -319,7 +320,7 @@ class VulkanRenderer final : public GpuRenderer {
     if (options.accuracy == Accuracy::Strict) {
       if (auto s = strictModeAllowed(ctx_->info); !s) return s;
     }
-    mode_ = options.accuracy == Accuracy::Strict ? 0 : 1;
+    accuracy_ = options.accuracy;
     if (auto s = ensureImages(options.width, options.height); !s) return s;
     const std::uint32_t inFlight = ctx_->info.type == "cpu" ? 1 : kFramesInFlight;
     // Frame i uses slot i % inFlight; the slot's previous frame (i - inFlight) completes first, so the sink sees
@@ -352,9 +353,9 @@ class VulkanRenderer final : public GpuRenderer {
   // Pipelines are built on first use: lavapipe compiles each one with LLVM (seconds for the render kernel) and a run
   // needs one variant of each.
   Result<VkPipeline> pipeline(Kernel k, Variant variant) {
-    VkPipeline& target = pipelines_[(std::uint64_t{variant.key()} * kKernelCount + k) * 2 + mode_];
+    VkPipeline& target = pipelines_[(std::uint64_t{variant.key()} * kKernelCount + k) * 2 + (accuracy_ == Accuracy::Strict ? 0 : 1)];
     if (target != VK_NULL_HANDLE) return target;
-    const SpirvModule spv = spirvFor(k, mode_ == 0 ? Accuracy::Strict : Accuracy::Fast, ctx_->info.roundingModeRteFloat32);
+    const SpirvModule spv = spirvFor(k, accuracy_, ctx_->info.roundingModeRteFloat32);
     VkShaderModuleCreateInfo si{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     si.codeSize = spv.bytes;
     si.pCode = spv.words;
@@ -773,8 +774,8 @@ class VulkanRenderer final : public GpuRenderer {
       infos[i].commandBufferCount = 1;
       infos[i].pCommandBuffers = &s.cmds[i];
     }
+    submitted_ = true;  // before the call: a submit that fails (a lost device) may still have reached the queue
     VK_CHECK(vkQueueSubmit(ctx_->queue, s.used, infos.data(), s.fence));
-    submitted_ = true;
     s.pending = true;
     return success();
   }
@@ -991,7 +992,7 @@ class VulkanRenderer final : public GpuRenderer {
   std::uint32_t width_ = 0, height_ = 0;
   std::uint32_t bandRows_ = 64;
   std::uint64_t physicsTicks_ = 0;
-  int mode_ = 0;
+  Accuracy accuracy_ = Accuracy::Strict;  // of the frames being rendered (the pipelines of that mode)
   bool warnedLoopCap_ = false;
   bool submitted_ = false;  // any work reached the queue (destroy() waits for it)
 };
@@ -1038,6 +1039,11 @@ Result<CompiledKernels> compileRenderKernels(const GpuOptions& options) {
 Result<std::unique_ptr<GpuRenderer>> makeGpuRenderer(const GpuOptions& options) {
   auto ctx = GpuContext::create(options.device);
   if (!ctx) return ctx.error();
+  if (!(*ctx)->info.runs) {
+    return environmentError(fmt::format(
+        "{} is a driver's null device: it compiles kernels (`radiance kernels`) but runs nothing; choose another "
+        "device, or unset RADV_FORCE_FAMILY", (*ctx)->info.name));
+  }
   auto renderer = std::make_unique<VulkanRenderer>(std::move(*ctx), options);
   if (auto s = renderer->init(); !s) return s.error();
   return std::unique_ptr<GpuRenderer>(std::move(renderer));

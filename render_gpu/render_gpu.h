@@ -17,6 +17,9 @@ struct DeviceInfo {
   std::string driverName, driverInfo;
   std::string apiVersion, driverVersion;
   std::string uuid;  // 32 hex digits
+  // False for a driver's null device, which compiles kernels but runs nothing (RADV's, made by RADV_FORCE_FAMILY, is
+  // one; such a device reports no UUID): `radiance kernels` uses it, rendering refuses it, the default choice skips it.
+  bool runs = true;
   std::uint32_t vendorId = 0, deviceId = 0;
   std::uint32_t subgroupSize = 0;
   // Float controls that matter for strict mode (VkPhysicalDeviceFloatControlsProperties, Vulkan 1.2).
@@ -65,18 +68,18 @@ class GpuRenderer : public frame::Renderer {
 Result<std::unique_ptr<GpuRenderer>> makeGpuRenderer(const GpuOptions& options);
 
 // The render kernel as the device's driver compiles it, never run: its statistics (registers, code size, spills,
-// as each driver names them) for both modes, with the savings and without. Compiling needs no working queue, so a
-// driver's offline compiler serves as well as a card: RADV's null device (RADV_FORCE_FAMILY=navi21, no AMD GPU
-// needed) measures a kernel change's registers and size on a machine without a GPU. An environment error (exit
-// status 3) where the device reports no statistics.
+// as each driver names them) for each mode the device allows, with the savings and without. Compiling needs no
+// working queue, so a driver's null device gives its own compiler's figures with no GPU present: RADV's
+// (RADV_FORCE_FAMILY=navi21) measures a kernel change's registers and size for AMD's compiler on a machine without a
+// GPU. An environment error (exit status 3) where the device reports no statistics.
 struct CompiledKernel {
   frame::Accuracy accuracy = frame::Accuracy::Fast;
-  std::string effects;  // "needed" (the savings) or "all" (the full workload)
+  std::uint32_t savings = 0;  // frame::savingsFor: the savings, or kNoSavings for the full workload
   std::vector<frame::KernelStatistic> statistics;
 };
 struct CompiledKernels {
-  DeviceInfo device;  // the device chosen as for rendering (GpuOptions::device)
-  std::vector<CompiledKernel> kernels;  // fast then strict; each with the savings, then without
+  DeviceInfo device;  // the device chosen as for rendering (GpuOptions::device), null devices allowed
+  std::vector<CompiledKernel> kernels;  // fast then strict (where allowed); each with the savings, then without
 };
 Result<CompiledKernels> compileRenderKernels(const GpuOptions& options);
 

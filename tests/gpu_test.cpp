@@ -708,15 +708,27 @@ TEST_F(Gpu, ExactDivisionAndSquareRootKernelMatchesTheCpu) {
   EXPECT_EQ(messages, 0);
 }
 
+// The command's stdout, with its stderr in *err and its exit status in *status (-1 for a signal).
+std::string radianceOutput(const std::string& env, const std::string& args, std::string* err, int* status = nullptr) {
+  const std::string base = "/tmp/radiance-gpu-test-" + std::to_string(::getpid());
+  const std::string cmd = env + " " + test::radianceBinary() + " " + args + " >" + base + ".out 2>" + base + ".err";
+  const int raw = std::system(cmd.c_str());
+  if (status != nullptr) *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  const auto slurp = [](const std::string& path) {
+    std::ifstream in(path);
+    std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    std::remove(path.c_str());
+    return text;
+  };
+  *err = slurp(base + ".err");
+  return slurp(base + ".out");
+}
+
 // Bad environments and bad requests: a clear message and the documented exit status, never a crash.
 int radianceStatus(const std::string& env, const std::string& args, std::string* err) {
-  const std::string errFile = "/tmp/radiance-gpu-test-" + std::to_string(::getpid()) + ".err";
-  const std::string cmd = env + " " + test::radianceBinary() + " " + args + " >/dev/null 2>" + errFile;
-  const int raw = std::system(cmd.c_str());
-  std::ifstream in(errFile);
-  err->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  std::remove(errFile.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  int status = -1;
+  radianceOutput(env, args, err, &status);
+  return status;
 }
 
 TEST(GpuCli, UnknownDeviceNoDeviceAndBadSizes) {
@@ -983,12 +995,10 @@ TEST(GpuStrict, ADeviceWithoutRoundingModeRteIsRefusedWithExit3) {
 }
 
 TEST(GpuCli, DevicesShowsRoundingRte) {
-  std::string out;
-  FILE* p = ::popen((test::radianceBinary() + " devices").c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  char buf[4096];
-  while (std::size_t got = std::fread(buf, 1, sizeof buf, p)) out.append(buf, got);
-  ASSERT_EQ(::pclose(p), 0) << out;
+  std::string err;
+  int status = -1;
+  const std::string out = radianceOutput("", "devices", &err, &status);
+  ASSERT_EQ(status, 0) << out << err;
   auto all = render_gpu::listDevices();
   ASSERT_TRUE(all.ok());
   for (const auto& d : *all) {
@@ -998,61 +1008,58 @@ TEST(GpuCli, DevicesShowsRoundingRte) {
 
 // `radiance kernels` compiles the render kernels and never runs them, so a driver's null device serves: RADV's
 // (RADV_FORCE_FAMILY, Mesa's Vulkan drivers as tools/deps.sh installs them) compiles for an AMD RDNA2 GPU here.
-std::string radianceOutput(const std::string& env, const std::string& args, int* status) {
-  std::string out;
-  FILE* p = ::popen((env + " " + test::radianceBinary() + " " + args + " 2>/dev/null").c_str(), "r");
-  if (p == nullptr) return out;
-  char buf[4096];
-  while (std::size_t got = std::fread(buf, 1, sizeof buf, p)) out.append(buf, got);
-  const int raw = ::pclose(p);
-  *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return out;
-}
-
 TEST(GpuCli, KernelsReportsWhatADriverCompiledWithoutRunningIt) {
   const std::string radv = "RADV_FORCE_FAMILY=navi21";
+  std::string err;
+  const std::string devices = radianceOutput(radv, "devices", &err);
+  if (devices.find("Null hardware") == std::string::npos) GTEST_SKIP() << "no RADV null device on this host:\n" << devices;
+  EXPECT_NE(devices.find("(a null device: compiles kernels, runs nothing)"), std::string::npos) << devices;
   int status = -1;
-  const std::string out = radianceOutput(radv, "kernels --device RADV --json", &status);
-  ASSERT_EQ(status, 0) << out;
+  const std::string out = radianceOutput(radv, "kernels --device RADV --json", &err, &status);
+  ASSERT_EQ(status, 0) << out << err;
+  EXPECT_EQ(err.find("alidation"), std::string::npos) << "the validation layers spoke: " << err;
   const nlohmann::json j = nlohmann::json::parse(out);
-  EXPECT_EQ(j["workgroup"], "8x8");
-  EXPECT_NE(j["device"]["name"].get<std::string>().find("RADV"), std::string::npos) << j["device"];
+  EXPECT_EQ(j.at("workgroup"), "8x8");
+  EXPECT_FALSE(j.at("device").at("runs").get<bool>());
+  EXPECT_TRUE(j.at("strict_refused").is_null()) << j.at("strict_refused");
   const std::vector<std::pair<std::string, std::string>> expected = {
       {"fast", "needed"}, {"fast", "all"}, {"strict", "needed"}, {"strict", "all"}};
-  ASSERT_EQ(j["kernels"].size(), expected.size()) << out;
+  ASSERT_EQ(j.at("kernels").size(), expected.size()) << out;
+  std::vector<std::string> hashes;
   for (std::size_t i = 0; i < expected.size(); ++i) {
-    const nlohmann::json& k = j["kernels"][i];
-    EXPECT_EQ(k["mode"], expected[i].first);
-    EXPECT_EQ(k["effects"], expected[i].second);
-    const nlohmann::json& st = k["statistics"];
-    ASSERT_TRUE(st.contains("VGPRs") && st.contains("Code size")) << k;
-    EXPECT_GT(std::stoll(st["VGPRs"].get<std::string>()), 0) << k;
-    EXPECT_GT(std::stoll(st["Code size"].get<std::string>()), 0) << k;
+    const nlohmann::json& k = j.at("kernels").at(i);
+    EXPECT_EQ(k.at("mode"), expected[i].first);
+    EXPECT_EQ(k.at("effects"), expected[i].second);
+    std::map<std::string, std::string> st;
+    for (const nlohmann::json& e : k.at("statistics")) st[e.at("name")] = e.at("value");
+    for (const char* name : {"VGPRs", "Code size", "Spilled VGPRs", "Scratch size", "Driver pipeline hash"}) {
+      ASSERT_TRUE(st.count(name)) << name << " missing in " << k;
+    }
+    EXPECT_GT(std::stoll(st["VGPRs"]), 0) << k;
+    EXPECT_GT(std::stoll(st["Code size"]), 0) << k;
     // A spill sends registers to scratch memory, the slowest there is: no render kernel may need one here.
     EXPECT_EQ(st["Spilled VGPRs"], "0") << k;
     EXPECT_EQ(st["Scratch size"], "0") << k;
+    hashes.push_back(st["Driver pipeline hash"]);
   }
-  // The savings kernel and the full workload are different pipelines (culling is a specialization constant).
-  EXPECT_NE(j["kernels"][0]["statistics"]["Driver pipeline hash"], j["kernels"][1]["statistics"]["Driver pipeline hash"]);
+  // Four different pipelines: the mode picks the SPIR-V, the savings a specialization constant.
+  EXPECT_EQ(std::set<std::string>(hashes.begin(), hashes.end()).size(), hashes.size());
   // The text form: one row per statistic, one column per kernel.
-  const std::string text = radianceOutput(radv, "kernels --device RADV --workgroup 16x8", &status);
-  EXPECT_EQ(status, 0) << text;
+  const std::string text = radianceOutput(radv, "kernels --device RADV --workgroup 16x8", &err, &status);
+  EXPECT_EQ(status, 0) << text << err;
   EXPECT_NE(text.find("workgroup 16x8"), std::string::npos) << text;
   EXPECT_NE(text.find("fast, needed"), std::string::npos) << text;
   EXPECT_NE(text.find("\nVGPRs "), std::string::npos) << text;
 
   // lavapipe reports no statistics: the environment's status, with what to do.
-  std::string err;
   EXPECT_EQ(radianceStatus("", "kernels --device llvmpipe", &err), 3) << err;
   EXPECT_NE(err.find("reports no statistics of its compiled kernels"), std::string::npos) << err;
   EXPECT_EQ(radianceStatus("", "kernels --workgroup 3x3", &err), 2) << err;
-  // A null device compiles but cannot run: rendering on it is refused with a message, never a crash.
-  EXPECT_EQ(radianceStatus(radv, "render --backend gpu --device RADV --trace " + test::tracePath("test_short.rtrace") +
-                                     " --size 8x8 -o /tmp/rgx-null",
-                           &err),
-            3)
-      << err;
-  EXPECT_NE(err.find("Vulkan call failed"), std::string::npos) << err;
+  // A null device compiles but cannot run: rendering on it is refused by name, and the default choice passes it by.
+  const std::string render = "render --backend gpu --trace " + test::tracePath("test_short.rtrace") + " --size 8x8 -o /tmp/rgx-null";
+  EXPECT_EQ(radianceStatus(radv, render + " --device RADV", &err), 3) << err;
+  EXPECT_NE(err.find("is a driver's null device"), std::string::npos) << err;
+  EXPECT_EQ(radianceStatus(radv, render + " --frames 10", &err), 0) << err;
 }
 
 }  // namespace rad

@@ -1,5 +1,6 @@
 // tools/cmd_devices.cpp — `radiance devices [--json]`: every Vulkan device, with what strict mode cares about;
-// `radiance kernels [--json]`: the render kernel as one device's driver compiles it (registers, code size).
+// `radiance kernels [--device D] [--workgroup WxH] [--json]`: the render kernel as one device's driver compiles it
+// (registers, code size, spills), never run.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -25,7 +26,7 @@ nlohmann::json deviceJson(const render_gpu::DeviceInfo& d) {
           {"driver_version", d.driverVersion}, {"vulkan", d.apiVersion}, {"uuid", d.uuid},
           {"vendor_id", d.vendorId}, {"device_id", d.deviceId},  // numbers, as in a bug report's manifest
           {"subgroup_size", d.subgroupSize}, {"timestamps", d.timestamps}, {"timestamp_period_ns", d.timestampPeriodNs},
-          {"kernel_statistics", d.kernelStatistics},
+          {"kernel_statistics", d.kernelStatistics}, {"runs", d.runs},
           {"max_storage_buffer_range", d.maxStorageBufferRange}, {"float_controls", fc}};
 }
 
@@ -39,7 +40,8 @@ Exit runDevices(bool asJson) {
     return Exit::Ok;
   }
   for (const auto& d : *devices) {
-    fmt::print("[{}] {} ({}), Vulkan {}, driver {} {}\n", d.index, d.name, d.type, d.apiVersion, d.driverName, d.driverInfo);
+    fmt::print("[{}] {} ({}), Vulkan {}, driver {} {}{}\n", d.index, d.name, d.type, d.apiVersion, d.driverName, d.driverInfo,
+               d.runs ? "" : " (a null device: compiles kernels, runs nothing)");
     fmt::print("    uuid {}, subgroup {}, timestamps {}, kernel statistics {}\n", d.uuid, d.subgroupSize,
                d.timestamps ? "yes" : "no", d.kernelStatistics ? "yes" : "no");
     // Strict mode needs it (render_gpu::strictModeAllowed): its kernels declare RoundingModeRTE 32.
@@ -54,7 +56,7 @@ Exit runDevices(bool asJson) {
 }
 
 std::string kernelName(const render_gpu::CompiledKernel& k) {
-  return fmt::format("{}, {}", k.accuracy == frame::Accuracy::Strict ? "strict" : "fast", k.effects);
+  return fmt::format("{}, {}", frame::accuracyName(k.accuracy), frame::effectsName(k.savings));
 }
 
 // One row per statistic, one column per kernel: the same driver names the same statistics for each of them.
@@ -69,7 +71,8 @@ void printKernelTable(const std::vector<render_gpu::CompiledKernel>& kernels) {
     const auto it = std::find_if(k.statistics.begin(), k.statistics.end(), [&](const auto& st) { return st.name == name; });
     return it == k.statistics.end() ? std::string("-") : withoutControls(it->value);
   };
-  std::size_t nameWidth = 9;
+  const std::string header = "statistic";
+  std::size_t nameWidth = header.size();
   for (const std::string& n : names) nameWidth = std::max(nameWidth, withoutControls(n).size());
   std::vector<std::size_t> widths;
   for (const auto& k : kernels) {
@@ -77,7 +80,7 @@ void printKernelTable(const std::vector<render_gpu::CompiledKernel>& kernels) {
     for (const std::string& n : names) w = std::max(w, valueOf(k, n).size());
     widths.push_back(w);
   }
-  fmt::print("{:<{}}", "statistic", nameWidth);
+  fmt::print("{:<{}}", header, nameWidth);
   for (std::size_t i = 0; i < kernels.size(); ++i) fmt::print("  {:>{}}", kernelName(kernels[i]), widths[i]);
   fmt::print("\n");
   for (const std::string& n : names) {
@@ -92,25 +95,31 @@ Exit runKernels(const std::string& device, const std::string& workgroup, bool as
   if (!options) return report(options.error());
   auto compiled = render_gpu::compileRenderKernels(*options);
   if (!compiled) return report(compiled.error());
+  const render_gpu::DeviceInfo& d = compiled->device;
   const render_gpu::Workgroup& wg = options->workgroup;
+  // Strict kernels are left out where the device may not run strict mode (render_gpu::strictModeAllowed).
+  const auto strictRefused = render_gpu::strictModeAllowed(d);
   if (asJson) {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& k : compiled->kernels) {
-      nlohmann::json statistics = nlohmann::json::object();
-      for (const frame::KernelStatistic& st : k.statistics) statistics[st.name] = st.value;
-      all.push_back({{"mode", k.accuracy == frame::Accuracy::Strict ? "strict" : "fast"},
-                     {"effects", k.effects},
+      nlohmann::json statistics = nlohmann::json::array();  // as render.json's kernel_statistics: the driver's order
+      for (const frame::KernelStatistic& st : k.statistics) {
+        statistics.push_back({{"name", st.name}, {"value", st.value}, {"description", st.description}});
+      }
+      all.push_back({{"mode", frame::accuracyName(k.accuracy)},
+                     {"effects", frame::effectsName(k.savings)},
                      {"statistics", statistics}});
     }
-    fmt::print("{}\n", nlohmann::json{{"device", deviceJson(compiled->device)},
+    fmt::print("{}\n", nlohmann::json{{"device", deviceJson(d)},
                                       {"workgroup", fmt::format("{}x{}", wg.width, wg.height)},
+                                      {"strict_refused", strictRefused ? nlohmann::json(nullptr) : nlohmann::json(strictRefused.error().message)},
                                       {"kernels", all}}.dump(2));
     return Exit::Ok;
   }
-  const render_gpu::DeviceInfo& d = compiled->device;
   fmt::print("The render kernel as {} ({} {}) compiled it, workgroup {}x{} (never run):\n", withoutControls(d.name),
              withoutControls(d.driverName), withoutControls(d.driverInfo), wg.width, wg.height);
   printKernelTable(compiled->kernels);
+  if (!strictRefused) fmt::print("No strict kernels: {}\n", strictRefused.error().message);
   return Exit::Ok;
 }
 
@@ -127,8 +136,9 @@ void addKernelsCommand(CLI::App& app, Runner& run) {
       "Compile the render kernel on a device, never running it, and print what its driver reports of the code: "
       "registers, size, spills, per mode and workload");
   cmd->footer(
-      "A driver's offline compiler serves as well as a card: RADV_FORCE_FAMILY=navi21 radiance kernels --device RADV "
-      "compiles for an AMD RDNA2 GPU on a machine without one, which measures a kernel change's registers and size.\n\n" +
+      "A driver's null device gives its own compiler's figures with no GPU present: RADV_FORCE_FAMILY=navi21 radiance "
+      "kernels --device RADV compiles for an AMD RDNA2 GPU with Mesa's RADV, which measures a kernel change's registers "
+      "and size for AMD's compiler on a machine without a GPU.\n\n" +
       exitStatuses({}, "3 also: the device reports no kernel statistics (`radiance devices` says which do)."));
   cmd->add_option("--device", a->device, "GPU device: index, name or UUID (see `radiance devices`)");
   addWorkgroupOption(cmd, a->workgroup);
