@@ -215,12 +215,12 @@ class VulkanRenderer final : public GpuRenderer {
     return initFrameResources();
   }
 
-  // The render kernel of each mode the device allows, with and without the savings, compiled with the driver's
-  // statistics and never run: what compileRenderKernels reports.
-  Result<std::vector<CompiledKernel>> compileRenderKernels() {
+  // The render kernel of fast mode (and of strict mode where `withStrict`), with and without the savings, compiled
+  // with the driver's statistics and never run: what compileRenderKernels reports.
+  Result<std::vector<CompiledKernel>> compileRenderKernels(bool withStrict) {
     std::vector<CompiledKernel> out;
     for (const Accuracy accuracy : {Accuracy::Fast, Accuracy::Strict}) {
-      if (accuracy == Accuracy::Strict && !strictModeAllowed(ctx_->info)) continue;
+      if (accuracy == Accuracy::Strict && !withStrict) continue;
       accuracy_ = accuracy;
       for (const bool fullWorkload : {false, true}) {
         Variant v;
@@ -1031,9 +1031,10 @@ Result<CompiledKernels> compileRenderKernels(const GpuOptions& options) {
   }
   VulkanRenderer renderer(std::move(*ctx), options);
   if (auto s = renderer.initLayouts(); !s) return s.error();
-  auto kernels = renderer.compileRenderKernels();
+  const Status strict = strictModeAllowed(renderer.device());
+  auto kernels = renderer.compileRenderKernels(strict.ok());
   if (!kernels) return kernels.error();
-  return CompiledKernels{renderer.device(), std::move(*kernels)};
+  return CompiledKernels{renderer.device(), std::move(*kernels), strict ? std::string() : strict.error().message};
 }
 
 Result<std::unique_ptr<GpuRenderer>> makeGpuRenderer(const GpuOptions& options) {

@@ -80,6 +80,7 @@ struct CompiledKernel {
 struct CompiledKernels {
   DeviceInfo device;  // the device chosen as for rendering (GpuOptions::device), null devices allowed
   std::vector<CompiledKernel> kernels;  // fast then strict (where allowed); each with the savings, then without
+  std::string strictRefused;  // why the strict kernels are left out (strictModeAllowed); empty where they are not
 };
 Result<CompiledKernels> compileRenderKernels(const GpuOptions& options);
 

@@ -97,8 +97,6 @@ Exit runKernels(const std::string& device, const std::string& workgroup, bool as
   if (!compiled) return report(compiled.error());
   const render_gpu::DeviceInfo& d = compiled->device;
   const render_gpu::Workgroup& wg = options->workgroup;
-  // Strict kernels are left out where the device may not run strict mode (render_gpu::strictModeAllowed).
-  const auto strictRefused = render_gpu::strictModeAllowed(d);
   if (asJson) {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& k : compiled->kernels) {
@@ -112,14 +110,14 @@ Exit runKernels(const std::string& device, const std::string& workgroup, bool as
     }
     fmt::print("{}\n", nlohmann::json{{"device", deviceJson(d)},
                                       {"workgroup", fmt::format("{}x{}", wg.width, wg.height)},
-                                      {"strict_refused", strictRefused ? nlohmann::json(nullptr) : nlohmann::json(strictRefused.error().message)},
+                                      {"strict_refused", compiled->strictRefused.empty() ? nlohmann::json(nullptr) : nlohmann::json(compiled->strictRefused)},
                                       {"kernels", all}}.dump(2));
     return Exit::Ok;
   }
   fmt::print("The render kernel as {} ({} {}) compiled it, workgroup {}x{} (never run):\n", withoutControls(d.name),
              withoutControls(d.driverName), withoutControls(d.driverInfo), wg.width, wg.height);
   printKernelTable(compiled->kernels);
-  if (!strictRefused) fmt::print("No strict kernels: {}\n", strictRefused.error().message);
+  if (!compiled->strictRefused.empty()) fmt::print("No strict kernels: {}\n", compiled->strictRefused);
   return Exit::Ok;
 }
 
